@@ -1,0 +1,45 @@
+#pragma once
+// Command implementations of the winnav CLI: each takes parsed options, calls the library and
+// prints. Errors propagate as winnav::Error and are reported by main().
+#include <cstdint>
+#include <string>
+
+namespace winnav::cli {
+
+struct InspectOptions {
+  std::string data, scan, viewpoint;
+  double headingRad = 0, elevationRad = 0;
+};
+void simInspect(const InspectOptions& o);
+
+struct AgentRunOptions {
+  std::string agent = "shortest", data, task = "r2r", split = "val_unseen", out;
+  uint64_t seed = 0;
+};
+void agentRun(const AgentRunOptions& o);
+
+struct EvalOptions {
+  std::string data, task = "r2r", split = "val_unseen", preds, perEpisode;
+  bool json = false;
+};
+void evaluate(const EvalOptions& o);
+
+struct BaselinesOptions {
+  std::string data, split = "val_unseen";
+  uint64_t seed = 0;
+  bool json = false;
+};
+/// The main job until the procedural world exists: every rule-based agent on R2R and REVERIE.
+void baselines(const BaselinesOptions& o);
+
+struct BenchOptions {
+  std::string data, split = "val_unseen";
+  int32_t batchSize = 64, repeats = 3;
+};
+void benchEnv(const BenchOptions& o);
+void benchEval(const BenchOptions& o);
+
+/// --data if given, else the shared Matterport3D data (../shared/data/mp3d); throws if neither.
+std::string resolveDataRoot(const std::string& given);
+
+}  // namespace winnav::cli

@@ -1,0 +1,86 @@
+// winnav: the command-line program. Parses flags into option structs and calls Commands.
+#include <CLI/CLI.hpp>
+
+#include <iostream>
+
+#include "Commands.h"
+#include "winnav/core/Error.h"
+
+int main(int argc, char** argv) {
+  using namespace winnav::cli;
+  CLI::App app{"winnav: vision-language navigation with room-locality knowledge"};
+  app.require_subcommand(1);
+
+  auto* sim = app.add_subcommand("sim", "Matterport3D-exact simulator tools");
+  sim->require_subcommand(1);
+  InspectOptions inspect;
+  auto* inspectCmd = sim->add_subcommand(
+      "inspect", "Print the navigable locations and candidates of a state as JSON");
+  inspectCmd->add_option("--data", inspect.data, "dataset root (default ../shared/data/mp3d)");
+  inspectCmd->add_option("--scan", inspect.scan, "scan id")->required();
+  inspectCmd->add_option("--viewpoint", inspect.viewpoint, "viewpoint id")->required();
+  inspectCmd->add_option("--heading", inspect.headingRad, "heading, radians")->required();
+  inspectCmd->add_option("--elevation", inspect.elevationRad, "elevation, radians")->required();
+  inspectCmd->callback([&] { simInspect(inspect); });
+
+  auto* agent = app.add_subcommand("agent", "Run agents");
+  agent->require_subcommand(1);
+  AgentRunOptions run;
+  auto* runCmd = agent->add_subcommand("run", "Run a rule-based agent and write a submission");
+  runCmd->add_option("--agent", run.agent, "shortest | random | stop")
+      ->check(CLI::IsMember({"shortest", "random", "stop"}));
+  runCmd->add_option("--data", run.data, "dataset root (default ../shared/data/mp3d)");
+  runCmd->add_option("--task", run.task, "r2r | reverie")->check(CLI::IsMember({"r2r", "reverie"}));
+  runCmd->add_option("--split", run.split, "split name");
+  runCmd->add_option("--seed", run.seed, "random seed");
+  runCmd->add_option("--out", run.out, "submission file to write")->required();
+  runCmd->callback([&] { agentRun(run); });
+
+  EvalOptions ev;
+  auto* evalCmd = app.add_subcommand("eval", "Score a submission with the official metrics");
+  evalCmd->add_option("--data", ev.data, "dataset root (default ../shared/data/mp3d)");
+  evalCmd->add_option("--task", ev.task, "r2r | reverie")->check(CLI::IsMember({"r2r", "reverie"}));
+  evalCmd->add_option("--split", ev.split, "split name");
+  evalCmd->add_option("--preds", ev.preds, "submission file")->required();
+  evalCmd->add_flag("--json", ev.json, "print one JSON object instead of a table");
+  evalCmd->add_option("--per-episode", ev.perEpisode, "write per-instruction metrics (JSONL)");
+  evalCmd->callback([&] { evaluate(ev); });
+
+  BaselinesOptions base;
+  auto* baseCmd = app.add_subcommand(
+      "baselines", "Run every rule-based agent on R2R and REVERIE and print the metric tables");
+  baseCmd->add_option("--data", base.data, "dataset root (default ../shared/data/mp3d)");
+  baseCmd->add_option("--split", base.split, "split name");
+  baseCmd->add_option("--seed", base.seed, "random seed");
+  baseCmd->add_flag("--json", base.json, "print JSON instead of tables");
+  baseCmd->callback([&] { baselines(base); });
+
+  auto* bench = app.add_subcommand("bench", "Benchmarks against reference implementations");
+  bench->require_subcommand(1);
+  BenchOptions benchOpts;
+  for (const char* name : {"env", "eval"}) {
+    auto* cmd = bench->add_subcommand(
+        name, std::string(name) == "env"
+                  ? "Batched environment steps/s against a naive environment"
+                  : "Evaluator time against Python/networkx, and memory of all 90 scans");
+    cmd->add_option("--data", benchOpts.data, "dataset root (default ../shared/data/mp3d)");
+    cmd->add_option("--split", benchOpts.split, "R2R split");
+    cmd->add_option("--repeats", benchOpts.repeats, "timed passes")->check(CLI::PositiveNumber);
+    cmd->add_option("--batch", benchOpts.batchSize, "batch size (env)")->check(CLI::PositiveNumber);
+    const std::string which = name;
+    cmd->callback([&, which] { which == "env" ? benchEnv(benchOpts) : benchEval(benchOpts); });
+  }
+
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    return app.exit(e);
+  } catch (const winnav::Error& e) {
+    std::cerr << "winnav: error: " << e.what() << '\n';
+    return 1;
+  } catch (const std::exception& e) {
+    std::cerr << "winnav: error: " << e.what() << '\n';
+    return 1;
+  }
+  return 0;
+}

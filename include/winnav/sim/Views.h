@@ -1,0 +1,51 @@
+#pragma once
+/// The Matterport3D Simulator's discretized views: 36 views, index = 12·elevationLevel +
+/// headingStep; elevation levels −30°, 0°, +30°; heading steps of 30° from +y towards +x.
+#include <cstdint>
+
+#include "winnav/graph/NavGraph.h"
+
+namespace winnav::sim {
+
+constexpr int32_t kNumViews = 36;
+constexpr int32_t kHeadingCount = 12;
+constexpr int32_t kElevationLevels = 3;
+constexpr double kViewIncrementRad = 3.14159265358979323846 / 6.0;  // 30°
+
+/// Camera of the simulator; only the horizontal field of view matters without rendering.
+struct CameraConfig {
+  int32_t widthPx = 640;
+  int32_t heightPx = 480;
+  double vfovRad = 3.14159265358979323846 / 3.0;  // 60°
+  /// Matterport3D "restricted navigation": only neighbours inside the horizontal field of view
+  /// are navigable. Off: every neighbour, in every view.
+  bool restrictedNavigation = true;
+  /// Half of the horizontal field of view, VFOV·W/H/2 (40° for the default camera).
+  double halfHfovRad() const { return vfovRad * widthPx / heightPx / 2.0; }
+  void validate() const;
+};
+
+/// Heading of view `ix`, radians in [0, 2π).
+inline double viewHeadingRad(int32_t ix) { return (ix % kHeadingCount) * kViewIncrementRad; }
+/// Elevation of view `ix`: −30°, 0° or +30° in radians.
+inline double viewElevationRad(int32_t ix) { return (ix / kHeadingCount - 1) * kViewIncrementRad; }
+
+/// A discretized agent state: node, heading and elevation snapped to one of the 36 views.
+struct ViewState {
+  graph::NodeId node = graph::kInvalidNode;
+  double headingRad = 0;    ///< [0, 2π), a multiple of 30°
+  double elevationRad = 0;  ///< −30°, 0° or +30°
+  int32_t viewIndex = 12;
+};
+
+/// The simulator's newEpisode with discretized views: heading wrapped to [0, 2π) and snapped to
+/// the nearest 30° step; elevation snapped to the nearest level (boundaries at ±15° belong to
+/// the horizon level).
+ViewState snapToView(graph::NodeId node, double headingRad, double elevationRad);
+
+/// The simulator's discretized turn: headingSign < 0 / 0 / > 0 turns left / none / right by one
+/// step (wrapping); elevationSign moves one level down / none / up, and does nothing at the
+/// lowest / highest level.
+ViewState turn(const ViewState& state, int headingSign, int elevationSign);
+
+}  // namespace winnav::sim

@@ -1,0 +1,16 @@
+winnav_add_module(core SOURCES core/Error.cpp core/Log.cpp core/Parallel.cpp core/Paths.cpp
+                  DEPS Threads::Threads spdlog::spdlog)
+winnav_add_module(io SOURCES io/JsonReader.cpp io/Connectivity.cpp io/Episodes.cpp
+                  io/ReverieObjects.cpp io/RoomLabels.cpp io/DatasetPaths.cpp
+                  DEPS winnav_core nlohmann_json::nlohmann_json)
+winnav_add_module(graph SOURCES graph/NavGraph.cpp graph/GraphSet.cpp DEPS winnav_io)
+winnav_add_module(sim SOURCES sim/Views.cpp sim/Navigation.cpp sim/CandidateTable.cpp
+                  sim/EpisodeSet.cpp sim/ObjectIndex.cpp sim/BatchEnv.cpp DEPS winnav_graph)
+winnav_add_module(eval SOURCES eval/Metrics.cpp eval/Submission.cpp eval/Evaluator.cpp eval/TaskData.cpp
+                  DEPS winnav_sim)
+winnav_add_module(agents SOURCES agents/RuleAgents.cpp DEPS winnav_eval)
+winnav_add_module(bench SOURCES bench/NaiveEnv.cpp bench/EnvBench.cpp bench/EvalBench.cpp
+                  DEPS winnav_agents)
+target_compile_definitions(winnav_core PRIVATE
+  WINNAV_DEFAULT_DATA_DIR="${WINNAV_DEFAULT_DATA_DIR}"
+  WINNAV_SOURCE_DIR="${CMAKE_SOURCE_DIR}")

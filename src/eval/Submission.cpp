@@ -1,0 +1,133 @@
+#include "winnav/eval/Submission.h"
+
+#include <fstream>
+#include <unordered_set>
+
+#include "winnav/core/Error.h"
+#include "winnav/io/JsonReader.h"
+
+namespace winnav::eval {
+
+std::vector<Prediction> readSubmission(const std::filesystem::path& file) {
+  const io::Json doc = io::readJsonFile(file);
+  const io::JsonWhere where(file.string());
+  io::asArray(doc, where);
+  std::vector<Prediction> preds(doc.size());
+  for (size_t i = 0; i < doc.size(); ++i) {
+    const io::JsonWhere at = where.entry(i);
+    Prediction& p = preds[i];
+    p.instrId = io::asString(io::requireField(doc[i], "instr_id", at), at.field("instr_id"));
+    const io::JsonWhere trajAt = at.field("trajectory");
+    const io::Json& traj = io::asArray(io::requireField(doc[i], "trajectory", at), trajAt);
+    for (size_t k = 0; k < traj.size(); ++k) {
+      const io::JsonWhere pointAt = trajAt.element(k);
+      const io::Json& point = io::asArray(traj[k], pointAt, 3);
+      p.trajectory.push_back({io::asString(point[0], pointAt.element(0)),
+                              io::asFiniteNumber(point[1], pointAt.element(1)),
+                              io::asFiniteNumber(point[2], pointAt.element(2))});
+    }
+    if (doc[i].contains("predObjId")) {
+      p.predObjId = io::asInt(doc[i]["predObjId"], at.field("predObjId"));
+    }
+  }
+  return preds;
+}
+
+void validateSubmission(const std::vector<Prediction>& predictions, const sim::EpisodeSet& split,
+                        const graph::GraphSet& graphs, const std::string& label) {
+  std::vector<uint8_t> covered(split.size(), 0);
+  for (size_t i = 0; i < predictions.size(); ++i) {
+    const Prediction& p = predictions[i];
+    const std::string at = label + ": entry " + std::to_string(i) + " (instr_id '" + p.instrId + "')";
+    const auto index = split.find(p.instrId);
+    WINNAV_CHECK(index.has_value(), at, ": instr_id is not in the split");
+    WINNAV_CHECK(!covered[*index], at, ": instr_id appears twice");
+    covered[*index] = 1;
+    const sim::Episode& ep = split[*index];
+    const graph::NavGraph& g = graphs.graph(ep.scanIndex);
+    WINNAV_CHECK(!p.trajectory.empty(), at, ": field 'trajectory' is empty");
+    graph::NodeId previous = graph::kInvalidNode;
+    for (size_t k = 0; k < p.trajectory.size(); ++k) {
+      const std::string& vp = p.trajectory[k].viewpoint;
+      const auto node = g.find(vp);
+      WINNAV_CHECK(node.has_value(), at, ": trajectory[", k, "]: viewpoint '", vp,
+                   "' is not an included viewpoint of scan '", g.scan(), "'");
+      if (k == 0) {
+        WINNAV_CHECK(*node == ep.start, at, ": trajectory[0]: starts at '", vp,
+                     "' but the episode starts at '", g.viewpointId(ep.start), "'");
+      } else if (*node != previous) {
+        WINNAV_CHECK(g.isEdge(previous, *node), at, ": trajectory[", k, "]: moves from '",
+                     g.viewpointId(previous), "' to '", vp,
+                     "' but the navigation graph of scan '", g.scan(), "' has no such edge");
+      }
+      previous = *node;
+    }
+    if (split.task() == io::Task::kReverie) {
+      WINNAV_CHECK(p.predObjId.has_value(), at, ": field 'predObjId' is missing (REVERIE)");
+    }
+  }
+  for (size_t e = 0; e < split.size(); ++e) {
+    if (covered[e]) continue;
+    size_t missing = 0;
+    for (uint8_t c : covered) missing += c == 0;
+    fail(label, ": instruction '", split[e].instrId, "' of the split has no entry (", missing,
+         " of ", split.size(), " missing)");
+  }
+}
+
+void writeSubmission(const std::filesystem::path& file, const std::vector<Prediction>& predictions,
+                     const sim::EpisodeSet& split, const graph::GraphSet& graphs) {
+  validateSubmission(predictions, split, graphs, file.string() + " (not written)");
+  io::Json doc = io::Json::array();
+  for (const Prediction& p : predictions) {
+    io::Json traj = io::Json::array();
+    for (const auto& point : p.trajectory) {
+      traj.push_back({point.viewpoint, point.headingRad, point.elevationRad});
+    }
+    io::Json entry = {{"instr_id", p.instrId}, {"trajectory", std::move(traj)}};
+    if (p.predObjId) entry["predObjId"] = *p.predObjId;
+    doc.push_back(std::move(entry));
+  }
+  const std::filesystem::path tmp = file.string() + ".tmp";
+  {
+    std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
+    WINNAV_CHECK(out.good(), tmp.string(), ": cannot open for writing");
+    out << doc.dump() << '\n';
+    out.flush();
+    WINNAV_CHECK(out.good(), tmp.string(), ": write failed");
+  }
+  std::error_code ec;
+  std::filesystem::rename(tmp, file, ec);
+  if (ec) {
+    std::filesystem::remove(tmp, ec);
+    fail(file.string(), ": cannot move the finished file into place");
+  }
+}
+
+Prediction toPrediction(const sim::Episode& episode, const graph::NavGraph& graph,
+                        const std::vector<sim::TrajectoryPoint>& trajectory,
+                        std::optional<int64_t> predObjId) {
+  Prediction p;
+  p.instrId = episode.instrId;
+  p.predObjId = predObjId;
+  p.trajectory.reserve(trajectory.size());
+  for (const auto& point : trajectory) {
+    p.trajectory.push_back({graph.viewpointId(point.node), point.headingRad, point.elevationRad});
+  }
+  return p;
+}
+
+std::vector<graph::NodeId> predictedNodes(const Prediction& prediction,
+                                          const graph::NavGraph& graph) {
+  std::vector<graph::NodeId> nodes;
+  nodes.reserve(prediction.trajectory.size());
+  for (const auto& point : prediction.trajectory) {
+    const auto node = graph.find(point.viewpoint);
+    WINNAV_CHECK(node.has_value(), "viewpoint '", point.viewpoint, "' is not in scan '",
+                 graph.scan(), "'");
+    nodes.push_back(*node);
+  }
+  return nodes;
+}
+
+}  // namespace winnav::eval

@@ -1,0 +1,97 @@
+#include "winnav/io/JsonReader.h"
+
+#include <cmath>
+#include <fstream>
+#include <sstream>
+
+#include "winnav/core/Error.h"
+
+namespace winnav::io {
+
+Json readJsonFile(const std::filesystem::path& file) {
+  std::ifstream in(file, std::ios::binary);
+  WINNAV_CHECK(in.good(), file.string(), ": cannot open file");
+  std::stringstream buffer;
+  buffer << in.rdbuf();
+  const std::string text = buffer.str();
+  WINNAV_CHECK(!text.empty(), file.string(), ": file is empty");
+  try {
+    return Json::parse(text);
+  } catch (const Json::parse_error& e) {
+    // e.byte is the offset of the failure: report it so a truncated file is easy to recognise.
+    fail(file.string(), ": not valid JSON at byte ", e.byte, " of ", text.size(), ": ",
+         e.what());
+  }
+}
+
+std::string describe(const Json& value) {
+  std::string text = value.dump();
+  if (text.size() > 40) text = text.substr(0, 37) + "...";
+  return std::string(value.type_name()) + " " + text;
+}
+
+const Json& asObject(const Json& value, const JsonWhere& where) {
+  WINNAV_CHECK(value.is_object(), where.str(), ": expected an object, got ", describe(value));
+  return value;
+}
+
+const Json& requireField(const Json& obj, const std::string& key, const JsonWhere& where) {
+  asObject(obj, where);
+  const auto it = obj.find(key);
+  WINNAV_CHECK(it != obj.end(), where.str(), ": missing field '", key, "'");
+  return *it;
+}
+
+const Json& asArray(const Json& value, const JsonWhere& where, int64_t expectedSize) {
+  WINNAV_CHECK(value.is_array(), where.str(), ": expected an array, got ", describe(value));
+  WINNAV_CHECK(expectedSize < 0 || static_cast<int64_t>(value.size()) == expectedSize,
+               where.str(), ": expected ", expectedSize, " elements, got ", value.size());
+  return value;
+}
+
+std::string asString(const Json& value, const JsonWhere& where) {
+  WINNAV_CHECK(value.is_string(), where.str(), ": expected a string, got ", describe(value));
+  return value.get<std::string>();
+}
+
+double asFiniteNumber(const Json& value, const JsonWhere& where) {
+  WINNAV_CHECK(value.is_number(), where.str(), ": expected a number, got ", describe(value));
+  const double x = value.get<double>();
+  WINNAV_CHECK(std::isfinite(x), where.str(), ": expected a finite number, got ", x);
+  return x;
+}
+
+int64_t asInt(const Json& value, const JsonWhere& where) {
+  if (value.is_number_integer()) return value.get<int64_t>();
+  if (value.is_number_float()) {
+    const double x = value.get<double>();
+    WINNAV_CHECK(std::isfinite(x) && std::floor(x) == x, where.str(),
+                 ": expected an integer, got ", describe(value));
+    return static_cast<int64_t>(x);
+  }
+  fail(where.str(), ": expected an integer, got ", describe(value));
+}
+
+bool asBool(const Json& value, const JsonWhere& where) {
+  WINNAV_CHECK(value.is_boolean(), where.str(), ": expected true or false, got ",
+               describe(value));
+  return value.get<bool>();
+}
+
+double asNumberOrNumericString(const Json& value, const JsonWhere& where) {
+  if (value.is_number()) return asFiniteNumber(value, where);
+  WINNAV_CHECK(value.is_string(), where.str(), ": expected a number, got ", describe(value));
+  const std::string text = value.get<std::string>();
+  size_t used = 0;
+  double x = 0;
+  try {
+    x = std::stod(text, &used);
+  } catch (const std::exception&) {
+    used = 0;
+  }
+  WINNAV_CHECK(used == text.size() && !text.empty() && std::isfinite(x), where.str(),
+               ": expected a number, got ", describe(value));
+  return x;
+}
+
+}  // namespace winnav::io

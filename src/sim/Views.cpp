@@ -1,0 +1,47 @@
+#include "winnav/sim/Views.h"
+
+#include <cmath>
+
+#include "winnav/core/Angles.h"
+#include "winnav/core/Error.h"
+
+namespace winnav::sim {
+
+void CameraConfig::validate() const {
+  WINNAV_CHECK(widthPx > 0 && heightPx > 0, "camera: width and height must be positive, got ",
+               widthPx, "x", heightPx);
+  WINNAV_CHECK(vfovRad > 0 && vfovRad < kPi, "camera: vfov must be in (0, π), got ", vfovRad);
+}
+
+ViewState snapToView(graph::NodeId node, double headingRad, double elevationRad) {
+  ViewState s;
+  s.node = node;
+  const double heading = wrapTwoPi(headingRad);
+  long step = std::lround(heading / kViewIncrementRad);
+  if (step == kHeadingCount) step = 0;
+  s.headingRad = static_cast<double>(step) * kViewIncrementRad;
+  int32_t level = 1;
+  if (elevationRad < -kViewIncrementRad / 2.0) {
+    level = 0;
+  } else if (elevationRad > kViewIncrementRad / 2.0) {
+    level = 2;
+  }
+  s.elevationRad = (level - 1) * kViewIncrementRad;
+  s.viewIndex = level * kHeadingCount + static_cast<int32_t>(step);
+  return s;
+}
+
+ViewState turn(const ViewState& state, int headingSign, int elevationSign) {
+  ViewState s = state;
+  int32_t step = s.viewIndex % kHeadingCount;
+  int32_t level = s.viewIndex / kHeadingCount;
+  if (headingSign != 0) step = (step + (headingSign > 0 ? 1 : kHeadingCount - 1)) % kHeadingCount;
+  if (elevationSign > 0 && level < kElevationLevels - 1) ++level;
+  if (elevationSign < 0 && level > 0) --level;
+  s.viewIndex = level * kHeadingCount + step;
+  s.headingRad = viewHeadingRad(s.viewIndex);
+  s.elevationRad = viewElevationRad(s.viewIndex);
+  return s;
+}
+
+}  // namespace winnav::sim
