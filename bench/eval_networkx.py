@@ -81,9 +81,10 @@ def main():
         for k in range(len(ep["instructions"])):
             refs["%s_%d" % (ep["path_id"], k)] = ep["path"]
             scans["%s_%d" % (ep["path_id"], k)] = ep["scan"]
-    dists = {}
+    dists, graphs = {}, {}
     for scan in sorted(set(scans.values())):
-        dists[scan] = dict(nx.all_pairs_dijkstra_path_length(load_graph(args.data, scan)))
+        graphs[scan] = load_graph(args.data, scan)
+        dists[scan] = dict(nx.all_pairs_dijkstra_path_length(graphs[scan]))
     with open(args.preds) as f:
         preds = json.load(f)
     t1 = time.perf_counter()
@@ -91,9 +92,14 @@ def main():
     for item in preds:
         iid = item["instr_id"]
         path = [p[0] for p in item["trajectory"]]
+        # The official evaluator's checks: the start, and every move is an edge.
+        assert path[0] == refs[iid][0], "%s: does not start at the episode start" % iid
+        for a, b in zip(path[:-1], path[1:]):
+            assert a == b or graphs[scans[iid]].has_edge(a, b), "%s: %s -> %s is no edge" % (iid, a, b)
         for key, value in score(dists[scans[iid]], path, refs[iid]).items():
             totals[key] = totals.get(key, 0.0) + value
     t2 = time.perf_counter()
+    assert len(preds) == len(refs), "every instruction of the split must be present"
     metrics = {k: v / len(preds) for k, v in totals.items()}
     print(json.dumps({"load_ms": 1000 * (t1 - t0), "score_ms": 1000 * (t2 - t1),
                       "total_ms": 1000 * (t2 - t0), "count": len(preds), "metrics": metrics}))

@@ -34,7 +34,7 @@ std::vector<std::pair<std::string, double>> EvalReport::summary() const {
 EvalReport evaluate(const sim::EpisodeSet& split, const graph::GraphSet& graphs,
                     const std::vector<Prediction>& predictions, const sim::ObjectIndex* objects,
                     const std::string& label) {
-  validateSubmission(predictions, split, graphs, label);
+  const auto nodes = resolveSubmission(predictions, split, graphs, label);
   WINNAV_CHECK(split.size() > 0, label, ": the split has no episodes");
   WINNAV_CHECK(split[0].hasReference(), label,
                ": the split has no reference paths (a test split) and cannot be scored here");
@@ -43,19 +43,19 @@ EvalReport evaluate(const sim::EpisodeSet& split, const graph::GraphSet& graphs,
   EvalReport report;
   report.task = split.task();
   report.episodes.resize(split.size());
-  for (const Prediction& p : predictions) {
-    const size_t index = *split.find(p.instrId);
+  std::vector<int64_t> predObj(split.size(), -1);
+  for (const Prediction& p : predictions) predObj[*split.find(p.instrId)] = p.predObjId.value_or(-1);
+  for (size_t index = 0; index < split.size(); ++index) {
     const sim::Episode& ep = split[index];
     const graph::NavGraph& g = graphs.graph(ep.scanIndex);
     EpisodeResult& r = report.episodes[index];
     r.instrId = ep.instrId;
-    const std::vector<graph::NodeId> nodes = predictedNodes(p, g);
     if (split.task() == io::Task::kR2R) {
-      r.r2r = scoreR2R(g, nodes, ep.path);
+      r.r2r = scoreR2R(g, nodes[index], ep.path);
     } else {
       const int64_t goal = ep.objId.value_or(-1);
-      r.reverie = scoreReverie(g, nodes, ep.path, objects->goalNodes(ep.scanIndex, goal),
-                               p.predObjId.value_or(-1), goal);
+      r.reverie = scoreReverie(g, nodes[index], ep.path, objects->goalNodes(ep.scanIndex, goal),
+                               predObj[index], goal);
     }
   }
   return report;

@@ -36,7 +36,10 @@ double dtwM(const graph::NavGraph& g, const std::vector<graph::NodeId>& a,
   const size_t n = a.size(), m = b.size();
   const double inf = std::numeric_limits<double>::infinity();
   // Two rolling rows of the (n+1)×(m+1) table; D[0][0] = 0, D[0][j>0] = D[i>0][0] = ∞.
-  std::vector<double> prev(m + 1, inf), cur(m + 1, inf);
+  // Reused per thread: scoring thousands of episodes should not allocate for each.
+  thread_local std::vector<double> prev, cur;
+  prev.assign(m + 1, inf);
+  cur.assign(m + 1, inf);
   prev[0] = 0;
   for (size_t i = 1; i <= n; ++i) {
     cur[0] = inf;
@@ -64,7 +67,11 @@ R2RScores scoreR2R(const graph::NavGraph& g, const std::vector<graph::NodeId>& p
   const double shortestM = g.distanceM(reference.front(), goal);
   s.spl = s.success * lengthWeight(shortestM, s.tlM);
 
-  const std::vector<graph::NodeId> moves = withoutRepeats(predicted);
+  thread_local std::vector<graph::NodeId> moves;
+  moves.clear();
+  for (const graph::NodeId n : predicted) {
+    if (moves.empty() || moves.back() != n) moves.push_back(n);
+  }
   s.ndtw = std::exp(-dtwM(g, moves, reference) /
                     (static_cast<double>(reference.size()) * thresholdM));
   s.sdtw = s.success * s.ndtw;

@@ -35,35 +35,47 @@ std::vector<Prediction> readSubmission(const std::filesystem::path& file) {
 
 void validateSubmission(const std::vector<Prediction>& predictions, const sim::EpisodeSet& split,
                         const graph::GraphSet& graphs, const std::string& label) {
+  resolveSubmission(predictions, split, graphs, label);
+}
+
+std::vector<std::vector<graph::NodeId>> resolveSubmission(
+    const std::vector<Prediction>& predictions, const sim::EpisodeSet& split,
+    const graph::GraphSet& graphs, const std::string& label) {
+  std::vector<std::vector<graph::NodeId>> nodes(split.size());
   std::vector<uint8_t> covered(split.size(), 0);
   for (size_t i = 0; i < predictions.size(); ++i) {
     const Prediction& p = predictions[i];
-    const std::string at = label + ": entry " + std::to_string(i) + " (instr_id '" + p.instrId + "')";
+    // The message prefix is only built when something is wrong (this loop is the hot path of
+    // `winnav eval`).
+    auto at = [&] { return label + ": entry " + std::to_string(i) + " (instr_id '" + p.instrId + "')"; };
     const auto index = split.find(p.instrId);
-    WINNAV_CHECK(index.has_value(), at, ": instr_id is not in the split");
-    WINNAV_CHECK(!covered[*index], at, ": instr_id appears twice");
+    WINNAV_CHECK(index.has_value(), at(), ": instr_id is not in the split");
+    WINNAV_CHECK(!covered[*index], at(), ": instr_id appears twice");
     covered[*index] = 1;
     const sim::Episode& ep = split[*index];
     const graph::NavGraph& g = graphs.graph(ep.scanIndex);
-    WINNAV_CHECK(!p.trajectory.empty(), at, ": field 'trajectory' is empty");
+    WINNAV_CHECK(!p.trajectory.empty(), at(), ": field 'trajectory' is empty");
     graph::NodeId previous = graph::kInvalidNode;
+    std::vector<graph::NodeId>& path = nodes[*index];
+    path.reserve(p.trajectory.size());
     for (size_t k = 0; k < p.trajectory.size(); ++k) {
       const std::string& vp = p.trajectory[k].viewpoint;
       const auto node = g.find(vp);
-      WINNAV_CHECK(node.has_value(), at, ": trajectory[", k, "]: viewpoint '", vp,
+      WINNAV_CHECK(node.has_value(), at(), ": trajectory[", k, "]: viewpoint '", vp,
                    "' is not an included viewpoint of scan '", g.scan(), "'");
       if (k == 0) {
-        WINNAV_CHECK(*node == ep.start, at, ": trajectory[0]: starts at '", vp,
+        WINNAV_CHECK(*node == ep.start, at(), ": trajectory[0]: starts at '", vp,
                      "' but the episode starts at '", g.viewpointId(ep.start), "'");
       } else if (*node != previous) {
-        WINNAV_CHECK(g.isEdge(previous, *node), at, ": trajectory[", k, "]: moves from '",
+        WINNAV_CHECK(g.isEdge(previous, *node), at(), ": trajectory[", k, "]: moves from '",
                      g.viewpointId(previous), "' to '", vp,
                      "' but the navigation graph of scan '", g.scan(), "' has no such edge");
       }
       previous = *node;
+      path.push_back(*node);
     }
     if (split.task() == io::Task::kReverie) {
-      WINNAV_CHECK(p.predObjId.has_value(), at, ": field 'predObjId' is missing (REVERIE)");
+      WINNAV_CHECK(p.predObjId.has_value(), at(), ": field 'predObjId' is missing (REVERIE)");
     }
   }
   for (size_t e = 0; e < split.size(); ++e) {
@@ -73,6 +85,7 @@ void validateSubmission(const std::vector<Prediction>& predictions, const sim::E
     fail(label, ": instruction '", split[e].instrId, "' of the split has no entry (", missing,
          " of ", split.size(), " missing)");
   }
+  return nodes;
 }
 
 void writeSubmission(const std::filesystem::path& file, const std::vector<Prediction>& predictions,

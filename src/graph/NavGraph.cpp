@@ -84,8 +84,8 @@ NavGraph NavGraph::build(const io::ScanConnectivity& scan) {
   return g;
 }
 
-std::optional<NodeId> NavGraph::find(std::string_view viewpointId) const {
-  const auto it = index_.find(std::string(viewpointId));
+std::optional<NodeId> NavGraph::find(const std::string& viewpointId) const {
+  const auto it = index_.find(viewpointId);
   if (it == index_.end()) return std::nullopt;
   return it->second;
 }

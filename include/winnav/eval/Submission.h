@@ -38,6 +38,12 @@ std::vector<Prediction> readSubmission(const std::filesystem::path& file);
 void validateSubmission(const std::vector<Prediction>& predictions, const sim::EpisodeSet& split,
                         const graph::GraphSet& graphs, const std::string& label);
 
+/// validateSubmission that also returns the node sequence of every instruction, indexed like
+/// the split (so scoring does not look the viewpoint ids up again).
+std::vector<std::vector<graph::NodeId>> resolveSubmission(
+    const std::vector<Prediction>& predictions, const sim::EpisodeSet& split,
+    const graph::GraphSet& graphs, const std::string& label);
+
 /// Validates, then writes atomically (temporary file + rename): an invalid submission leaves
 /// no file behind and throws.
 void writeSubmission(const std::filesystem::path& file, const std::vector<Prediction>& predictions,

@@ -10,6 +10,8 @@
 #include <unordered_map>
 #include <vector>
 
+#include "winnav/core/FastHash.h"
+
 namespace winnav::io {
 struct ScanConnectivity;
 }
@@ -46,7 +48,7 @@ class NavGraph {
   int32_t maxDegree() const { return maxDegree_; }
 
   /// Node of a viewpoint id, or nullopt when the id is not an included viewpoint of this scan.
-  std::optional<NodeId> find(std::string_view viewpointId) const;
+  std::optional<NodeId> find(const std::string& viewpointId) const;
   const std::string& viewpointId(NodeId node) const { return ids_[node]; }
   const Vec3& position(NodeId node) const { return positions_[node]; }
   double cameraHeightM(NodeId node) const { return heightsM_[node]; }
@@ -79,7 +81,7 @@ class NavGraph {
  private:
   std::string scan_;
   std::vector<std::string> ids_;
-  std::unordered_map<std::string, NodeId> index_;
+  std::unordered_map<std::string, NodeId, FastStringHash> index_;
   std::vector<Vec3> positions_;
   std::vector<double> heightsM_;
   std::vector<int64_t> offsets_;   // [N + 1]
