@@ -1,5 +1,6 @@
 #include "Commands.h"
 
+#include <algorithm>
 #include <cstdio>
 #include <fstream>
 #include <iostream>
@@ -12,13 +13,14 @@
 #include "winnav/core/Paths.h"
 #include "winnav/eval/Evaluator.h"
 #include "winnav/graph/GraphSet.h"
+#include "winnav/io/Connectivity.h"
 #include "winnav/io/DatasetPaths.h"
 #include "winnav/sim/CandidateTable.h"
 
 namespace winnav::cli {
 namespace {
 
-using Json = nlohmann::json;
+using Json = nlohmann::ordered_json;  // keys print in the documented order
 
 void printTable(const std::vector<std::string>& header,
                 const std::vector<std::vector<std::string>>& rows) {
@@ -66,6 +68,9 @@ std::string resolveDataRoot(const std::string& given) {
 
 void simInspect(const InspectOptions& o) {
   const io::DatasetPaths paths = io::DatasetPaths::open(resolveDataRoot(o.data));
+  const auto known = io::loadScanList(paths.scanList());
+  WINNAV_CHECK(std::find(known.begin(), known.end(), o.scan) != known.end(), "--scan: unknown scan '",
+               o.scan, "' (not in ", paths.scanList().string(), ")");
   const graph::GraphSet graphs = graph::GraphSet::load(paths, {o.scan});
   const graph::NavGraph& g = graphs.graph(0);
   const auto node = g.find(o.viewpoint);
@@ -74,8 +79,6 @@ void simInspect(const InspectOptions& o) {
   const sim::CandidateTable tables(graphs);
   const sim::ViewState state = sim::snapToView(*node, o.headingRad, o.elevationRad);
   Json out;
-  out["scan"] = o.scan;
-  out["viewpointId"] = o.viewpoint;
   out["viewIndex"] = state.viewIndex;
   out["heading"] = state.headingRad;
   out["elevation"] = state.elevationRad;
