@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "winnav/core/FastHash.h"
+#include "winnav/core/Range.h"
 
 namespace winnav::io {
 struct ScanConnectivity;
@@ -26,15 +27,8 @@ struct Vec3 {
   double x = 0, y = 0, z = 0;
 };
 
-/// A contiguous, read-only range of node ids (C++17 stand-in for std::span).
-struct NodeRange {
-  const NodeId* first = nullptr;
-  const NodeId* last = nullptr;
-  const NodeId* begin() const { return first; }
-  const NodeId* end() const { return last; }
-  size_t size() const { return static_cast<size_t>(last - first); }
-  NodeId operator[](size_t i) const { return first[i]; }
-};
+/// Neighbour lists and other node sequences.
+using NodeRange = Range<NodeId>;
 
 class NavGraph {
  public:

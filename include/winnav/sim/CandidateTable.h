@@ -4,21 +4,13 @@
 #include <cstdint>
 #include <vector>
 
+#include "winnav/core/Range.h"
 #include "winnav/graph/GraphSet.h"
 #include "winnav/sim/Navigation.h"
 
 namespace winnav::sim {
 
-/// A read-only range of T (C++17 stand-in for std::span).
-template <typename T>
-struct Range {
-  const T* first = nullptr;
-  const T* last = nullptr;
-  const T* begin() const { return first; }
-  const T* end() const { return last; }
-  size_t size() const { return static_cast<size_t>(last - first); }
-  const T& operator[](size_t i) const { return first[i]; }
-};
+
 
 /// Tables of one scan.
 class ScanTable {
