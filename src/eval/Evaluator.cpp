@@ -44,7 +44,9 @@ EvalReport evaluate(const sim::EpisodeSet& split, const graph::GraphSet& graphs,
   report.task = split.task();
   report.episodes.resize(split.size());
   std::vector<int64_t> predObj(split.size(), -1);
-  for (const Prediction& p : predictions) predObj[*split.find(p.instrId)] = p.predObjId.value_or(-1);
+  for (size_t i = 0; i < predictions.size(); ++i) {
+    predObj[*split.find(predictions[i].instrId, i)] = predictions[i].predObjId.value_or(-1);
+  }
   for (size_t index = 0; index < split.size(); ++index) {
     const sim::Episode& ep = split[index];
     const graph::NavGraph& g = graphs.graph(ep.scanIndex);

@@ -48,7 +48,7 @@ std::vector<std::vector<graph::NodeId>> resolveSubmission(
     // The message prefix is only built when something is wrong (this loop is the hot path of
     // `winnav eval`).
     auto at = [&] { return label + ": entry " + std::to_string(i) + " (instr_id '" + p.instrId + "')"; };
-    const auto index = split.find(p.instrId);
+    const auto index = split.find(p.instrId, i);
     WINNAV_CHECK(index.has_value(), at(), ": instr_id is not in the split");
     WINNAV_CHECK(!covered[*index], at(), ": instr_id appears twice");
     covered[*index] = 1;
@@ -60,7 +60,8 @@ std::vector<std::vector<graph::NodeId>> resolveSubmission(
     path.reserve(p.trajectory.size());
     for (size_t k = 0; k < p.trajectory.size(); ++k) {
       const std::string& vp = p.trajectory[k].viewpoint;
-      const auto node = g.find(vp);
+      // Turning in place repeats the previous viewpoint: no lookup needed then.
+      const auto node = k > 0 && vp == p.trajectory[k - 1].viewpoint ? std::optional(previous) : g.find(vp);
       WINNAV_CHECK(node.has_value(), at(), ": trajectory[", k, "]: viewpoint '", vp,
                    "' is not an included viewpoint of scan '", g.scan(), "'");
       if (k == 0) {

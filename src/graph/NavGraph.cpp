@@ -24,7 +24,6 @@ NavGraph NavGraph::build(const io::ScanConnectivity& scan) {
     const auto& vp = scan.viewpoints[i];
     if (!vp.included) continue;
     nodeOfRecord[i] = static_cast<NodeId>(g.ids_.size());
-    g.index_.emplace(vp.id, nodeOfRecord[i]);
     g.ids_.push_back(vp.id);
     const auto p = vp.position();
     g.positions_.push_back({p[0], p[1], p[2]});
@@ -32,6 +31,14 @@ NavGraph NavGraph::build(const io::ScanConnectivity& scan) {
   }
   const size_t n = g.ids_.size();
   WINNAV_CHECK(n > 0, "scan '", scan.scan, "': no included viewpoints");
+  size_t numSlots = 16;
+  while (numSlots < 2 * n) numSlots *= 2;
+  g.slots_.assign(numSlots, kInvalidNode);
+  for (NodeId node = 0; node < static_cast<NodeId>(n); ++node) {
+    size_t slot = FastStringHash{}(g.ids_[node]) & (numSlots - 1);
+    while (g.slots_[slot] != kInvalidNode) slot = (slot + 1) & (numSlots - 1);
+    g.slots_[slot] = node;  // ids are unique: the loader rejects duplicates
+  }
   g.offsets_.assign(n + 1, 0);
   g.visible_.assign(n * n, 0);
   for (size_t i = 0; i < scan.viewpoints.size(); ++i) {
@@ -85,9 +92,12 @@ NavGraph NavGraph::build(const io::ScanConnectivity& scan) {
 }
 
 std::optional<NodeId> NavGraph::find(const std::string& viewpointId) const {
-  const auto it = index_.find(viewpointId);
-  if (it == index_.end()) return std::nullopt;
-  return it->second;
+  const size_t mask = slots_.size() - 1;
+  for (size_t slot = FastStringHash{}(viewpointId) & mask;; slot = (slot + 1) & mask) {
+    const NodeId node = slots_[slot];
+    if (node == kInvalidNode) return std::nullopt;
+    if (ids_[node] == viewpointId) return node;
+  }
 }
 
 bool NavGraph::isEdge(NodeId a, NodeId b) const {
@@ -110,7 +120,7 @@ std::vector<NodeId> NavGraph::shortestPath(NodeId a, NodeId b) const {
 size_t NavGraph::memoryBytes() const {
   size_t bytes = sizeof(*this);
   for (const auto& id : ids_) bytes += id.capacity() + sizeof(id);
-  bytes += index_.size() * (sizeof(std::string) + sizeof(NodeId) + 32);
+  bytes += slots_.capacity() * sizeof(NodeId);
   bytes += positions_.capacity() * sizeof(Vec3) + heightsM_.capacity() * sizeof(double);
   bytes += offsets_.capacity() * sizeof(int64_t) + targets_.capacity() * sizeof(NodeId);
   bytes += weightsM_.capacity() * sizeof(double) + visible_.capacity();

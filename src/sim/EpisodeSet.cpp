@@ -57,7 +57,8 @@ EpisodeSet EpisodeSet::resolve(std::vector<io::EpisodeRecord> records, io::Task 
   return set;
 }
 
-std::optional<size_t> EpisodeSet::find(const std::string& instrId) const {
+std::optional<size_t> EpisodeSet::find(const std::string& instrId, size_t hint) const {
+  if (hint < episodes_.size() && episodes_[hint].instrId == instrId) return hint;
   const auto it = index_.find(instrId);
   if (it == index_.end()) return std::nullopt;
   return it->second;

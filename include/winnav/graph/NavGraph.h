@@ -7,7 +7,6 @@
 #include <optional>
 #include <string>
 #include <string_view>
-#include <unordered_map>
 #include <vector>
 
 #include "winnav/core/FastHash.h"
@@ -75,7 +74,9 @@ class NavGraph {
  private:
   std::string scan_;
   std::vector<std::string> ids_;
-  std::unordered_map<std::string, NodeId, FastStringHash> index_;
+  // Open-addressing id → node table (linear probing, power-of-two size ≥ 2N): one cache line
+  // per lookup instead of a chain of heap nodes.
+  std::vector<NodeId> slots_;
   std::vector<Vec3> positions_;
   std::vector<double> heightsM_;
   std::vector<int64_t> offsets_;   // [N + 1]

@@ -1,6 +1,7 @@
 #pragma once
 /// Episodes of one split resolved against the navigation graphs: one Episode per instruction.
 #include <cstdint>
+#include <cstddef>
 #include <optional>
 #include <string>
 #include <unordered_map>
@@ -46,8 +47,9 @@ class EpisodeSet {
   const std::vector<Episode>& episodes() const { return episodes_; }
   size_t size() const { return episodes_.size(); }
   const Episode& operator[](size_t i) const { return episodes_[i]; }
-  /// Index of an instruction id, or nullopt.
-  std::optional<size_t> find(const std::string& instrId) const;
+  /// Index of an instruction id, or nullopt. `hint` is where the caller expects it (files
+  /// usually list instructions in split order); a right hint skips the hash lookup.
+  std::optional<size_t> find(const std::string& instrId, size_t hint = SIZE_MAX) const;
   /// Distinct scans used, in first-use order.
   std::vector<std::string> scans(const graph::GraphSet& graphs) const;
 
