@@ -21,6 +21,9 @@ Json readJsonFile(const std::filesystem::path& file) {
     // e.byte is the offset of the failure: report it so a truncated file is easy to recognise.
     fail(file.string(), ": not valid JSON at byte ", e.byte, " of ", text.size(), ": ",
          e.what());
+  } catch (const Json::exception& e) {
+    // e.g. out_of_range for a number beyond double range (1e400).
+    fail(file.string(), ": unreadable JSON value: ", e.what());
   }
 }
 

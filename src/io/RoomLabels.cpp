@@ -66,9 +66,9 @@ RoomLabels loadRoomLabels(const std::filesystem::path& file) {
       const double region =
           asNumberOrNumericString(requireField(vp.value(), "region_index", at),
                                   at.field("region_index"));
-      WINNAV_CHECK(region >= 0 && std::floor(region) == region && region < 1e6,
-                   at.field("region_index").str(), ": expected a non-negative integer, got ",
-                   region);
+      // The real file marks viewpoints outside any region instance with -1 (label 'z').
+      WINNAV_CHECK(region >= -1 && std::floor(region) == region && region < 1e6,
+                   at.field("region_index").str(), ": expected an integer >= -1, got ", region);
       label.regionIndex = static_cast<int32_t>(region);
       const JsonWhere posAt = at.field("position");
       const Json& pos = asArray(requireField(vp.value(), "position", at), posAt, 3);

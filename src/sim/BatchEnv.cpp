@@ -99,7 +99,9 @@ void BatchEnv::moveOneHop(int32_t b, graph::NodeId next) {
   for (const Candidate& c : cands) {
     if (c.node == next) hit = &c;
   }
-  WINNAV_ASSERT(hit != nullptr);
+  // The camera check guarantees every neighbour is some view's candidate.
+  WINNAV_CHECK(hit != nullptr, "env: item ", b, ": node ", next, " is not a candidate of node ",
+               s.node);
   s.viewIndex = hit->pointId;
   s.headingRad = viewHeadingRad(hit->pointId);
   s.elevationRad = viewElevationRad(hit->pointId);

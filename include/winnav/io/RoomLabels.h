@@ -13,7 +13,7 @@ namespace winnav::io {
 struct RoomLabel {
   std::string code;             ///< Matterport3D region code: "a" bathroom, "b" bedroom, ...
   int32_t labelIndex = -1;      ///< index of `code` in the file's label table
-  int32_t regionIndex = -1;     ///< room instance inside its scan
+  int32_t regionIndex = -1;     ///< room instance inside its scan; -1: none (real data has some)
   std::array<double, 3> position{};  ///< metres, same frame as the connectivity poses
 };
 
@@ -28,7 +28,7 @@ struct RoomLabels {
 };
 
 /// Loads and validates the file: every label code must be in label_info.label2index, the
-/// stored label_index must agree with it, region_index must be a non-negative integer and
+/// stored label_index must agree with it, region_index must be an integer ≥ −1 and
 /// position three finite numbers (numbers or numeric strings). Throws Error naming scan,
 /// viewpoint and field.
 RoomLabels loadRoomLabels(const std::filesystem::path& file);

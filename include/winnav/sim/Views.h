@@ -22,6 +22,9 @@ struct CameraConfig {
   bool restrictedNavigation = true;
   /// Half of the horizontal field of view, VFOV·W/H/2 (40° for the default camera).
   double halfHfovRad() const { return vfovRad * widthPx / heightPx / 2.0; }
+  /// Throws Error for a non-positive size, a vfov outside (0, π), or (restricted navigation)
+  /// a horizontal half field of view under 15°, which would leave neighbours between two
+  /// views that no view sees.
   void validate() const;
 };
 

@@ -1,0 +1,37 @@
+# One GoogleTest binary per module. Labels: unit (hand-built inputs), integration (files on
+# disk or several modules chained), needs-data (the shared real data; those tests skip when it
+# is absent). `ctest -LE needs-data` runs everything that works without the shared data.
+# (gtest_discover_tests cannot pass a list-valued LABELS, so each test carries one label.)
+find_package(GTest REQUIRED)
+include(GoogleTest)
+
+function(winnav_add_test module)
+  add_executable(test_${module} ${ARGN})
+  target_link_libraries(test_${module} PRIVATE winnav_${module} GTest::gtest GTest::gmock
+                                               GTest::gtest_main)
+  target_include_directories(test_${module} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+  target_compile_definitions(test_${module} PRIVATE
+                             WINNAV_TEST_DATA_DIR="${CMAKE_SOURCE_DIR}/tests/data")
+  # Test names carry their label: suites named *RealData* need the shared data, *Files* and
+  # *Integration* read files or chain modules; everything else is a unit test.
+  gtest_discover_tests(test_${module}
+    TEST_FILTER "-*RealData*:*Integration*:*Files*"
+    PROPERTIES LABELS "unit"
+    DISCOVERY_TIMEOUT 60)
+  gtest_discover_tests(test_${module}
+    TEST_FILTER "*Integration*:*Files*"
+    PROPERTIES LABELS "integration"
+    DISCOVERY_TIMEOUT 60)
+  gtest_discover_tests(test_${module}
+    TEST_FILTER "*RealData*"
+    PROPERTIES LABELS "needs-data" TIMEOUT 120
+    DISCOVERY_TIMEOUT 60)
+endfunction()
+
+winnav_add_test(core core/test_core.cpp)
+winnav_add_test(io io/test_io_bad_files.cpp io/test_io_good_files.cpp)
+winnav_add_test(graph graph/test_graph.cpp)
+winnav_add_test(sim sim/test_views.cpp sim/test_navigation.cpp sim/test_episodes.cpp
+                sim/test_batch_env.cpp)
+winnav_add_test(eval eval/test_metrics.cpp eval/test_submission.cpp eval/test_real_data.cpp)
+winnav_add_test(agents agents/test_agents.cpp)
