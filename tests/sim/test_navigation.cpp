@@ -71,6 +71,19 @@ TEST(Navigable, StayFirstAndHorizontalFieldOfView) {
   EXPECT_EQ(out.size(), 6u);
 }
 
+TEST(Navigable, NeighbourAtTheFieldOfViewEdge) {
+  // The test is cos(horizontal angle) >= cos(40°): a hair inside the edge counts, a hair
+  // outside does not, on both sides and from a heading that wraps around 0.
+  const NavGraph g = star({{39.99, 3}, {40.01, 3}, {-39.99, 3}, {-40.01, 3}});
+  std::vector<NavigableLocation> out;
+  computeNavigable(g, 0, 0.0, 0.0, CameraConfig{}, out);
+  EXPECT_THAT(nodesOf(out), ::testing::UnorderedElementsAre(0, 1, 3));
+  // Heading 350°: the spokes at 39.99° and 40.01° are now 49.99° and 50.01° away, -39.99° is
+  // 29.99° away and -40.01° 30.01° away.
+  computeNavigable(g, 0, degToRad(350), 0.0, CameraConfig{}, out);
+  EXPECT_THAT(nodesOf(out), ::testing::ElementsAre(0, 3, 4));
+}
+
 TEST(Navigable, WiderCameraWidensTheFieldOfView) {
   const NavGraph g = star({{50, 2}});
   CameraConfig wide;
