@@ -5,9 +5,10 @@
 find_package(GTest REQUIRED)
 include(GoogleTest)
 
-function(winnav_add_test module)
+# winnav_add_test(<name> <library> <sources>...): binary test_<name> linked to <library>.
+function(winnav_add_test module library)
   add_executable(test_${module} ${ARGN})
-  target_link_libraries(test_${module} PRIVATE winnav_${module} GTest::gtest GTest::gmock
+  target_link_libraries(test_${module} PRIVATE ${library} GTest::gtest GTest::gmock
                                                GTest::gtest_main)
   target_include_directories(test_${module} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
   target_compile_definitions(test_${module} PRIVATE
@@ -28,10 +29,17 @@ function(winnav_add_test module)
     DISCOVERY_TIMEOUT 60)
 endfunction()
 
-winnav_add_test(core core/test_core.cpp)
-winnav_add_test(io io/test_io_bad_files.cpp io/test_io_good_files.cpp)
-winnav_add_test(graph graph/test_graph.cpp)
-winnav_add_test(sim sim/test_views.cpp sim/test_navigation.cpp sim/test_episodes.cpp
+winnav_add_test(core winnav_core core/test_core.cpp)
+winnav_add_test(io winnav_io io/test_io_bad_files.cpp io/test_io_good_files.cpp)
+winnav_add_test(graph winnav_graph graph/test_graph.cpp)
+winnav_add_test(sim winnav_sim sim/test_views.cpp sim/test_navigation.cpp sim/test_episodes.cpp
                 sim/test_batch_env.cpp)
-winnav_add_test(eval eval/test_metrics.cpp eval/test_submission.cpp eval/test_real_data.cpp)
-winnav_add_test(agents agents/test_agents.cpp)
+# Replaces the global operator new, so it gets a binary of its own.
+winnav_add_test(sim_alloc winnav_sim sim/test_no_alloc.cpp)
+winnav_add_test(eval winnav_eval eval/test_metrics.cpp eval/test_submission.cpp eval/test_real_data.cpp)
+winnav_add_test(agents winnav_agents agents/test_agents.cpp)
+
+# The command-line contract (shapes, JSON keys, one-line errors) on the checked-in tiny root.
+add_test(NAME Cli.Contract COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/test_cli.sh
+                                   $<TARGET_FILE:winnav> ${CMAKE_SOURCE_DIR})
+set_tests_properties(Cli.Contract PROPERTIES LABELS "integration" TIMEOUT 120)

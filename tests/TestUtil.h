@@ -3,16 +3,15 @@
 /// the checked-in test data and of the shared real data.
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
-
 #include <unistd.h>
 
 #include <atomic>
 #include <cctype>
-#include <sstream>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <optional>
+#include <sstream>
 #include <string>
 #include <utility>
 #include <vector>
@@ -100,9 +99,8 @@ class TempDir {
     for (char& c : name) {
       if (!std::isalnum(static_cast<unsigned char>(c))) c = '_';
     }
-    path_ = fs::temp_directory_path() /
-            ("winnav_test_" + std::to_string(::getpid()) + "_" + std::to_string(counter++) + "_" +
-             name);
+    path_ = fs::temp_directory_path() / ("winnav_test_" + std::to_string(::getpid()) + "_" +
+                                         std::to_string(counter++) + "_" + name);
     fs::remove_all(path_);
     fs::create_directories(path_);
   }
@@ -141,11 +139,11 @@ inline std::optional<fs::path> realDataRoot() {
   return *dir / "mp3d";
 }
 
-#define WINNAV_REQUIRE_REAL_DATA(root)                                              \
-  const auto root##_opt = ::winnav::test::realDataRoot();                           \
-  if (!root##_opt) {                                                                \
+#define WINNAV_REQUIRE_REAL_DATA(root)                                                 \
+  const auto root##_opt = ::winnav::test::realDataRoot();                              \
+  if (!root##_opt) {                                                                   \
     GTEST_SKIP() << "shared data not found at ../shared/data; set WINNAV_SHARED_DATA"; \
-  }                                                                                 \
+  }                                                                                    \
   const ::std::filesystem::path root = *root##_opt
 
 }  // namespace winnav::test

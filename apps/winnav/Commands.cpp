@@ -4,7 +4,6 @@
 #include <cstdio>
 #include <fstream>
 #include <iostream>
-
 #include <nlohmann/json.hpp>
 
 #include "winnav/agents/RuleAgents.h"
@@ -69,8 +68,8 @@ std::string resolveDataRoot(const std::string& given) {
 void simInspect(const InspectOptions& o) {
   const io::DatasetPaths paths = io::DatasetPaths::open(resolveDataRoot(o.data));
   const auto known = io::loadScanList(paths.scanList());
-  WINNAV_CHECK(std::find(known.begin(), known.end(), o.scan) != known.end(), "--scan: unknown scan '",
-               o.scan, "' (not in ", paths.scanList().string(), ")");
+  WINNAV_CHECK(std::find(known.begin(), known.end(), o.scan) != known.end(),
+               "--scan: unknown scan '", o.scan, "' (not in ", paths.scanList().string(), ")");
   const graph::GraphSet graphs = graph::GraphSet::load(paths, {o.scan});
   const graph::NavGraph& g = graphs.graph(0);
   const auto node = g.find(o.viewpoint);
@@ -83,7 +82,9 @@ void simInspect(const InspectOptions& o) {
   out["heading"] = state.headingRad;
   out["elevation"] = state.elevationRad;
   Json nav = Json::array();
-  nav.push_back({{"viewpointId", o.viewpoint}, {"relHeading", 0.0}, {"relElevation", 0.0},
+  nav.push_back({{"viewpointId", o.viewpoint},
+                 {"relHeading", 0.0},
+                 {"relElevation", 0.0},
                  {"relDistance", 0.0}});
   for (const auto& loc : tables.scan(0).navigable(*node, state.viewIndex)) {
     nav.push_back({{"viewpointId", g.viewpointId(loc.node)},
@@ -118,9 +119,8 @@ void evaluate(const EvalOptions& o) {
   const io::Task task = io::parseTask(o.task);
   const eval::TaskData data = eval::TaskData::load(resolveDataRoot(o.data), task, o.split);
   const auto predictions = eval::readSubmission(o.preds);
-  const eval::EvalReport report =
-      eval::evaluate(data.episodes, data.graphs, predictions,
-                     data.objects ? &*data.objects : nullptr, o.preds);
+  const eval::EvalReport report = eval::evaluate(data.episodes, data.graphs, predictions,
+                                                 data.objects ? &*data.objects : nullptr, o.preds);
   if (!o.perEpisode.empty()) {
     std::ofstream out(o.perEpisode);
     WINNAV_CHECK(out.good(), o.perEpisode, ": cannot open for writing");
@@ -145,18 +145,19 @@ void evaluate(const EvalOptions& o) {
 
 void baselines(const BaselinesOptions& o) {
   const std::string root = resolveDataRoot(o.data);
+  io::DatasetPaths::open(root);  // a bad root is reported before any progress output
   Json all = Json::object();
   for (const io::Task task : {io::Task::kR2R, io::Task::kReverie}) {
     std::cerr << "loading " << io::taskName(task) << " " << o.split << " from " << root << " ...\n";
     const eval::TaskData data = eval::TaskData::load(root, task, o.split);
     std::vector<std::string> header{"agent"};
     std::vector<std::vector<std::string>> rows;
-    for (const auto agent : {agents::RuleAgent::kShortest, agents::RuleAgent::kRandom,
-                             agents::RuleAgent::kStop}) {
+    for (const auto agent :
+         {agents::RuleAgent::kShortest, agents::RuleAgent::kRandom, agents::RuleAgent::kStop}) {
       const auto preds = agents::runRuleAgent(agent, data, o.seed);
-      const auto report = eval::evaluate(data.episodes, data.graphs, preds,
-                                         data.objects ? &*data.objects : nullptr,
-                                         agents::ruleAgentName(agent));
+      const auto report =
+          eval::evaluate(data.episodes, data.graphs, preds, data.objects ? &*data.objects : nullptr,
+                         agents::ruleAgentName(agent));
       all[io::taskName(task)][agents::ruleAgentName(agent)] = summaryJson(report);
       std::vector<std::string> row{agents::ruleAgentName(agent)};
       for (const auto& [key, value] : report.summary()) {
@@ -166,7 +167,8 @@ void baselines(const BaselinesOptions& o) {
       rows.push_back(row);
     }
     if (!o.json) {
-      std::cout << "\n" << (task == io::Task::kR2R ? "R2R" : "REVERIE") << " " << o.split << ": "
+      std::cout << "\n"
+                << (task == io::Task::kR2R ? "R2R" : "REVERIE") << " " << o.split << ": "
                 << data.episodes.size() << " instructions in " << data.graphs.numScans()
                 << " scans (rates in %, lengths in m)\n";
       printTable(header, rows);

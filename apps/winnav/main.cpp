@@ -1,6 +1,5 @@
 // winnav: the command-line program. Parses flags into option structs and calls Commands.
 #include <CLI/CLI.hpp>
-
 #include <iostream>
 
 #include "Commands.h"
@@ -10,6 +9,10 @@ int main(int argc, char** argv) {
   using namespace winnav::cli;
   CLI::App app{"winnav: vision-language navigation with room-locality knowledge"};
   app.require_subcommand(1);
+  // One line per error, in the same shape as library errors.
+  app.failure_message([](const CLI::App*, const CLI::Error& e) {
+    return std::string("winnav: error: ") + e.what() + " (see --help)\n";
+  });
 
   auto* sim = app.add_subcommand("sim", "Matterport3D-exact simulator tools");
   sim->require_subcommand(1);

@@ -17,9 +17,12 @@ RuleAgent parseRuleAgent(const std::string& name) {
 
 const char* ruleAgentName(RuleAgent agent) {
   switch (agent) {
-    case RuleAgent::kShortest: return "shortest";
-    case RuleAgent::kRandom: return "random";
-    case RuleAgent::kStop: return "stop";
+    case RuleAgent::kShortest:
+      return "shortest";
+    case RuleAgent::kRandom:
+      return "random";
+    case RuleAgent::kStop:
+      return "stop";
   }
   return "?";
 }
@@ -43,7 +46,8 @@ std::vector<eval::Prediction> runRuleAgent(RuleAgent agent, const eval::TaskData
   std::vector<eval::Prediction> predictions(split.size());
   std::vector<const sim::Episode*> batch;
   std::vector<Rng> rngs;
-  std::vector<int32_t> movesLeft(static_cast<size_t>(batchSize)), actions(static_cast<size_t>(batchSize));
+  std::vector<int32_t> movesLeft(static_cast<size_t>(batchSize)),
+      actions(static_cast<size_t>(batchSize));
   for (size_t first = 0; first < split.size(); first += static_cast<size_t>(batchSize)) {
     const size_t count = std::min(split.size() - first, static_cast<size_t>(batchSize));
     batch.clear();
@@ -76,15 +80,16 @@ std::vector<eval::Prediction> runRuleAgent(RuleAgent agent, const eval::TaskData
       const graph::NavGraph& g = data.graphs.graph(ep.scanIndex);
       std::optional<int64_t> obj;
       if (data.task == io::Task::kReverie) {
-        const auto& visible = data.objects->visibleObjects(ep.scanIndex, env.trajectory(b).back().node);
+        const auto& visible =
+            data.objects->visibleObjects(ep.scanIndex, env.trajectory(b).back().node);
         if (agent == RuleAgent::kShortest && ep.objId) {
           obj = *ep.objId;
         } else if (visible.empty()) {
           obj = -1;
         } else {
-          obj = agent == RuleAgent::kRandom
-                    ? visible[static_cast<size_t>(rngs[i].uniformInt(0, static_cast<int64_t>(visible.size()) - 1))]
-                    : visible.front();
+          obj = agent == RuleAgent::kRandom ? visible[static_cast<size_t>(rngs[i].uniformInt(
+                                                  0, static_cast<int64_t>(visible.size()) - 1))]
+                                            : visible.front();
         }
       }
       predictions[first + i] = eval::toPrediction(ep, g, env.trajectory(b), obj);

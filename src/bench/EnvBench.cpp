@@ -35,14 +35,16 @@ EnvBenchResult runEnvBench(const std::filesystem::path& root, const std::string&
   for (int32_t r = 0; r < repeats; ++r) {
     for (size_t first = 0; first < eps.size(); first += static_cast<size_t>(batchSize)) {
       batch.clear();
-      for (size_t i = first; i < std::min(eps.size(), first + batchSize); ++i) batch.push_back(&eps[i]);
+      for (size_t i = first; i < std::min(eps.size(), first + batchSize); ++i)
+        batch.push_back(&eps[i]);
       env.reset(batch);
       while (!env.allDone()) {
         steps += env.numActive();
         env.step(env.observation().teacherAction.data());
       }
       if (r == 0) {
-        for (size_t i = 0; i < batch.size(); ++i) batchedTraj[first + i] = env.trajectory(static_cast<int32_t>(i));
+        for (size_t i = 0; i < batch.size(); ++i)
+          batchedTraj[first + i] = env.trajectory(static_cast<int32_t>(i));
       }
     }
   }

@@ -33,7 +33,8 @@ std::string runCommand(const std::string& command) {
   std::string output;
   std::array<char, 4096> buffer{};
   size_t n = 0;
-  while ((n = fread(buffer.data(), 1, buffer.size(), pipe.get())) > 0) output.append(buffer.data(), n);
+  while ((n = fread(buffer.data(), 1, buffer.size(), pipe.get())) > 0)
+    output.append(buffer.data(), n);
   const int status = pclose(pipe.release());
   WINNAV_CHECK(status == 0, "command failed (status ", status, "): ", command,
                " — is Debian's python3-networkx installed? (scripts/setup.sh installs it)");
@@ -80,7 +81,8 @@ EvalBenchResult runEvalBench(const std::filesystem::path& root, const std::strin
   const auto t0 = Clock::now();
   const eval::TaskData data = eval::TaskData::load(root, io::Task::kR2R, split);
   const auto predictions = eval::readSubmission(preds);
-  eval::EvalReport report = eval::evaluate(data.episodes, data.graphs, predictions, nullptr, preds.string());
+  eval::EvalReport report =
+      eval::evaluate(data.episodes, data.graphs, predictions, nullptr, preds.string());
   result.cppTotalMs = msSince(t0);
   const auto t1 = Clock::now();
   for (int32_t r = 0; r < repeats; ++r) {
@@ -91,10 +93,9 @@ EvalBenchResult runEvalBench(const std::filesystem::path& root, const std::strin
 
   result.python = findPython();
   const std::filesystem::path script = sourceDir() / "bench" / "eval_networkx.py";
-  const std::string output =
-      runCommand(result.python + " " + shellQuote(script.string()) + " --data " +
-                 shellQuote(root.string()) + " --split " + shellQuote(split) + " --preds " +
-                 shellQuote(preds.string()));
+  const std::string output = runCommand(
+      result.python + " " + shellQuote(script.string()) + " --data " + shellQuote(root.string()) +
+      " --split " + shellQuote(split) + " --preds " + shellQuote(preds.string()));
   const io::Json py = io::Json::parse(output);
   result.pythonScoreMs = py.at("score_ms").get<double>();
   result.pythonTotalMs = py.at("total_ms").get<double>();

@@ -8,8 +8,9 @@ std::vector<std::pair<std::string, double>> EvalReport::values(io::Task task,
                                                                const EpisodeResult& r) {
   if (task == io::Task::kR2R) {
     const R2RScores& s = r.r2r;
-    return {{"tl", s.tlM},           {"ne", s.neM},         {"sr", 100 * s.success},
-            {"osr", 100 * s.oracleSuccess}, {"spl", 100 * s.spl}, {"ndtw", 100 * s.ndtw},
+    return {{"tl", s.tlM},           {"ne", s.neM},
+            {"sr", 100 * s.success}, {"osr", 100 * s.oracleSuccess},
+            {"spl", 100 * s.spl},    {"ndtw", 100 * s.ndtw},
             {"sdtw", 100 * s.sdtw},  {"cls", 100 * s.cls}};
   }
   const ReverieScores& s = r.reverie;
@@ -38,8 +39,8 @@ EvalReport evaluate(const sim::EpisodeSet& split, const graph::GraphSet& graphs,
   WINNAV_CHECK(split.size() > 0, label, ": the split has no episodes");
   WINNAV_CHECK(split[0].hasReference(), label,
                ": the split has no reference paths (a test split) and cannot be scored here");
-  WINNAV_CHECK(split.task() == io::Task::kR2R || objects != nullptr,
-               label, ": REVERIE scoring needs the BBox object index");
+  WINNAV_CHECK(split.task() == io::Task::kR2R || objects != nullptr, label,
+               ": REVERIE scoring needs the BBox object index");
   EvalReport report;
   report.task = split.task();
   report.episodes.resize(split.size());

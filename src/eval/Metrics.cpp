@@ -72,8 +72,8 @@ R2RScores scoreR2R(const graph::NavGraph& g, const std::vector<graph::NodeId>& p
   for (const graph::NodeId n : predicted) {
     if (moves.empty() || moves.back() != n) moves.push_back(n);
   }
-  s.ndtw = std::exp(-dtwM(g, moves, reference) /
-                    (static_cast<double>(reference.size()) * thresholdM));
+  s.ndtw =
+      std::exp(-dtwM(g, moves, reference) / (static_cast<double>(reference.size()) * thresholdM));
   s.sdtw = s.success * s.ndtw;
 
   double coverage = 0;

@@ -47,7 +47,9 @@ std::vector<std::vector<graph::NodeId>> resolveSubmission(
     const Prediction& p = predictions[i];
     // The message prefix is only built when something is wrong (this loop is the hot path of
     // `winnav eval`).
-    auto at = [&] { return label + ": entry " + std::to_string(i) + " (instr_id '" + p.instrId + "')"; };
+    auto at = [&] {
+      return label + ": entry " + std::to_string(i) + " (instr_id '" + p.instrId + "')";
+    };
     const auto index = split.find(p.instrId, i);
     WINNAV_CHECK(index.has_value(), at(), ": instr_id is not in the split");
     WINNAV_CHECK(!covered[*index], at(), ": instr_id appears twice");
@@ -61,7 +63,8 @@ std::vector<std::vector<graph::NodeId>> resolveSubmission(
     for (size_t k = 0; k < p.trajectory.size(); ++k) {
       const std::string& vp = p.trajectory[k].viewpoint;
       // Turning in place repeats the previous viewpoint: no lookup needed then.
-      const auto node = k > 0 && vp == p.trajectory[k - 1].viewpoint ? std::optional(previous) : g.find(vp);
+      const auto node =
+          k > 0 && vp == p.trajectory[k - 1].viewpoint ? std::optional(previous) : g.find(vp);
       WINNAV_CHECK(node.has_value(), at(), ": trajectory[", k, "]: viewpoint '", vp,
                    "' is not an included viewpoint of scan '", g.scan(), "'");
       if (k == 0) {
@@ -69,8 +72,8 @@ std::vector<std::vector<graph::NodeId>> resolveSubmission(
                      "' but the episode starts at '", g.viewpointId(ep.start), "'");
       } else if (*node != previous) {
         WINNAV_CHECK(g.isEdge(previous, *node), at(), ": trajectory[", k, "]: moves from '",
-                     g.viewpointId(previous), "' to '", vp,
-                     "' but the navigation graph of scan '", g.scan(), "' has no such edge");
+                     g.viewpointId(previous), "' to '", vp, "' but the navigation graph of scan '",
+                     g.scan(), "' has no such edge");
       }
       previous = *node;
       path.push_back(*node);

@@ -26,8 +26,8 @@ TaskData TaskData::load(const std::filesystem::path& root, io::Task task,
     }
   }
   data.graphs = graph::GraphSet::load(paths, scans);
-  data.episodes = sim::EpisodeSet::resolve(std::move(records), task, data.episodesFile.string(),
-                                           data.graphs);
+  data.episodes =
+      sim::EpisodeSet::resolve(std::move(records), task, data.episodesFile.string(), data.graphs);
   data.tables = std::make_unique<sim::CandidateTable>(data.graphs);
   if (task == io::Task::kReverie) {
     data.objects.emplace(data.graphs, io::loadBBoxDir(paths.bboxDir(), scans));

@@ -93,7 +93,7 @@ NavGraph NavGraph::build(const io::ScanConnectivity& scan) {
 
 std::optional<NodeId> NavGraph::find(const std::string& viewpointId) const {
   const size_t mask = slots_.size() - 1;
-  for (size_t slot = FastStringHash{}(viewpointId) & mask;; slot = (slot + 1) & mask) {
+  for (size_t slot = FastStringHash{}(viewpointId)&mask;; slot = (slot + 1) & mask) {
     const NodeId node = slots_[slot];
     if (node == kInvalidNode) return std::nullopt;
     if (ids_[node] == viewpointId) return node;

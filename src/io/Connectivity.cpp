@@ -48,29 +48,29 @@ ScanConnectivity loadConnectivity(const std::filesystem::path& file) {
     ViewpointRecord& vp = result.viewpoints[i];
     vp.id = asString(requireField(entry, "image_id", at), at.field("image_id"));
     WINNAV_CHECK(!vp.id.empty(), at.str(), ": field 'image_id' is empty");
-    WINNAV_CHECK(seen.insert(vp.id).second, at.str(), ": field 'image_id': duplicate id '",
-                 vp.id, "'");
+    WINNAV_CHECK(seen.insert(vp.id).second, at.str(), ": field 'image_id': duplicate id '", vp.id,
+                 "'");
     const JsonWhere poseAt = at.field("pose");
     const Json& pose = asArray(requireField(entry, "pose", at), poseAt, 16);
     for (size_t k = 0; k < 16; ++k) vp.pose[k] = asFiniteNumber(pose[k], poseAt.element(k));
     const bool homogeneous = std::abs(vp.pose[12]) < 1e-6 && std::abs(vp.pose[13]) < 1e-6 &&
                              std::abs(vp.pose[14]) < 1e-6 && std::abs(vp.pose[15] - 1) < 1e-6;
-    WINNAV_CHECK(homogeneous, poseAt.str(), ": last row must be [0, 0, 0, 1], got [",
-                 vp.pose[12], ", ", vp.pose[13], ", ", vp.pose[14], ", ", vp.pose[15], "]");
+    WINNAV_CHECK(homogeneous, poseAt.str(), ": last row must be [0, 0, 0, 1], got [", vp.pose[12],
+                 ", ", vp.pose[13], ", ", vp.pose[14], ", ", vp.pose[15], "]");
     vp.included = asBool(requireField(entry, "included", at), at.field("included"));
     vp.visible = readFlags(entry, "visible", count, at);
     vp.unobstructed = readFlags(entry, "unobstructed", count, at);
     vp.heightM = asFiniteNumber(requireField(entry, "height", at), at.field("height"));
-    WINNAV_CHECK(!vp.unobstructed[i], at.str(), ": field 'unobstructed'[", i,
-                 "]: viewpoint '", vp.id, "' is unobstructed to itself");
+    WINNAV_CHECK(!vp.unobstructed[i], at.str(), ": field 'unobstructed'[", i, "]: viewpoint '",
+                 vp.id, "' is unobstructed to itself");
   }
   for (size_t i = 0; i < count; ++i) {
     for (size_t j = i + 1; j < count; ++j) {
       WINNAV_CHECK(result.viewpoints[i].unobstructed[j] == result.viewpoints[j].unobstructed[i],
                    file.string(), ": entry ", i, " ('", result.viewpoints[i].id,
                    "'): field 'unobstructed'[", j, "] is ",
-                   result.viewpoints[i].unobstructed[j] ? "true" : "false", " but entry ", j,
-                   " ('", result.viewpoints[j].id, "') has unobstructed[", i, "] ",
+                   result.viewpoints[i].unobstructed[j] ? "true" : "false", " but entry ", j, " ('",
+                   result.viewpoints[j].id, "') has unobstructed[", i, "] ",
                    result.viewpoints[j].unobstructed[i] ? "true" : "false",
                    " (the graph must be symmetric)");
     }
@@ -89,8 +89,8 @@ std::vector<std::string> loadScanList(const std::filesystem::path& file) {
     ++lineNo;
     while (!line.empty() && (line.back() == '\r' || line.back() == ' ')) line.pop_back();
     if (line.empty()) continue;
-    WINNAV_CHECK(seen.insert(line).second, file.string(), ": line ", lineNo,
-                 ": duplicate scan '", line, "'");
+    WINNAV_CHECK(seen.insert(line).second, file.string(), ": line ", lineNo, ": duplicate scan '",
+                 line, "'");
     scans.push_back(line);
   }
   WINNAV_CHECK(!scans.empty(), file.string(), ": no scans listed");

@@ -46,8 +46,8 @@ std::vector<EpisodeRecord> loadList(const std::filesystem::path& file, ReadEntry
     asObject(doc[i], at);
     readCommon(doc[i], at, episodes[i]);
     readEntry(doc[i], at, episodes[i]);
-    WINNAV_CHECK(ids.insert(episodes[i].id).second, at.str(), ": duplicate id '",
-                 episodes[i].id, "'");
+    WINNAV_CHECK(ids.insert(episodes[i].id).second, at.str(), ": duplicate id '", episodes[i].id,
+                 "'");
   }
   return episodes;
 }
@@ -60,8 +60,7 @@ std::vector<EpisodeRecord> loadR2R(const std::filesystem::path& file) {
     ep.id = std::to_string(ep.pathId);
     if (entry.contains("distance")) {
       ep.distanceM = asFiniteNumber(entry["distance"], at.field("distance"));
-      WINNAV_CHECK(*ep.distanceM >= 0, at.str(), ": field 'distance' is negative: ",
-                   *ep.distanceM);
+      WINNAV_CHECK(*ep.distanceM >= 0, at.str(), ": field 'distance' is negative: ", *ep.distanceM);
     }
   });
 }

@@ -19,8 +19,7 @@ Json readJsonFile(const std::filesystem::path& file) {
     return Json::parse(text);
   } catch (const Json::parse_error& e) {
     // e.byte is the offset of the failure: report it so a truncated file is easy to recognise.
-    fail(file.string(), ": not valid JSON at byte ", e.byte, " of ", text.size(), ": ",
-         e.what());
+    fail(file.string(), ": not valid JSON at byte ", e.byte, " of ", text.size(), ": ", e.what());
   } catch (const Json::exception& e) {
     // e.g. out_of_range for a number beyond double range (1e400).
     fail(file.string(), ": unreadable JSON value: ", e.what());
@@ -47,8 +46,8 @@ const Json& requireField(const Json& obj, const std::string& key, const JsonWher
 
 const Json& asArray(const Json& value, const JsonWhere& where, int64_t expectedSize) {
   WINNAV_CHECK(value.is_array(), where.str(), ": expected an array, got ", describe(value));
-  WINNAV_CHECK(expectedSize < 0 || static_cast<int64_t>(value.size()) == expectedSize,
-               where.str(), ": expected ", expectedSize, " elements, got ", value.size());
+  WINNAV_CHECK(expectedSize < 0 || static_cast<int64_t>(value.size()) == expectedSize, where.str(),
+               ": expected ", expectedSize, " elements, got ", value.size());
   return value;
 }
 
@@ -68,16 +67,15 @@ int64_t asInt(const Json& value, const JsonWhere& where) {
   if (value.is_number_integer()) return value.get<int64_t>();
   if (value.is_number_float()) {
     const double x = value.get<double>();
-    WINNAV_CHECK(std::isfinite(x) && std::floor(x) == x, where.str(),
-                 ": expected an integer, got ", describe(value));
+    WINNAV_CHECK(std::isfinite(x) && std::floor(x) == x, where.str(), ": expected an integer, got ",
+                 describe(value));
     return static_cast<int64_t>(x);
   }
   fail(where.str(), ": expected an integer, got ", describe(value));
 }
 
 bool asBool(const Json& value, const JsonWhere& where) {
-  WINNAV_CHECK(value.is_boolean(), where.str(), ": expected true or false, got ",
-               describe(value));
+  WINNAV_CHECK(value.is_boolean(), where.str(), ": expected true or false, got ", describe(value));
   return value.get<bool>();
 }
 

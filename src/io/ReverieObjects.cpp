@@ -56,8 +56,8 @@ ViewpointObjects loadBBoxFile(const std::filesystem::path& file) {
       obj.visibleViews.push_back(static_cast<int8_t>(view));
     }
     const JsonWhere boxAt = at.field("bbox2d");
-    const Json& boxes = asArray(requireField(it.value(), "bbox2d", at), boxAt,
-                                static_cast<int64_t>(pos.size()));
+    const Json& boxes =
+        asArray(requireField(it.value(), "bbox2d", at), boxAt, static_cast<int64_t>(pos.size()));
     for (size_t k = 0; k < boxes.size(); ++k) {
       const Json& box = asArray(boxes[k], boxAt.element(k), 4);
       std::array<float, 4> b{};
@@ -91,8 +91,9 @@ std::vector<ViewpointObjects> loadBBoxDir(const std::filesystem::path& dir,
   }
   std::sort(files.begin(), files.end());
   std::vector<ViewpointObjects> result(files.size());
-  parallelFor(static_cast<int64_t>(files.size()),
-              [&](int64_t i) { result[static_cast<size_t>(i)] = loadBBoxFile(files[static_cast<size_t>(i)]); });
+  parallelFor(static_cast<int64_t>(files.size()), [&](int64_t i) {
+    result[static_cast<size_t>(i)] = loadBBoxFile(files[static_cast<size_t>(i)]);
+  });
   return result;
 }
 
@@ -108,8 +109,8 @@ ObjectPositions loadObjectPositions(const std::filesystem::path& file) {
       const JsonWhere at = scanAt.key(obj.key());
       const Json& xyz = asArray(obj.value(), at, 3);
       objects[parseObjId(obj.key(), at)] = {asFiniteNumber(xyz[0], at.element(0)),
-                                           asFiniteNumber(xyz[1], at.element(1)),
-                                           asFiniteNumber(xyz[2], at.element(2))};
+                                            asFiniteNumber(xyz[1], at.element(1)),
+                                            asFiniteNumber(xyz[2], at.element(2))};
     }
   }
   return result;

@@ -63,16 +63,16 @@ RoomLabels loadRoomLabels(const std::filesystem::path& file) {
         WINNAV_CHECK(stored == label.labelIndex, at.field("label_index").str(), ": is ", stored,
                      " but label '", label.code, "' has index ", label.labelIndex);
       }
-      const double region =
-          asNumberOrNumericString(requireField(vp.value(), "region_index", at),
-                                  at.field("region_index"));
+      const double region = asNumberOrNumericString(requireField(vp.value(), "region_index", at),
+                                                    at.field("region_index"));
       // The real file marks viewpoints outside any region instance with -1 (label 'z').
       WINNAV_CHECK(region >= -1 && std::floor(region) == region && region < 1e6,
                    at.field("region_index").str(), ": expected an integer >= -1, got ", region);
       label.regionIndex = static_cast<int32_t>(region);
       const JsonWhere posAt = at.field("position");
       const Json& pos = asArray(requireField(vp.value(), "position", at), posAt, 3);
-      for (size_t k = 0; k < 3; ++k) label.position[k] = asNumberOrNumericString(pos[k], posAt.element(k));
+      for (size_t k = 0; k < 3; ++k)
+        label.position[k] = asNumberOrNumericString(pos[k], posAt.element(k));
       labels.emplace(vp.key(), std::move(label));
     }
   }

@@ -43,8 +43,8 @@ BatchEnv::BatchEnv(const graph::GraphSet& graphs, const CandidateTable& tables,
 }
 
 void BatchEnv::reset(const std::vector<const Episode*>& episodes) {
-  WINNAV_CHECK(static_cast<int32_t>(episodes.size()) <= config_.batchSize, "env: ",
-               episodes.size(), " episodes do not fit a batch of ", config_.batchSize);
+  WINNAV_CHECK(static_cast<int32_t>(episodes.size()) <= config_.batchSize, "env: ", episodes.size(),
+               " episodes do not fit a batch of ", config_.batchSize);
   for (int32_t b = 0; b < config_.batchSize; ++b) {
     const Episode* ep = b < static_cast<int32_t>(episodes.size()) ? episodes[b] : nullptr;
     episodes_[b] = ep;
@@ -132,10 +132,9 @@ void BatchEnv::stepTo(const graph::NodeId* targets) {
       continue;
     }
     const graph::NavGraph& g = graphs_.graph(obs_.scanIndex[b]);
-    WINNAV_CHECK(target >= 0 && target < g.numNodes() &&
-                     std::isfinite(g.distanceM(states_[b].node, target)),
-                 "env: item ", b, ": target node ", target, " is not reachable in scan '",
-                 g.scan(), "'");
+    WINNAV_CHECK(
+        target >= 0 && target < g.numNodes() && std::isfinite(g.distanceM(states_[b].node, target)),
+        "env: item ", b, ": target node ", target, " is not reachable in scan '", g.scan(), "'");
     while (states_[b].node != target) moveOneHop(b, g.nextHop(states_[b].node, target));
     if (actionsTaken_[b] >= config_.maxActions) obs_.active[b] = 0;
     refresh(b);

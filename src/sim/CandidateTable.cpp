@@ -38,7 +38,9 @@ CandidateTable::CandidateTable(const graph::GraphSet& graphs, const CameraConfig
   std::vector<std::optional<ScanTable>> built(static_cast<size_t>(graphs.numScans()));
   parallelFor(
       graphs.numScans(),
-      [&](int64_t i) { built[static_cast<size_t>(i)].emplace(graphs.graph(static_cast<int32_t>(i)), camera); },
+      [&](int64_t i) {
+        built[static_cast<size_t>(i)].emplace(graphs.graph(static_cast<int32_t>(i)), camera);
+      },
       threads);
   tables_.reserve(built.size());
   for (auto& table : built) tables_.push_back(std::move(*table));

@@ -7,8 +7,8 @@
 
 namespace winnav::sim {
 
-EpisodeSet EpisodeSet::load(const io::DatasetPaths& paths, io::Task task,
-                            const std::string& split, const graph::GraphSet& graphs) {
+EpisodeSet EpisodeSet::load(const io::DatasetPaths& paths, io::Task task, const std::string& split,
+                            const graph::GraphSet& graphs) {
   const auto file = paths.episodes(task, split);
   return resolve(io::loadEpisodes(task, file), task, file.string(), graphs);
 }
@@ -27,9 +27,8 @@ EpisodeSet EpisodeSet::resolve(std::vector<io::EpisodeRecord> records, io::Task 
     std::vector<graph::NodeId> path;
     for (size_t k = 0; k < rec.path.size(); ++k) {
       const auto node = g.find(rec.path[k]);
-      WINNAV_CHECK(node.has_value(), file, ": entry ", r, ": field 'path'[", k,
-                   "]: viewpoint '", rec.path[k], "' is not an included viewpoint of scan '",
-                   rec.scan, "'");
+      WINNAV_CHECK(node.has_value(), file, ": entry ", r, ": field 'path'[", k, "]: viewpoint '",
+                   rec.path[k], "' is not an included viewpoint of scan '", rec.scan, "'");
       if (!path.empty()) {
         WINNAV_CHECK(g.isEdge(path.back(), *node), file, ": entry ", r, ": field 'path'[", k,
                      "]: step '", rec.path[k - 1], "' -> '", rec.path[k],
@@ -49,8 +48,7 @@ EpisodeSet EpisodeSet::resolve(std::vector<io::EpisodeRecord> records, io::Task 
       ep.headingRad = rec.headingRad;
       ep.objId = rec.objId;
       const bool fresh = set.index_.emplace(ep.instrId, set.episodes_.size()).second;
-      WINNAV_CHECK(fresh, file, ": entry ", r, ": instruction id '", ep.instrId,
-                   "' is used twice");
+      WINNAV_CHECK(fresh, file, ": entry ", r, ": instruction id '", ep.instrId, "' is used twice");
       set.episodes_.push_back(std::move(ep));
     }
   }

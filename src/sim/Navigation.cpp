@@ -51,8 +51,8 @@ void computeNavigable(const graph::NavGraph& graph, graph::NodeId node, double h
                    });
 }
 
-void computeCandidates(const graph::NavGraph& graph, graph::NodeId node,
-                       const CameraConfig& camera, std::vector<Candidate>& out) {
+void computeCandidates(const graph::NavGraph& graph, graph::NodeId node, const CameraConfig& camera,
+                       std::vector<Candidate>& out) {
   out.clear();
   std::vector<NavigableLocation> locations;
   for (int32_t ix = 0; ix < kNumViews; ++ix) {

@@ -26,8 +26,8 @@ std::vector<std::pair<std::string, double>> score(const eval::TaskData& d, RuleA
                                                   uint64_t seed = 1, int32_t batch = 64) {
   const auto preds = runRuleAgent(agent, d, seed, batch);
   EXPECT_EQ(preds.size(), d.episodes.size());
-  return eval::evaluate(d.episodes, d.graphs, preds,
-                        d.objects ? &*d.objects : nullptr, ruleAgentName(agent))
+  return eval::evaluate(d.episodes, d.graphs, preds, d.objects ? &*d.objects : nullptr,
+                        ruleAgentName(agent))
       .summary();
 }
 
@@ -108,9 +108,9 @@ TEST(RuleAgentsRealData, RandomValidatesAndSplBelowSr) {
     const auto& d = realData(root, task, "val_unseen");
     const auto preds = runRuleAgent(RuleAgent::kRandom, d, 11);
     EXPECT_NO_THROW(eval::validateSubmission(preds, d.episodes, d.graphs, "random"));
-    const auto s = eval::evaluate(d.episodes, d.graphs, preds, d.objects ? &*d.objects : nullptr,
-                                  "random")
-                       .summary();
+    const auto s =
+        eval::evaluate(d.episodes, d.graphs, preds, d.objects ? &*d.objects : nullptr, "random")
+            .summary();
     EXPECT_LE(value(s, "spl"), value(s, "sr"));
     EXPECT_GT(value(s, "tl"), 0);
     EXPECT_LT(value(s, "sr"), 50);  // a random walk is far from the goal most of the time

@@ -55,11 +55,13 @@ TEST(Error, CheckThrowsWithStreamedMessage) {
 TEST(Parallel, VisitsEveryIndexOnce) {
   for (int threads : {1, 2, 5}) {
     std::vector<std::atomic<int>> hits(1000);
-    parallelFor(1000, [&](int64_t i) { hits[static_cast<size_t>(i)]++; }, threads);
+    parallelFor(
+        1000, [&](int64_t i) { hits[static_cast<size_t>(i)]++; }, threads);
     for (size_t i = 0; i < hits.size(); ++i) ASSERT_EQ(hits[i].load(), 1) << i << " " << threads;
   }
   int calls = 0;
-  parallelFor(0, [&](int64_t) { ++calls; }, 4);
+  parallelFor(
+      0, [&](int64_t) { ++calls; }, 4);
   EXPECT_EQ(calls, 0);
 }
 

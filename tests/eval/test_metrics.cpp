@@ -94,7 +94,7 @@ TEST_F(MetricsTest, NdtwSdtwClsByHand) {
   EXPECT_NEAR(s.sdtw, std::exp(-8.0 / 9.0), 1e-12);
   // Coverage: A 0, D min(5, 8, 5) = 5, C 0.
   const double pc = (1 + std::exp(-5.0 / 3.0) + 1) / 3;
-  const double epl = pc * 10;  // reference length 10
+  const double epl = pc * 10;                         // reference length 10
   const double ls = epl / (epl + std::abs(epl - 6));  // prediction length 6
   EXPECT_NEAR(s.cls, pc * ls, 1e-12);
   EXPECT_LT(s.cls, 1);
@@ -175,7 +175,8 @@ TEST(MetricsInvariants, RandomTrajectories) {
       if (i > 0) edges.emplace_back(static_cast<int>(rng.uniformInt(0, i - 1)), i);
     }
     for (int k = 0; k < 10; ++k) {
-      const int a = static_cast<int>(rng.uniformInt(0, n - 1)), b = static_cast<int>(rng.uniformInt(0, n - 1));
+      const int a = static_cast<int>(rng.uniformInt(0, n - 1)),
+                b = static_cast<int>(rng.uniformInt(0, n - 1));
       if (a != b) edges.emplace_back(a, b);
     }
     const graph::NavGraph g = graph::NavGraph::build(test::makeScan("inv", nodes, edges));
@@ -190,7 +191,8 @@ TEST(MetricsInvariants, RandomTrajectories) {
         if (rng.uniform() < 0.2) {
           walk.push_back(walk.back());  // turning in place
         } else {
-          walk.push_back(nb[static_cast<size_t>(rng.uniformInt(0, static_cast<int64_t>(nb.size()) - 1))]);
+          walk.push_back(
+              nb[static_cast<size_t>(rng.uniformInt(0, static_cast<int64_t>(nb.size()) - 1))]);
         }
       }
       const R2RScores sc = scoreR2R(g, walk, reference);

@@ -16,7 +16,8 @@ namespace {
 const char* kSplits[] = {"train", "val_seen", "val_unseen", "test"};
 
 /// Loads each (task, split) once per test binary.
-const TaskData& taskData(const std::filesystem::path& root, io::Task task, const std::string& split) {
+const TaskData& taskData(const std::filesystem::path& root, io::Task task,
+                         const std::string& split) {
   static std::map<std::pair<int, std::string>, std::unique_ptr<TaskData>> cache;
   auto& slot = cache[{static_cast<int>(task), split}];
   if (!slot) slot = std::make_unique<TaskData>(TaskData::load(root, task, split));
@@ -25,9 +26,10 @@ const TaskData& taskData(const std::filesystem::path& root, io::Task task, const
 
 TEST(RealDataSplits, AllR2RSplitsLoad) {
   WINNAV_REQUIRE_REAL_DATA(root);
-  const std::map<std::string, std::pair<size_t, size_t>> expected{
-      {"train", {4675, 14039}}, {"val_seen", {340, 1021}}, {"val_unseen", {783, 2349}},
-      {"test", {1391, 4173}}};
+  const std::map<std::string, std::pair<size_t, size_t>> expected{{"train", {4675, 14039}},
+                                                                  {"val_seen", {340, 1021}},
+                                                                  {"val_unseen", {783, 2349}},
+                                                                  {"test", {1391, 4173}}};
   for (const char* split : kSplits) {
     const TaskData& d = taskData(root, io::Task::kR2R, split);
     EXPECT_EQ(d.episodes.records().size(), expected.at(split).first) << split;
@@ -41,9 +43,10 @@ TEST(RealDataSplits, AllR2RSplitsLoad) {
 
 TEST(RealDataSplits, AllReverieSplitsLoad) {
   WINNAV_REQUIRE_REAL_DATA(root);
-  const std::map<std::string, std::pair<size_t, size_t>> expected{
-      {"train", {4071, 10290}}, {"val_seen", {501, 1384}}, {"val_unseen", {1292, 3433}},
-      {"test", {2244, 6144}}};
+  const std::map<std::string, std::pair<size_t, size_t>> expected{{"train", {4071, 10290}},
+                                                                  {"val_seen", {501, 1384}},
+                                                                  {"val_unseen", {1292, 3433}},
+                                                                  {"test", {2244, 6144}}};
   for (const char* split : kSplits) {
     const TaskData& d = taskData(root, io::Task::kReverie, split);
     size_t instructions = 0;
@@ -123,8 +126,8 @@ TEST(RealDataEpisodes, DistanceFieldIsTheShortestPath) {
 
 TEST(RealDataEpisodes, SplitScanSetsAreDisjoint) {
   WINNAV_REQUIRE_REAL_DATA(root);
-  const auto train = taskData(root, io::Task::kR2R, "train").episodes.scans(
-      taskData(root, io::Task::kR2R, "train").graphs);
+  const auto train = taskData(root, io::Task::kR2R, "train")
+                         .episodes.scans(taskData(root, io::Task::kR2R, "train").graphs);
   for (const char* split : {"val_unseen", "test"}) {
     const TaskData& d = taskData(root, io::Task::kR2R, split);
     for (const auto& scan : d.episodes.scans(d.graphs)) {

@@ -53,11 +53,11 @@ class SubmissionTest : public ::testing::Test {
  protected:
   graph::GraphSet graphs = metricGraphs();
   // 7: A B C (2 instructions); 8: A D C (1 instruction).
-  sim::EpisodeSet r2r = sim::EpisodeSet::resolve(
-      {record(7, {"A", "B", "C"}, 2), record(8, {"A", "D", "C"}, 1)}, io::Task::kR2R, "r2r.json",
-      graphs);
-  sim::EpisodeSet reverie = sim::EpisodeSet::resolve(
-      {record(7, {"A", "B", "C"}, 1, 42)}, io::Task::kReverie, "rev.json", graphs);
+  sim::EpisodeSet r2r =
+      sim::EpisodeSet::resolve({record(7, {"A", "B", "C"}, 2), record(8, {"A", "D", "C"}, 1)},
+                               io::Task::kR2R, "r2r.json", graphs);
+  sim::EpisodeSet reverie = sim::EpisodeSet::resolve({record(7, {"A", "B", "C"}, 1, 42)},
+                                                     io::Task::kReverie, "rev.json", graphs);
 
   std::vector<Prediction> valid() const {
     return {pred("7_0", {"A", "B", "C"}), pred("7_1", {"A", "A", "B", "B"}),
@@ -241,14 +241,13 @@ TEST_F(SubmissionTest, EvaluateRejectsInvalidAndUnscorable) {
   p.pop_back();
   EXPECT_THAT(errorMessage([&] { evaluate(r2r, graphs, p, nullptr, "label"); }),
               AllOf(HasSubstr("label"), HasSubstr("'8_0'")));
-  const sim::EpisodeSet test = sim::EpisodeSet::resolve({record(3, {"A"}, 1)}, io::Task::kR2R,
-                                                        "test.json", graphs);
+  const sim::EpisodeSet test =
+      sim::EpisodeSet::resolve({record(3, {"A"}, 1)}, io::Task::kR2R, "test.json", graphs);
   EXPECT_THAT(errorMessage([&] { evaluate(test, graphs, {pred("3_0", {"A"})}, nullptr, "t"); }),
               HasSubstr("no reference"));
-  EXPECT_THAT(errorMessage([&] {
-                evaluate(reverie, graphs, {pred("7_42_0", {"A"}, 1)}, nullptr, "r");
-              }),
-              HasSubstr("object index"));
+  EXPECT_THAT(
+      errorMessage([&] { evaluate(reverie, graphs, {pred("7_42_0", {"A"}, 1)}, nullptr, "r"); }),
+      HasSubstr("object index"));
 }
 
 TEST_F(SubmissionTest, EvaluateReverie) {
@@ -270,8 +269,8 @@ TEST_F(SubmissionTest, EvaluateReverie) {
   EXPECT_NEAR(value(summary, "rgspl"), 100 * 6.0 / 9.0, 1e-9);
   EXPECT_DOUBLE_EQ(value(summary, "tl"), 9);
   // Stopping at the reference goal C, which does not see the object: failure.
-  const auto atC = evaluate(reverie, graphs, {pred("7_42_0", {"A", "B", "C"}, 41)}, &objects, "r")
-                       .summary();
+  const auto atC =
+      evaluate(reverie, graphs, {pred("7_42_0", {"A", "B", "C"}, 41)}, &objects, "r").summary();
   EXPECT_DOUBLE_EQ(value(atC, "sr"), 0);
   EXPECT_DOUBLE_EQ(value(atC, "rgs"), 0);
 }

@@ -20,7 +20,10 @@ constexpr double kInf = std::numeric_limits<double>::infinity();
 // Records: r0 (included), r1 (excluded), r2, r3, r4; edges listed out of order on purpose.
 io::ScanConnectivity smallScan() {
   return makeScan("small",
-                  {{"r0", 0, 0, 0}, {"r1", 1, 0, 0, false}, {"r2", 3, 4, 0}, {"r3", 3, 4, 12},
+                  {{"r0", 0, 0, 0},
+                   {"r1", 1, 0, 0, false},
+                   {"r2", 3, 4, 0},
+                   {"r3", 3, 4, 12},
                    {"r4", -1, 0, 0}},
                   {{4, 0}, {2, 0}, {1, 0}, {3, 2}, {1, 2}});
 }
@@ -48,8 +51,7 @@ TEST(NavGraph, CsrNeighboursSortedWithEuclideanWeights) {
               ElementsAre(1, 3));
   EXPECT_THAT(std::vector<NodeId>(g.neighbours(1).begin(), g.neighbours(1).end()),
               ElementsAre(0, 2));
-  EXPECT_THAT(std::vector<NodeId>(g.neighbours(2).begin(), g.neighbours(2).end()),
-              ElementsAre(1));
+  EXPECT_THAT(std::vector<NodeId>(g.neighbours(2).begin(), g.neighbours(2).end()), ElementsAre(1));
   EXPECT_DOUBLE_EQ(g.neighbourWeightsM(0)[0], 5.0);   // r0-r2: 3-4-5
   EXPECT_DOUBLE_EQ(g.neighbourWeightsM(0)[1], 1.0);   // r0-r4
   EXPECT_DOUBLE_EQ(g.neighbourWeightsM(1)[1], 12.0);  // r2-r3 vertical
@@ -77,8 +79,8 @@ TEST(NavGraph, DistancesPathsAndNextHop) {
 
 TEST(NavGraph, UnreachableIsInfinityAndEmptyPath) {
   // Two components: {a, b} and {c}.
-  const NavGraph g = NavGraph::build(makeScan("split", {{"a", 0, 0, 0}, {"b", 1, 0, 0}, {"c", 5, 0, 0}},
-                                              {{0, 1}}));
+  const NavGraph g = NavGraph::build(
+      makeScan("split", {{"a", 0, 0, 0}, {"b", 1, 0, 0}, {"c", 5, 0, 0}}, {{0, 1}}));
   EXPECT_EQ(g.distanceM(0, 2), kInf);
   EXPECT_EQ(g.distanceM(2, 1), kInf);
   EXPECT_TRUE(g.shortestPath(0, 2).empty());
@@ -89,9 +91,9 @@ TEST(NavGraph, UnreachableIsInfinityAndEmptyPath) {
 TEST(NavGraph, PrefersShorterMultiHopRoute) {
   // a(0,0) b(5,1) c(10,0) d(5,0.1): a-b-c is 2·sqrt(26) ≈ 10.198 m, a-d-c 2·sqrt(25.01) ≈
   // 10.002 m; the fewer-metres route wins although both have two hops.
-  const NavGraph g = NavGraph::build(makeScan(
-      "route", {{"a", 0, 0, 0}, {"b", 5, 1, 0}, {"c", 10, 0, 0}, {"d", 5, 0.1, 0}},
-      {{0, 1}, {1, 2}, {0, 3}, {3, 2}}));
+  const NavGraph g = NavGraph::build(
+      makeScan("route", {{"a", 0, 0, 0}, {"b", 5, 1, 0}, {"c", 10, 0, 0}, {"d", 5, 0.1, 0}},
+               {{0, 1}, {1, 2}, {0, 3}, {3, 2}}));
   EXPECT_THAT(g.shortestPath(0, 2), ElementsAre(0, 3, 2));
   EXPECT_NEAR(g.distanceM(0, 2), 2 * std::sqrt(25 + 0.01), 1e-12);
 }
@@ -133,16 +135,18 @@ TEST(NavGraph, RandomGraphsMatchFloydWarshall) {
       d[a * m + a] = 0;
       for (int b = 0; b < m; ++b) {
         if (scan.viewpoints[rec[a]].unobstructed[rec[b]]) {
-          const auto pa = scan.viewpoints[rec[a]].position(), pb = scan.viewpoints[rec[b]].position();
-          d[a * m + b] = std::sqrt((pa[0] - pb[0]) * (pa[0] - pb[0]) +
-                                   (pa[1] - pb[1]) * (pa[1] - pb[1]) +
-                                   (pa[2] - pb[2]) * (pa[2] - pb[2]));
+          const auto pa = scan.viewpoints[rec[a]].position(),
+                     pb = scan.viewpoints[rec[b]].position();
+          d[a * m + b] =
+              std::sqrt((pa[0] - pb[0]) * (pa[0] - pb[0]) + (pa[1] - pb[1]) * (pa[1] - pb[1]) +
+                        (pa[2] - pb[2]) * (pa[2] - pb[2]));
         }
       }
     }
     for (int k = 0; k < m; ++k)
       for (int a = 0; a < m; ++a)
-        for (int b = 0; b < m; ++b) d[a * m + b] = std::min(d[a * m + b], d[a * m + k] + d[k * m + b]);
+        for (int b = 0; b < m; ++b)
+          d[a * m + b] = std::min(d[a * m + b], d[a * m + k] + d[k * m + b]);
 
     int64_t edgeCount = 0;
     for (NodeId a = 0; a < m; ++a) {
@@ -217,17 +221,18 @@ TEST(GraphSet, DuplicateScanRejected) {
   std::vector<NavGraph> graphs;
   graphs.push_back(namedGraph("alpha", 3));
   graphs.push_back(namedGraph("alpha", 2));
-  EXPECT_THAT(errorMessage([&] { GraphSet::fromGraphs(std::move(graphs)); }),
-              HasSubstr("'alpha'"));
+  EXPECT_THAT(errorMessage([&] { GraphSet::fromGraphs(std::move(graphs)); }), HasSubstr("'alpha'"));
 }
 
 TEST(GraphSetFiles, LoadsDatasetRoot) {
   test::TempDir tmp;
   const auto s1 = makeScan("one", {{"a", 0, 0, 0}, {"b", 0, 2, 0}}, {{0, 1}});
-  const auto s2 = makeScan("two", {{"c", 0, 0, 0}, {"d", 1, 0, 0, false}, {"e", 3, 4, 0}},
-                           {{0, 2}, {1, 2}});
-  test::writeText(tmp.path() / "connectivity" / "one_connectivity.json", test::connectivityJson(s1));
-  test::writeText(tmp.path() / "connectivity" / "two_connectivity.json", test::connectivityJson(s2));
+  const auto s2 =
+      makeScan("two", {{"c", 0, 0, 0}, {"d", 1, 0, 0, false}, {"e", 3, 4, 0}}, {{0, 2}, {1, 2}});
+  test::writeText(tmp.path() / "connectivity" / "one_connectivity.json",
+                  test::connectivityJson(s1));
+  test::writeText(tmp.path() / "connectivity" / "two_connectivity.json",
+                  test::connectivityJson(s2));
   test::writeText(tmp.path() / "connectivity" / "scans.txt", "one\ntwo\n");
   const auto paths = io::DatasetPaths::open(tmp.path());
   const GraphSet all = GraphSet::load(paths, {}, 2);

@@ -33,9 +33,7 @@ TEST(ConnectivityBadFiles, Truncated) {
   EXPECT_THAT(connectivityError("truncated"), HasSubstr("not valid JSON at byte"));
 }
 
-TEST(ConnectivityBadFiles, Empty) {
-  EXPECT_THAT(connectivityError("empty"), HasSubstr("empty"));
-}
+TEST(ConnectivityBadFiles, Empty) { EXPECT_THAT(connectivityError("empty"), HasSubstr("empty")); }
 
 TEST(ConnectivityBadFiles, MissingFile) {
   const fs::path file = bad("connectivity") / "nosuchscan_connectivity.json";
@@ -60,9 +58,8 @@ TEST(ConnectivityBadFiles, ImageIdWrongType) {
 }
 
 TEST(ConnectivityBadFiles, PoseWith15Elements) {
-  EXPECT_THAT(connectivityError("pose15"),
-              AllOf(HasSubstr("entry 1"), HasSubstr("field 'pose'"), HasSubstr("16"),
-                    HasSubstr("15")));
+  EXPECT_THAT(connectivityError("pose15"), AllOf(HasSubstr("entry 1"), HasSubstr("field 'pose'"),
+                                                 HasSubstr("16"), HasSubstr("15")));
 }
 
 TEST(ConnectivityBadFiles, PoseElementString) {
@@ -73,9 +70,7 @@ TEST(ConnectivityBadFiles, PoseElementString) {
 
 // 1e400 overflows a double. nlohmann reports it as out_of_range (not parse_error); the loader
 // must still answer with a winnav::Error naming the file.
-TEST(ConnectivityBadFiles, PoseElementOverflowsDouble) {
-  connectivityError("posehuge");
-}
+TEST(ConnectivityBadFiles, PoseElementOverflowsDouble) { connectivityError("posehuge"); }
 
 TEST(ConnectivityBadFiles, PoseLastRowNotHomogeneous) {
   EXPECT_THAT(connectivityError("poselastrow"),
@@ -90,9 +85,9 @@ TEST(ConnectivityBadFiles, VisibleWrongLength) {
 }
 
 TEST(ConnectivityBadFiles, FlagNotBoolean) {
-  EXPECT_THAT(connectivityError("flagtype"),
-              AllOf(HasSubstr("entry 0"), HasSubstr("field 'visible'[2]"),
-                    HasSubstr("true or false")));
+  EXPECT_THAT(
+      connectivityError("flagtype"),
+      AllOf(HasSubstr("entry 0"), HasSubstr("field 'visible'[2]"), HasSubstr("true or false")));
 }
 
 TEST(ConnectivityBadFiles, AsymmetricUnobstructed) {
@@ -103,14 +98,14 @@ TEST(ConnectivityBadFiles, AsymmetricUnobstructed) {
 
 TEST(ConnectivityBadFiles, SelfUnobstructed) {
   EXPECT_THAT(connectivityError("selfunobstructed"),
-              AllOf(HasSubstr("entry 1"), HasSubstr("field 'unobstructed'[1]"),
-                    HasSubstr("'bbb'"), HasSubstr("itself")));
+              AllOf(HasSubstr("entry 1"), HasSubstr("field 'unobstructed'[1]"), HasSubstr("'bbb'"),
+                    HasSubstr("itself")));
 }
 
 TEST(ConnectivityBadFiles, DuplicateImageId) {
-  EXPECT_THAT(connectivityError("duplicateid"),
-              AllOf(HasSubstr("entry 2"), HasSubstr("field 'image_id'"),
-                    HasSubstr("duplicate id 'aaa'")));
+  EXPECT_THAT(
+      connectivityError("duplicateid"),
+      AllOf(HasSubstr("entry 2"), HasSubstr("field 'image_id'"), HasSubstr("duplicate id 'aaa'")));
 }
 
 TEST(ConnectivityBadFiles, MissingIncluded) {
@@ -129,23 +124,25 @@ std::string r2rError(const std::string& name) {
 }
 
 TEST(R2RBadFiles, MissingPath) {
-  EXPECT_THAT(r2rError("missing_path"), AllOf(HasSubstr("entry 1"), HasSubstr("missing field 'path'")));
+  EXPECT_THAT(r2rError("missing_path"),
+              AllOf(HasSubstr("entry 1"), HasSubstr("missing field 'path'")));
 }
 
 TEST(R2RBadFiles, PathNotArray) {
-  EXPECT_THAT(r2rError("path_not_array"),
-              AllOf(HasSubstr("entry 1"), HasSubstr("field 'path'"), HasSubstr("expected an array")));
+  EXPECT_THAT(r2rError("path_not_array"), AllOf(HasSubstr("entry 1"), HasSubstr("field 'path'"),
+                                                HasSubstr("expected an array")));
 }
 
 TEST(R2RBadFiles, PathElementNotString) {
-  EXPECT_THAT(r2rError("path_element_int"),
-              AllOf(HasSubstr("entry 1"), HasSubstr("field 'path'[1]"), HasSubstr("expected a string")));
+  EXPECT_THAT(
+      r2rError("path_element_int"),
+      AllOf(HasSubstr("entry 1"), HasSubstr("field 'path'[1]"), HasSubstr("expected a string")));
 }
 
 TEST(R2RBadFiles, HeadingString) {
   EXPECT_THAT(r2rError("heading_string"),
-              AllOf(HasSubstr("entry 1"), HasSubstr("field 'heading'"), HasSubstr("expected a number"),
-                    HasSubstr("\"3.5\"")));
+              AllOf(HasSubstr("entry 1"), HasSubstr("field 'heading'"),
+                    HasSubstr("expected a number"), HasSubstr("\"3.5\"")));
 }
 
 TEST(R2RBadFiles, InstructionsEmpty) {
@@ -165,9 +162,8 @@ TEST(R2RBadFiles, NegativeDistance) {
 }
 
 TEST(R2RBadFiles, PathIdFloat) {
-  EXPECT_THAT(r2rError("path_id_float"),
-              AllOf(HasSubstr("entry 1"), HasSubstr("field 'path_id'"), HasSubstr("integer"),
-                    HasSubstr("8.5")));
+  EXPECT_THAT(r2rError("path_id_float"), AllOf(HasSubstr("entry 1"), HasSubstr("field 'path_id'"),
+                                               HasSubstr("integer"), HasSubstr("8.5")));
 }
 
 TEST(R2RBadFiles, TopLevelNotList) {
@@ -183,15 +179,13 @@ std::string reverieError(const std::string& name) {
 }
 
 TEST(ReverieBadFiles, IdDoesNotMatchPathIdAndObjId) {
-  EXPECT_THAT(reverieError("id_mismatch"),
-              AllOf(HasSubstr("entry 1"), HasSubstr("field 'id'"), HasSubstr("'8_6'"),
-                    HasSubstr("'8_5'")));
+  EXPECT_THAT(reverieError("id_mismatch"), AllOf(HasSubstr("entry 1"), HasSubstr("field 'id'"),
+                                                 HasSubstr("'8_6'"), HasSubstr("'8_5'")));
 }
 
 TEST(ReverieBadFiles, ObjIdFloat) {
-  EXPECT_THAT(reverieError("objid_float"),
-              AllOf(HasSubstr("entry 1"), HasSubstr("field 'objId'"), HasSubstr("integer"),
-                    HasSubstr("1.5")));
+  EXPECT_THAT(reverieError("objid_float"), AllOf(HasSubstr("entry 1"), HasSubstr("field 'objId'"),
+                                                 HasSubstr("integer"), HasSubstr("1.5")));
 }
 
 TEST(ReverieBadFiles, MissingId) {
@@ -216,13 +210,13 @@ TEST(BBoxBadFiles, VisiblePosOutOfRange) {
 }
 
 TEST(BBoxBadFiles, BoxCountMismatch) {
-  EXPECT_THAT(bboxError("tiny_boxcount"),
-              AllOf(HasSubstr("key '3'"), HasSubstr("field 'bbox2d'"),
-                    HasSubstr("expected 2 elements, got 1")));
+  EXPECT_THAT(bboxError("tiny_boxcount"), AllOf(HasSubstr("key '3'"), HasSubstr("field 'bbox2d'"),
+                                                HasSubstr("expected 2 elements, got 1")));
 }
 
 TEST(BBoxBadFiles, WrongTopLevelKey) {
-  EXPECT_THAT(bboxError("tiny_wrongkey"), AllOf(HasSubstr("top-level key"), HasSubstr("'wrongkey'")));
+  EXPECT_THAT(bboxError("tiny_wrongkey"),
+              AllOf(HasSubstr("top-level key"), HasSubstr("'wrongkey'")));
 }
 
 TEST(BBoxBadFiles, ObjectIdNotInteger) {
@@ -259,9 +253,8 @@ std::string roomsError(const std::string& name) {
 }
 
 TEST(RoomLabelsBadFiles, UnknownLabelCode) {
-  EXPECT_THAT(roomsError("unknown_label"),
-              AllOf(HasSubstr("key 'tiny'"), HasSubstr("key 'bbb'"), HasSubstr("field 'label'"),
-                    HasSubstr("'q'")));
+  EXPECT_THAT(roomsError("unknown_label"), AllOf(HasSubstr("key 'tiny'"), HasSubstr("key 'bbb'"),
+                                                 HasSubstr("field 'label'"), HasSubstr("'q'")));
 }
 
 TEST(RoomLabelsBadFiles, LabelIndexDisagrees) {
@@ -275,9 +268,8 @@ TEST(RoomLabelsBadFiles, RegionIndexNotNumeric) {
 }
 
 TEST(RoomLabelsBadFiles, PositionTwoElements) {
-  EXPECT_THAT(roomsError("position_2"),
-              AllOf(HasSubstr("key 'aaa'"), HasSubstr("field 'position'"),
-                    HasSubstr("expected 3 elements, got 2")));
+  EXPECT_THAT(roomsError("position_2"), AllOf(HasSubstr("key 'aaa'"), HasSubstr("field 'position'"),
+                                              HasSubstr("expected 3 elements, got 2")));
 }
 
 // ---- JsonReader accessors directly ----
@@ -307,8 +299,7 @@ TEST(JsonReader, AccessorsRejectWrongTypes) {
               HasSubstr("expected a number"));
   EXPECT_THAT(errorMessage([&] { asNumberOrNumericString(Json("nan"), at); }),
               HasSubstr("expected a number"));
-  EXPECT_THAT(errorMessage([&] { asFiniteNumber(Json(std::nan("")), at); }),
-              HasSubstr("finite"));
+  EXPECT_THAT(errorMessage([&] { asFiniteNumber(Json(std::nan("")), at); }), HasSubstr("finite"));
   EXPECT_LE(describe(Json(std::string(200, 'x'))).size(), 60u);
 }
 

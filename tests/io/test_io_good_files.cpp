@@ -19,7 +19,8 @@ fs::path good() { return test::dataDir() / "good"; }
 
 TEST(ConnectivityFiles, RoundTripOfHandBuiltScan) {
   ScanConnectivity sc = test::makeScan(
-      "roundtrip", {{"v0", 0.5, -1.25, 1.5}, {"v1", 2, 3, 1.6, false}, {"v2", -4, 0.125, 0}, {"v3", 1e-3, 7, 2}},
+      "roundtrip",
+      {{"v0", 0.5, -1.25, 1.5}, {"v1", 2, 3, 1.6, false}, {"v2", -4, 0.125, 0}, {"v3", 1e-3, 7, 2}},
       {{0, 2}, {2, 3}, {1, 3}});
   sc.viewpoints[0].visible[1] = sc.viewpoints[1].visible[0] = 1;  // visible, not unobstructed
   sc.viewpoints[2].heightM = 1.25;

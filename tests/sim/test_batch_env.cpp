@@ -18,11 +18,17 @@ using ::testing::HasSubstr;
 // n0(0,0) n1(0,2) n2(2,4) n3(2,7) n4(5,7) n5(-2,2) n6(1,-1) n7 isolated.
 graph::GraphSet envGraphs() {
   std::vector<graph::NavGraph> graphs;
-  graphs.push_back(graph::NavGraph::build(test::makeScan(
-      "env",
-      {{"n0", 0, 0, 0}, {"n1", 0, 2, 0}, {"n2", 2, 4, 0}, {"n3", 2, 7, 0}, {"n4", 5, 7, 0},
-       {"n5", -2, 2, 0}, {"n6", 1, -1, 0}, {"n7", 20, 20, 0}},
-      {{0, 1}, {1, 2}, {2, 3}, {3, 4}, {1, 5}, {0, 6}})));
+  graphs.push_back(
+      graph::NavGraph::build(test::makeScan("env",
+                                            {{"n0", 0, 0, 0},
+                                             {"n1", 0, 2, 0},
+                                             {"n2", 2, 4, 0},
+                                             {"n3", 2, 7, 0},
+                                             {"n4", 5, 7, 0},
+                                             {"n5", -2, 2, 0},
+                                             {"n6", 1, -1, 0},
+                                             {"n7", 20, 20, 0}},
+                                            {{0, 1}, {1, 2}, {2, 3}, {3, 4}, {1, 5}, {0, 6}})));
   return graph::GraphSet::fromGraphs(std::move(graphs));
 }
 
@@ -260,8 +266,8 @@ TEST(BatchEnvEquivalence, BatchedEqualsSingles) {
     std::vector<test::NodeSpec> nodes;
     std::vector<std::pair<int, int>> edges;
     for (int i = 0; i < n; ++i) {
-      nodes.push_back({"v" + std::to_string(i), rng.uniform() * 12, rng.uniform() * 12,
-                       rng.uniform() * 0.5});
+      nodes.push_back(
+          {"v" + std::to_string(i), rng.uniform() * 12, rng.uniform() * 12, rng.uniform() * 0.5});
       if (i > 0) edges.emplace_back(static_cast<int>(rng.uniformInt(0, i - 1)), i);  // tree
     }
     for (int k = 0; k < 15; ++k) {
@@ -269,7 +275,8 @@ TEST(BatchEnvEquivalence, BatchedEqualsSingles) {
       const int b = static_cast<int>(rng.uniformInt(0, n - 1));
       if (a != b) edges.emplace_back(a, b);
     }
-    built.push_back(graph::NavGraph::build(test::makeScan("scan" + std::to_string(s), nodes, edges)));
+    built.push_back(
+        graph::NavGraph::build(test::makeScan("scan" + std::to_string(s), nodes, edges)));
   }
   const graph::GraphSet graphs = graph::GraphSet::fromGraphs(std::move(built));
   const CandidateTable tables(graphs);
@@ -302,8 +309,8 @@ TEST(BatchEnvEquivalence, BatchedEqualsSingles) {
   std::vector<int32_t> actions(kEpisodes);
   while (!batched.allDone()) {
     for (int b = 0; b < kEpisodes; ++b) {
-      actions[b] = batched.observation().active[b] ? policy(rngs[b], batched.observation(), b)
-                                                   : kStopAction;
+      actions[b] =
+          batched.observation().active[b] ? policy(rngs[b], batched.observation(), b) : kStopAction;
     }
     batched.step(actions.data());
   }

@@ -93,8 +93,9 @@ TEST(EpisodeSet, UnknownViewpoint) {
 TEST(EpisodeSet, StepThatIsNotAnEdge) {
   const auto graphs = tinyGraphs();
   EXPECT_THAT(errorMessage([&] {
-                EpisodeSet::resolve({record("tiny", 1, {"aaa", "bbb"}), record("tiny", 2, {"aaa", "ccc"})},
-                                    io::Task::kR2R, "R2R_x.json", graphs);
+                EpisodeSet::resolve(
+                    {record("tiny", 1, {"aaa", "bbb"}), record("tiny", 2, {"aaa", "ccc"})},
+                    io::Task::kR2R, "R2R_x.json", graphs);
               }),
               AllOf(HasSubstr("R2R_x.json"), HasSubstr("entry 1"), HasSubstr("field 'path'[1]"),
                     HasSubstr("'aaa' -> 'ccc'"), HasSubstr("not a navigable edge")));

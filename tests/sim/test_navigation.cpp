@@ -191,7 +191,10 @@ std::vector<RefCand> referenceCandidates(const NavGraph& g, NodeId node, const C
     computeNavigable(g, node, viewHeadingRad(ix), viewElevationRad(ix), cam, locs);
     for (size_t j = 1; j < locs.size(); ++j) {
       const float d = angular(locs[j]);
-      RefCand c{locs[j].node, ix, static_cast<int>(j), d,
+      RefCand c{locs[j].node,
+                ix,
+                static_cast<int>(j),
+                d,
                 static_cast<float>(viewHeadingRad(ix) + locs[j].relHeadingRad),
                 static_cast<float>(viewElevationRad(ix) + locs[j].relElevationRad)};
       bool found = false;
@@ -211,8 +214,8 @@ NavGraph randomGraph(uint64_t seed, int n, double density) {
   Rng rng(seed);
   std::vector<test::NodeSpec> nodes;
   for (int i = 0; i < n; ++i) {
-    nodes.push_back({"v" + std::to_string(i), rng.uniform() * 10, rng.uniform() * 10,
-                     rng.uniform() * 2 - 1});
+    nodes.push_back(
+        {"v" + std::to_string(i), rng.uniform() * 10, rng.uniform() * 10, rng.uniform() * 2 - 1});
   }
   std::vector<std::pair<int, int>> edges;
   for (int i = 0; i < n; ++i) {

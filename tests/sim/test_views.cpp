@@ -23,10 +23,20 @@ TEST(Views, SnapHeadingWrapsAndRounds) {
     double heading;
     int step;
   };
-  const Case cases[] = {{0.0, 0},         {-0.1, 0},        {kTwoPi - 0.01, 0}, {6.2, 0},
-                        {degToRad(14), 0}, {degToRad(16), 1}, {1.0, 2},          {kPi, 6},
-                        {-kPi / 2, 9},     {7.0, 1},          {degToRad(344), 11}, {degToRad(346), 0},
-                        {-kTwoPi * 3 + degToRad(91), 3},      {degToRad(209), 7}};
+  const Case cases[] = {{0.0, 0},
+                        {-0.1, 0},
+                        {kTwoPi - 0.01, 0},
+                        {6.2, 0},
+                        {degToRad(14), 0},
+                        {degToRad(16), 1},
+                        {1.0, 2},
+                        {kPi, 6},
+                        {-kPi / 2, 9},
+                        {7.0, 1},
+                        {degToRad(344), 11},
+                        {degToRad(346), 0},
+                        {-kTwoPi * 3 + degToRad(91), 3},
+                        {degToRad(209), 7}};
   for (const Case& c : cases) {
     const ViewState s = snapToView(4, c.heading, 0.0);
     EXPECT_EQ(s.node, 4);

@@ -24,15 +24,15 @@ EnvBenchResult runEnvBench(const std::filesystem::path& root, const std::string&
 
 struct EvalBenchResult {
   int64_t trajectories = 0;
-  double cppScoreMs = 0;       ///< scoring only (graphs and episodes loaded)
-  double cppTotalMs = 0;       ///< loading graphs + episodes + predictions, then scoring
-  double pythonScoreMs = 0;    ///< networkx reference, scoring only
-  double pythonTotalMs = 0;    ///< networkx reference, load + all-pairs Dijkstra + scoring
+  double cppScoreMs = 0;     ///< scoring only (graphs and episodes loaded)
+  double cppTotalMs = 0;     ///< loading graphs + episodes + predictions, then scoring
+  double pythonScoreMs = 0;  ///< networkx reference, scoring only
+  double pythonTotalMs = 0;  ///< networkx reference, load + all-pairs Dijkstra + scoring
   double scoreRatio = 0;
   double totalRatio = 0;
-  double maxMetricDiff = 0;    ///< largest |C++ − Python| over the summary metrics
-  std::string python;          ///< interpreter used
-  double allScansLoadMs = 0;   ///< all 90 scans with distance tables
+  double maxMetricDiff = 0;      ///< largest |C++ − Python| over the summary metrics
+  std::string python;            ///< interpreter used
+  double allScansLoadMs = 0;     ///< all 90 scans with distance tables
   double allScansPeakRssMb = 0;  ///< process peak resident memory after that load
   double allScansTableMb = 0;    ///< bytes held by the GraphSet
   int64_t allScansNodes = 0;

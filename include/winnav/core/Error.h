@@ -36,14 +36,14 @@ template <typename... Parts>
 
 }  // namespace winnav
 
-#define WINNAV_CHECK(cond, ...)                 \
-  do {                                          \
-    if (!(cond)) ::winnav::fail(__VA_ARGS__);   \
+#define WINNAV_CHECK(cond, ...)               \
+  do {                                        \
+    if (!(cond)) ::winnav::fail(__VA_ARGS__); \
   } while (false)
 
 #if !defined(NDEBUG) || defined(WINNAV_ENABLE_ASSERTS)
-#define WINNAV_ASSERT(cond)                                                  \
-  do {                                                                       \
+#define WINNAV_ASSERT(cond)                                                    \
+  do {                                                                         \
     if (!(cond)) ::winnav::detail::assertionFailed(#cond, __FILE__, __LINE__); \
   } while (false)
 #else

@@ -12,14 +12,14 @@ constexpr double kSuccessRadiusM = 3.0;
 
 /// Per-episode R2R scores. Rates are fractions in [0, 1]; lengths metres.
 struct R2RScores {
-  double tlM = 0;      ///< trajectory length Σ d(p_{k−1}, p_k)
-  double neM = 0;      ///< navigation error d(p_last, goal)
-  double success = 0;  ///< 1[NE < 3]
+  double tlM = 0;            ///< trajectory length Σ d(p_{k−1}, p_k)
+  double neM = 0;            ///< navigation error d(p_last, goal)
+  double success = 0;        ///< 1[NE < 3]
   double oracleSuccess = 0;  ///< 1[min_p d(p, goal) < 3]
-  double spl = 0;      ///< success · L*/max(TL, L*), L* = d(start, goal)
-  double ndtw = 0;     ///< exp(−DTW(P, R)/(|R|·3)), P without consecutive repeats
-  double sdtw = 0;     ///< success · nDTW
-  double cls = 0;      ///< coverage weighted by length score
+  double spl = 0;            ///< success · L*/max(TL, L*), L* = d(start, goal)
+  double ndtw = 0;           ///< exp(−DTW(P, R)/(|R|·3)), P without consecutive repeats
+  double sdtw = 0;           ///< success · nDTW
+  double cls = 0;            ///< coverage weighted by length score
 };
 
 /// Scores a predicted viewpoint sequence (repeats allowed: turning in place) against a

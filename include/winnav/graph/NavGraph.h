@@ -54,7 +54,9 @@ class NavGraph {
   const double* neighbourWeightsM(NodeId node) const { return weightsM_.data() + offsets_[node]; }
   bool isEdge(NodeId a, NodeId b) const;
   /// The connectivity file's `visible` flag between two nodes.
-  bool visible(NodeId a, NodeId b) const { return visible_[static_cast<size_t>(a) * ids_.size() + b] != 0; }
+  bool visible(NodeId a, NodeId b) const {
+    return visible_[static_cast<size_t>(a) * ids_.size() + b] != 0;
+  }
 
   /// Shortest-path distance in metres; +infinity when b is unreachable from a.
   double distanceM(NodeId a, NodeId b) const {
@@ -79,12 +81,12 @@ class NavGraph {
   std::vector<NodeId> slots_;
   std::vector<Vec3> positions_;
   std::vector<double> heightsM_;
-  std::vector<int64_t> offsets_;   // [N + 1]
-  std::vector<NodeId> targets_;    // [2E]
-  std::vector<double> weightsM_;   // [2E]
-  std::vector<uint8_t> visible_;   // [N * N]
-  std::vector<double> distM_;      // [N * N], row = source
-  std::vector<NodeId> next_;       // [N * N], row = destination, column = current node
+  std::vector<int64_t> offsets_;  // [N + 1]
+  std::vector<NodeId> targets_;   // [2E]
+  std::vector<double> weightsM_;  // [2E]
+  std::vector<uint8_t> visible_;  // [N * N]
+  std::vector<double> distM_;     // [N * N], row = source
+  std::vector<NodeId> next_;      // [N * N], row = destination, column = current node
   int32_t maxDegree_ = 0;
 };
 

@@ -22,12 +22,12 @@ struct EpisodeRecord {
   /// Base of the instruction ids: R2R "<path_id>", REVERIE "<path_id>_<objId>" (its `id`).
   std::string id;
   std::string scan;
-  int64_t pathId = -1;                ///< -1 when the file has none (REVERIE test)
-  std::vector<std::string> path;      ///< viewpoint ids; test splits hold only the start
-  double headingRad = 0;              ///< start heading
+  int64_t pathId = -1;            ///< -1 when the file has none (REVERIE test)
+  std::vector<std::string> path;  ///< viewpoint ids; test splits hold only the start
+  double headingRad = 0;          ///< start heading
   std::vector<std::string> instructions;
-  std::optional<double> distanceM;    ///< R2R `distance` (absent in test)
-  std::optional<int64_t> objId;       ///< REVERIE goal object (absent in test)
+  std::optional<double> distanceM;  ///< R2R `distance` (absent in test)
+  std::optional<int64_t> objId;     ///< REVERIE goal object (absent in test)
 
   /// Instruction id of instruction k: "<id>_<k>".
   std::string instrId(size_t k) const { return id + "_" + std::to_string(k); }

@@ -2,10 +2,9 @@
 /// Strict JSON access for loaders: every accessor takes a JsonWhere that says where in which
 /// file the value sits, and throws winnav::Error naming that place and the bad value, e.g.
 /// `R2R_val_unseen.json: entry 17: field 'heading': expected a finite number, got "abc"`.
-#include <nlohmann/json.hpp>
-
 #include <cstdint>
 #include <filesystem>
+#include <nlohmann/json.hpp>
 #include <string>
 
 namespace winnav::io {
@@ -16,7 +15,9 @@ using Json = nlohmann::json;
 class JsonWhere {
  public:
   explicit JsonWhere(std::string file) : text_(std::move(file)) {}
-  JsonWhere entry(size_t index) const { return JsonWhere(text_ + ": entry " + std::to_string(index)); }
+  JsonWhere entry(size_t index) const {
+    return JsonWhere(text_ + ": entry " + std::to_string(index));
+  }
   JsonWhere key(const std::string& name) const { return JsonWhere(text_ + ": key '" + name + "'"); }
   JsonWhere field(const std::string& name) const {
     return JsonWhere(text_ + ": field '" + name + "'");

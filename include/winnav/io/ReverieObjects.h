@@ -14,9 +14,9 @@ namespace winnav::io {
 /// One object as annotated around one viewpoint.
 struct BBoxObject {
   int64_t objId = -1;
-  std::string name;                              ///< raw Matterport3D category ("bath#cabinet")
-  std::vector<int8_t> visibleViews;              ///< view indices 0..35 that see the object
-  std::vector<std::array<float, 4>> boxesPx;     ///< [x, y, w, h] per visible view, 640x480
+  std::string name;                           ///< raw Matterport3D category ("bath#cabinet")
+  std::vector<int8_t> visibleViews;           ///< view indices 0..35 that see the object
+  std::vector<std::array<float, 4>> boxesPx;  ///< [x, y, w, h] per visible view, 640x480
 };
 
 /// The objects of one BBox file.

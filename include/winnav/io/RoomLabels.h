@@ -11,16 +11,16 @@ namespace winnav::io {
 
 /// Room label of one viewpoint.
 struct RoomLabel {
-  std::string code;             ///< Matterport3D region code: "a" bathroom, "b" bedroom, ...
-  int32_t labelIndex = -1;      ///< index of `code` in the file's label table
-  int32_t regionIndex = -1;     ///< room instance inside its scan; -1: none (real data has some)
+  std::string code;          ///< Matterport3D region code: "a" bathroom, "b" bedroom, ...
+  int32_t labelIndex = -1;   ///< index of `code` in the file's label table
+  int32_t regionIndex = -1;  ///< room instance inside its scan; -1: none (real data has some)
   std::array<double, 3> position{};  ///< metres, same frame as the connectivity poses
 };
 
 /// The whole file: the label table and scan → viewpoint → label.
 struct RoomLabels {
-  std::vector<std::string> codes;               ///< index → code ("a", "b", ...)
-  std::vector<std::string> names;               ///< index → description
+  std::vector<std::string> codes;  ///< index → code ("a", "b", ...)
+  std::vector<std::string> names;  ///< index → description
   std::unordered_map<std::string, std::unordered_map<std::string, RoomLabel>> scans;
 
   /// The label of (scan, viewpoint), or nullptr when the file has none.

@@ -35,22 +35,22 @@ struct TrajectoryPoint {
 struct BatchObservation {
   int32_t batchSize = 0;
   int32_t maxCandidates = 0;
-  std::vector<uint8_t> active;           ///< [B] holds an episode that has not ended
-  std::vector<int32_t> scanIndex;        ///< [B]
-  std::vector<graph::NodeId> node;       ///< [B]
-  std::vector<int32_t> viewIndex;        ///< [B]
-  std::vector<float> headingRad;         ///< [B]
-  std::vector<float> elevationRad;       ///< [B]
-  std::vector<int32_t> numCandidates;    ///< [B]
+  std::vector<uint8_t> active;         ///< [B] holds an episode that has not ended
+  std::vector<int32_t> scanIndex;      ///< [B]
+  std::vector<graph::NodeId> node;     ///< [B]
+  std::vector<int32_t> viewIndex;      ///< [B]
+  std::vector<float> headingRad;       ///< [B]
+  std::vector<float> elevationRad;     ///< [B]
+  std::vector<int32_t> numCandidates;  ///< [B]
   /// [B] teacher action: the candidate on a shortest path to the goal, kStopAction at the
   /// goal (or when the episode has no goal).
   std::vector<int32_t> teacherAction;
-  std::vector<float> distanceToGoalM;    ///< [B] shortest-path distance, 0 without goal
-  std::vector<graph::NodeId> candNode;   ///< [B·C]
-  std::vector<int32_t> candPointId;      ///< [B·C]
-  std::vector<float> candHeadingRad;     ///< [B·C]
-  std::vector<float> candElevationRad;   ///< [B·C]
-  std::vector<float> candAngularDistRad; ///< [B·C]
+  std::vector<float> distanceToGoalM;     ///< [B] shortest-path distance, 0 without goal
+  std::vector<graph::NodeId> candNode;    ///< [B·C]
+  std::vector<int32_t> candPointId;       ///< [B·C]
+  std::vector<float> candHeadingRad;      ///< [B·C]
+  std::vector<float> candElevationRad;    ///< [B·C]
+  std::vector<float> candAngularDistRad;  ///< [B·C]
 };
 
 class BatchEnv {

@@ -10,8 +10,6 @@
 
 namespace winnav::sim {
 
-
-
 /// Tables of one scan.
 class ScanTable {
  public:

@@ -1,7 +1,7 @@
 #pragma once
 /// Episodes of one split resolved against the navigation graphs: one Episode per instruction.
-#include <cstdint>
 #include <cstddef>
+#include <cstdint>
 #include <optional>
 #include <string>
 #include <unordered_map>
@@ -18,10 +18,10 @@ namespace winnav::sim {
 
 /// One instruction to follow.
 struct Episode {
-  std::string instrId;        ///< "<id>_<k>", the submission key
-  int32_t record = 0;         ///< index into EpisodeSet::records()
-  int32_t instruction = 0;    ///< k
-  int32_t scanIndex = 0;      ///< index into the GraphSet
+  std::string instrId;              ///< "<id>_<k>", the submission key
+  int32_t record = 0;               ///< index into EpisodeSet::records()
+  int32_t instruction = 0;          ///< k
+  int32_t scanIndex = 0;            ///< index into the GraphSet
   std::vector<graph::NodeId> path;  ///< reference path (only the start in test splits)
   graph::NodeId start = graph::kInvalidNode;
   /// Last node of the reference path; kInvalidNode when the split has no reference (test).

@@ -34,16 +34,16 @@ void computeNavigable(const graph::NavGraph& graph, graph::NodeId node, double h
 /// the view that sees it with the smallest angular distance (ties: the earliest view).
 struct Candidate {
   graph::NodeId node = graph::kInvalidNode;
-  int32_t pointId = 0;      ///< view index 0..35 the candidate is attached to
-  int32_t navIndex = 0;     ///< its index in that view's navigable list (≥ 1)
-  float headingRad = 0;     ///< view heading − base heading + rel heading (not wrapped)
-  float elevationRad = 0;   ///< view elevation + rel elevation (absolute)
+  int32_t pointId = 0;           ///< view index 0..35 the candidate is attached to
+  int32_t navIndex = 0;          ///< its index in that view's navigable list (≥ 1)
+  float headingRad = 0;          ///< view heading − base heading + rel heading (not wrapped)
+  float elevationRad = 0;        ///< view elevation + rel elevation (absolute)
   float angularDistanceRad = 0;  ///< sqrt(relHeading² + relElevation²) in that view
 };
 
 /// Builds the candidate list of `node` with base heading 0 by sweeping the 36 views from view
 /// 0 to 35, in order of first appearance in the sweep.
-void computeCandidates(const graph::NavGraph& graph, graph::NodeId node,
-                       const CameraConfig& camera, std::vector<Candidate>& out);
+void computeCandidates(const graph::NavGraph& graph, graph::NodeId node, const CameraConfig& camera,
+                       std::vector<Candidate>& out);
 
 }  // namespace winnav::sim

@@ -1,0 +1,66 @@
+#!/usr/bin/env bash
+# CLI contract tests: the documented command shapes, JSON keys, --help everywhere, and bad
+# input answered by a non-zero exit with one line on stderr. Runs on the checked-in tiny
+# dataset root, so it needs no shared data. Usage: test_cli.sh WINNAV_BINARY SOURCE_DIR
+set -u
+W="$1"
+D="$2/tests/data/good"
+T=$(mktemp -d)
+trap 'rm -rf "$T"' EXIT
+failures=0
+passes=0
+check() {  # check NAME CONDITION...
+  local name="$1"; shift
+  if "$@"; then passes=$((passes + 1)); else echo "FAIL: $name"; failures=$((failures + 1)); fi
+}
+one_error_line() {  # one_error_line EXPECTED_SUBSTRING COMMAND...: non-zero exit, one line
+  local want="$1"; shift
+  "$@" >"$T/out" 2>"$T/err"
+  local rc=$?
+  [ "$rc" -ne 0 ] && [ "$(wc -l <"$T/err")" -eq 1 ] && grep -q -- "$want" "$T/err" || {
+    echo "  rc=$rc stderr: $(cat "$T/err")"; return 1; }
+}
+json_keys() {  # json_keys FILE KEY...: the file is one JSON object with exactly these keys
+  python3 - "$@" <<'PY'
+import json, sys
+obj = json.load(open(sys.argv[1]))
+sys.exit(0 if list(obj.keys()) == sys.argv[2:] else 1)
+PY
+}
+
+for cmd in "" "sim" "sim inspect" "agent" "agent run" "eval" "baselines" "bench" "bench env" "bench eval"; do
+  # shellcheck disable=SC2086
+  check "--help for '$cmd'" "$W" $cmd --help >/dev/null
+done
+
+check "agent run shortest r2r" "$W" agent run --agent shortest --data "$D" --task r2r --split val_seen --out "$T/r2r.json" 2>/dev/null
+check "eval --json r2r" bash -c "'$W' eval --data '$D' --task r2r --split val_seen --preds '$T/r2r.json' --json > '$T/r2r_eval.json'"
+check "r2r json keys" json_keys "$T/r2r_eval.json" tl ne sr osr spl ndtw sdtw cls
+check "shortest scores SR 100" python3 -c "import json,sys; m=json.load(open('$T/r2r_eval.json')); sys.exit(0 if m['sr']==100 and m['spl']==100 else 1)"
+check "per-episode jsonl" bash -c "'$W' eval --data '$D' --task r2r --split val_seen --preds '$T/r2r.json' --per-episode '$T/ep.jsonl' >/dev/null && [ \$(wc -l < '$T/ep.jsonl') -eq \$(python3 -c \"import json; print(len(json.load(open('$T/r2r.json'))))\") ]"
+check "agent run random reverie" "$W" agent run --agent random --seed 3 --data "$D" --task reverie --split val_seen --out "$T/rev.json" 2>/dev/null
+check "eval --json reverie" bash -c "'$W' eval --data '$D' --task reverie --split val_seen --preds '$T/rev.json' --json > '$T/rev_eval.json'"
+check "reverie json keys" json_keys "$T/rev_eval.json" sr osr spl rgs rgspl tl
+check "sim inspect json" bash -c "'$W' sim inspect --data '$D' --scan tiny --viewpoint aaa --heading 0.1 --elevation 0.3 > '$T/inspect.json'"
+check "sim inspect keys" json_keys "$T/inspect.json" viewIndex heading elevation navigable candidates
+check "sim inspect snaps" python3 -c "import json,sys; s=json.load(open('$T/inspect.json')); sys.exit(0 if s['viewIndex']==24 and s['heading']==0 and s['navigable'][0]['viewpointId']=='aaa' else 1)"
+
+check "unknown agent" one_error_line "foo" "$W" agent run --agent foo --data "$D" --out "$T/x.json"
+check "unknown flag" one_error_line "bogus" "$W" eval --data "$D" --preds "$T/r2r.json" --bogus
+check "missing preds file" one_error_line "nope.json" "$W" eval --data "$D" --task r2r --split val_seen --preds "$T/nope.json"
+printf '[{"instr_id": "7_0", "trajectory": [["aaa", 0, 0]]}, ' > "$T/trunc.json"
+check "truncated preds file" one_error_line "trunc.json" "$W" eval --data "$D" --task r2r --split val_seen --preds "$T/trunc.json"
+check "unknown split" one_error_line "no such split" "$W" eval --data "$D" --task r2r --split val_unseen --preds "$T/r2r.json"
+check "bad data root" one_error_line "not a directory" "$W" baselines --data "$T/missing"
+check "unknown viewpoint" one_error_line "zzz" "$W" sim inspect --data "$D" --scan tiny --viewpoint zzz --heading 0 --elevation 0
+python3 - "$T/r2r.json" "$T/bad_edge.json" <<'PY'
+import json, sys
+preds = json.load(open(sys.argv[1]))
+preds[0]["trajectory"] = [["aaa", 0, 0], ["ccc", 0, 0]]  # aaa-ccc is no edge of scan tiny
+json.dump(preds, open(sys.argv[2], "w"))
+PY
+check "submission with a bad move" one_error_line "moves from 'aaa' to 'ccc'" "$W" eval --data "$D" --task r2r --split val_seen --preds "$T/bad_edge.json"
+check "writer leaves nothing on failure" bash -c "! '$W' agent run --agent shortest --data '$D' --task r2r --split val_seen --out '$T/no/such/dir/p.json' 2>/dev/null && [ ! -e '$T/no/such/dir/p.json' ]"
+
+echo "$passes passed, $failures failed"
+[ "$failures" -eq 0 ]
