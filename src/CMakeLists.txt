@@ -14,3 +14,9 @@ winnav_add_module(bench SOURCES bench/NaiveEnv.cpp bench/EnvBench.cpp bench/Eval
 target_compile_definitions(winnav_core PRIVATE
   WINNAV_DEFAULT_DATA_DIR="${WINNAV_DEFAULT_DATA_DIR}"
   WINNAV_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
+
+find_package(OpenCV REQUIRED COMPONENTS core imgproc imgcodecs features2d)
+winnav_add_module(world SOURCES world/House.cpp world/Camera.cpp world/Renderer.cpp
+                  world/PlanDrawing.cpp world/Instructions.cpp
+                  DEPS winnav_io ${OpenCV_LIBS})
+target_include_directories(winnav_world SYSTEM PRIVATE ${OpenCV_INCLUDE_DIRS})

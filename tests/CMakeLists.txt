@@ -38,6 +38,10 @@ winnav_add_test(sim winnav_sim sim/test_views.cpp sim/test_navigation.cpp sim/te
 winnav_add_test(sim_alloc winnav_sim sim/test_no_alloc.cpp)
 winnav_add_test(eval winnav_eval eval/test_metrics.cpp eval/test_submission.cpp eval/test_real_data.cpp)
 winnav_add_test(agents winnav_agents agents/test_agents.cpp)
+winnav_add_test(world winnav_world world/test_house.cpp world/test_renderer.cpp
+                world/test_instructions.cpp)
+target_include_directories(test_world SYSTEM PRIVATE ${OpenCV_INCLUDE_DIRS})
+target_link_libraries(test_world PRIVATE ${OpenCV_LIBS})
 
 # The command-line contract (shapes, JSON keys, one-line errors) on the checked-in tiny root.
 add_test(NAME Cli.Contract COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/test_cli.sh
