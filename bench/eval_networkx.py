@@ -56,7 +56,7 @@ def score(dist, pred, ref, margin=3.0):
     sr = float(ne < margin)
     osr = float(min(dist[p][goal] for p in pred) < margin)
     shortest = dist[ref[0]][goal]
-    spl = sr * shortest / max(tl, shortest) if max(tl, shortest) > 0 else sr
+    spl = sr * shortest / max(tl, shortest, 0.01)
     moves = [p for k, p in enumerate(pred) if k == 0 or p != pred[k - 1]]
     ndtw = math.exp(-dtw(dist, moves, ref) / (len(ref) * margin))
     pc = sum(math.exp(-min(dist[r][p] for p in moves) / margin) for r in ref) / len(ref)

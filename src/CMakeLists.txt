@@ -16,7 +16,13 @@ target_compile_definitions(winnav_core PRIVATE
   WINNAV_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
 
 find_package(OpenCV REQUIRED COMPONENTS core imgproc imgcodecs features2d)
-winnav_add_module(world SOURCES world/House.cpp world/Camera.cpp world/Renderer.cpp
+# The calibration asset is compiled in, so the generator runs where the real data is absent.
+file(READ ${CMAKE_SOURCE_DIR}/assets/world/mp3d_calibration.json WINNAV_CALIBRATION_JSON)
+configure_file(world/CalibrationAsset.cpp.in ${CMAKE_CURRENT_BINARY_DIR}/CalibrationAsset.cpp @ONLY)
+set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS
+             ${CMAKE_SOURCE_DIR}/assets/world/mp3d_calibration.json)
+winnav_add_module(world SOURCES world/House.cpp world/Camera.cpp world/Calibration.cpp
+                  ${CMAKE_CURRENT_BINARY_DIR}/CalibrationAsset.cpp world/Renderer.cpp
                   world/PlanDrawing.cpp world/Instructions.cpp
-                  DEPS winnav_io ${OpenCV_LIBS})
+                  DEPS winnav_graph ${OpenCV_LIBS})
 target_include_directories(winnav_world SYSTEM PRIVATE ${OpenCV_INCLUDE_DIRS})

@@ -35,7 +35,7 @@ int main(int argc, char** argv) {
   runCmd->add_option("--data", run.data, "dataset root (default ../shared/data/mp3d)");
   runCmd->add_option("--task", run.task, "r2r | reverie")->check(CLI::IsMember({"r2r", "reverie"}));
   runCmd->add_option("--split", run.split, "split name");
-  runCmd->add_option("--seed", run.seed, "random seed");
+  runCmd->add_option("--seed", run.seed, "random seed")->check(CLI::NonNegativeNumber);
   runCmd->add_option("--out", run.out, "submission file to write")->required();
   runCmd->callback([&] { agentRun(run); });
 
@@ -54,7 +54,7 @@ int main(int argc, char** argv) {
       "baselines", "Run every rule-based agent on R2R and REVERIE and print the metric tables");
   baseCmd->add_option("--data", base.data, "dataset root (default ../shared/data/mp3d)");
   baseCmd->add_option("--split", base.split, "split name");
-  baseCmd->add_option("--seed", base.seed, "random seed");
+  baseCmd->add_option("--seed", base.seed, "random seed")->check(CLI::NonNegativeNumber);
   baseCmd->add_flag("--json", base.json, "print JSON instead of tables");
   baseCmd->callback([&] { baselines(base); });
 

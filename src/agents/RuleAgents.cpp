@@ -35,19 +35,29 @@ std::vector<eval::Prediction> runRuleAgent(RuleAgent agent, const eval::TaskData
   constexpr int32_t kMaxRandomMoves = 8;
   sim::EnvConfig config;
   config.batchSize = batchSize;
-  // The shortest path of any episode has fewer hops than the largest scan has nodes.
-  int32_t longest = kMaxRandomMoves + 1;
-  for (int32_t s = 0; s < data.graphs.numScans(); ++s) {
-    longest = std::max(longest, data.graphs.graph(s).numNodes() + 1);
-  }
-  config.maxActions = longest;
+  config.maxActions = kMaxRandomMoves + 1;  // shortest: one multi-hop move, then stop
   sim::BatchEnv env(data.graphs, *data.tables, config);
+
+  // Where `shortest` goes: the reference goal; for REVERIE, when the reference path ends where
+  // the object is not visible (a few real items do), the goal viewpoint nearest the start.
+  auto shortestTarget = [&](const sim::Episode& ep) {
+    if (data.task != io::Task::kReverie || !data.objects || !ep.objId) return ep.goal;
+    const auto& goals = data.objects->goalNodes(ep.scanIndex, *ep.objId);
+    if (goals.empty() || std::binary_search(goals.begin(), goals.end(), ep.goal)) return ep.goal;
+    const graph::NavGraph& g = data.graphs.graph(ep.scanIndex);
+    graph::NodeId best = goals.front();
+    for (const graph::NodeId n : goals) {
+      if (g.distanceM(ep.start, n) < g.distanceM(ep.start, best)) best = n;
+    }
+    return best;
+  };
 
   std::vector<eval::Prediction> predictions(split.size());
   std::vector<const sim::Episode*> batch;
   std::vector<Rng> rngs;
-  std::vector<int32_t> movesLeft(static_cast<size_t>(batchSize)),
-      actions(static_cast<size_t>(batchSize));
+  std::vector<int32_t> movesLeft(static_cast<size_t>(batchSize));
+  std::vector<graph::NodeId> goals(static_cast<size_t>(batchSize)),
+      targets(static_cast<size_t>(batchSize));
   for (size_t first = 0; first < split.size(); first += static_cast<size_t>(batchSize)) {
     const size_t count = std::min(split.size() - first, static_cast<size_t>(batchSize));
     batch.clear();
@@ -58,21 +68,23 @@ std::vector<eval::Prediction> runRuleAgent(RuleAgent agent, const eval::TaskData
       movesLeft[i] = agent == RuleAgent::kRandom
                          ? static_cast<int32_t>(rngs[i].uniformInt(0, kMaxRandomMoves))
                          : 0;
+      goals[i] = agent == RuleAgent::kShortest ? shortestTarget(split[first + i]) : graph::kInvalidNode;
     }
     env.reset(batch);
     const sim::BatchObservation& obs = env.observation();
     while (!env.allDone()) {
       for (int32_t b = 0; b < batchSize; ++b) {
-        actions[b] = sim::kStopAction;
+        targets[b] = graph::kInvalidNode;  // stop
         if (!obs.active[b]) continue;
         if (agent == RuleAgent::kShortest) {
-          actions[b] = obs.teacherAction[b];
+          targets[b] = goals[b];  // reaching it in one multi-hop move; stops when there
         } else if (agent == RuleAgent::kRandom && movesLeft[b] > 0 && obs.numCandidates[b] > 0) {
-          actions[b] = static_cast<int32_t>(rngs[b].uniformInt(0, obs.numCandidates[b] - 1));
+          const auto c = rngs[b].uniformInt(0, obs.numCandidates[b] - 1);
+          targets[b] = obs.candNode[static_cast<size_t>(b) * obs.maxCandidates + c];
           --movesLeft[b];
         }
       }
-      env.step(actions.data());
+      env.stepTo(targets.data());
     }
     for (size_t i = 0; i < count; ++i) {
       const int32_t b = static_cast<int32_t>(i);

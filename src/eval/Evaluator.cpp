@@ -37,10 +37,19 @@ EvalReport evaluate(const sim::EpisodeSet& split, const graph::GraphSet& graphs,
                     const std::string& label) {
   const auto nodes = resolveSubmission(predictions, split, graphs, label);
   WINNAV_CHECK(split.size() > 0, label, ": the split has no episodes");
-  WINNAV_CHECK(split[0].hasReference(), label,
-               ": the split has no reference paths (a test split) and cannot be scored here");
   WINNAV_CHECK(split.task() == io::Task::kR2R || objects != nullptr, label,
                ": REVERIE scoring needs the BBox object index");
+  for (size_t i = 0; i < split.size(); ++i) {
+    const sim::Episode& ep = split[i];
+    WINNAV_CHECK(ep.hasReference(), label, ": instruction '", ep.instrId,
+                 "' has no reference path (a test split?) and cannot be scored");
+    if (split.task() != io::Task::kReverie) continue;
+    WINNAV_CHECK(ep.objId.has_value(), label, ": instruction '", ep.instrId,
+                 "' has no goal objId in the split file");
+    WINNAV_CHECK(!objects->goalNodes(ep.scanIndex, *ep.objId).empty(), label, ": instruction '",
+                 ep.instrId, "': goal object ", *ep.objId,
+                 " is visible from no viewpoint of its scan (REVERIE/BBox files)");
+  }
   EvalReport report;
   report.task = split.task();
   report.episodes.resize(split.size());
@@ -56,7 +65,7 @@ EvalReport evaluate(const sim::EpisodeSet& split, const graph::GraphSet& graphs,
     if (split.task() == io::Task::kR2R) {
       r.r2r = scoreR2R(g, nodes[index], ep.path);
     } else {
-      const int64_t goal = ep.objId.value_or(-1);
+      const int64_t goal = *ep.objId;
       r.reverie = scoreReverie(g, nodes[index], ep.path, objects->goalNodes(ep.scanIndex, goal),
                                predObj[index], goal);
     }

@@ -16,8 +16,8 @@ double pathLengthM(const graph::NavGraph& g, const std::vector<graph::NodeId>& p
 }
 
 double lengthWeight(double shortestM, double tlM) {
-  const double denom = std::max(tlM, shortestM);
-  return denom > 0 ? shortestM / denom : 1.0;  // a zero-length episode is perfectly efficient
+  // The 1 cm floor is HAMT's and REVERIE's: an episode whose goal is its start scores 0.
+  return shortestM / std::max({tlM, shortestM, 0.01});
 }
 
 }  // namespace

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 
+#include "winnav/core/Error.h"
 #include "winnav/io/Connectivity.h"
 #include "winnav/io/DatasetPaths.h"
 #include "winnav/io/ReverieObjects.h"
@@ -25,6 +26,9 @@ TaskData TaskData::load(const std::filesystem::path& root, io::Task task,
       scans.push_back(rec.scan);
     }
   }
+  WINNAV_CHECK(!records.empty(), data.episodesFile.string(), ": the split has no episodes");
+  WINNAV_CHECK(!scans.empty(), data.episodesFile.string(), ": entry 0: field 'scan': unknown scan '",
+               records.front().scan, "' (not in ", paths.scanList().string(), ")");
   data.graphs = graph::GraphSet::load(paths, scans);
   data.episodes =
       sim::EpisodeSet::resolve(std::move(records), task, data.episodesFile.string(), data.graphs);

@@ -55,6 +55,12 @@ int32_t GraphSet::maxDegree() const {
   return best;
 }
 
+int32_t GraphSet::maxPathHops() const {
+  int32_t best = 0;
+  for (const auto& g : graphs_) best = std::max(best, g.maxPathHops());
+  return best;
+}
+
 int64_t GraphSet::numNodes() const {
   int64_t total = 0;
   for (const auto& g : graphs_) total += g.numNodes();

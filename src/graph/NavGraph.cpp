@@ -65,10 +65,12 @@ NavGraph NavGraph::build(const io::ScanConnectivity& scan) {
   g.next_.assign(n * n, kInvalidNode);
   using Item = std::pair<double, NodeId>;
   std::vector<Item> heap;
+  std::vector<int32_t> hops(n, 0);
   for (size_t s = 0; s < n; ++s) {
     double* dist = g.distM_.data() + s * n;
     NodeId* pred = g.next_.data() + s * n;
     dist[s] = 0;
+    hops[s] = 0;
     heap.clear();
     heap.emplace_back(0.0, static_cast<NodeId>(s));
     while (!heap.empty()) {
@@ -82,6 +84,8 @@ NavGraph NavGraph::build(const io::ScanConnectivity& scan) {
         if (nd < dist[v]) {
           dist[v] = nd;
           pred[v] = u;
+          hops[v] = hops[u] + 1;  // u is final when popped
+          g.maxPathHops_ = std::max(g.maxPathHops_, hops[v]);
           heap.emplace_back(nd, v);
           std::push_heap(heap.begin(), heap.end(), std::greater<>());
         }

@@ -11,6 +11,11 @@ namespace winnav::io {
 Json readJsonFile(const std::filesystem::path& file) {
   std::ifstream in(file, std::ios::binary);
   WINNAV_CHECK(in.good(), file.string(), ": cannot open file");
+  std::error_code ec;
+  const auto bytes = std::filesystem::file_size(file, ec);
+  constexpr uintmax_t kMaxBytes = uintmax_t{1} << 30;  // the largest real file is ~4 MB
+  WINNAV_CHECK(ec || bytes <= kMaxBytes, file.string(), ": file is ", bytes,
+               " bytes, more than the 1 GiB a winnav JSON input may have");
   std::stringstream buffer;
   buffer << in.rdbuf();
   const std::string text = buffer.str();
@@ -23,6 +28,9 @@ Json readJsonFile(const std::filesystem::path& file) {
   } catch (const Json::exception& e) {
     // e.g. out_of_range for a number beyond double range (1e400).
     fail(file.string(), ": unreadable JSON value: ", e.what());
+  }
+  catch (const std::bad_alloc&) {
+    fail(file.string(), ": not enough memory to parse this file (", text.size(), " bytes)");
   }
 }
 
@@ -64,11 +72,18 @@ double asFiniteNumber(const Json& value, const JsonWhere& where) {
 }
 
 int64_t asInt(const Json& value, const JsonWhere& where) {
+  if (value.is_number_unsigned()) {
+    const uint64_t u = value.get<uint64_t>();
+    WINNAV_CHECK(u <= static_cast<uint64_t>(INT64_MAX), where.str(), ": integer out of range: ",
+                 describe(value));
+    return static_cast<int64_t>(u);
+  }
   if (value.is_number_integer()) return value.get<int64_t>();
   if (value.is_number_float()) {
     const double x = value.get<double>();
-    WINNAV_CHECK(std::isfinite(x) && std::floor(x) == x, where.str(), ": expected an integer, got ",
-                 describe(value));
+    constexpr double kLimit = 9.2e18;  // inside ±2^63, so the cast below is defined
+    WINNAV_CHECK(std::isfinite(x) && std::floor(x) == x && std::abs(x) < kLimit, where.str(),
+                 ": expected an integer, got ", describe(value));
     return static_cast<int64_t>(x);
   }
   fail(where.str(), ": expected an integer, got ", describe(value));

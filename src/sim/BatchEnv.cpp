@@ -37,8 +37,11 @@ BatchEnv::BatchEnv(const graph::GraphSet& graphs, const CandidateTable& tables,
   states_.assign(b, ViewState{});
   actionsTaken_.assign(b, 0);
   trajectories_.resize(b);
-  // Room for the whole action budget; multi-hop moves are rarely longer than a few hops.
-  for (auto& t : trajectories_) t.reserve(static_cast<size_t>(config_.maxActions) * 4 + 16);
+  // Room for the whole action budget even if every action is the longest multi-hop move, so
+  // that stepping never reallocates.
+  const size_t capacity =
+      static_cast<size_t>(config_.maxActions) * std::max(1, graphs.maxPathHops()) + 1;
+  for (auto& t : trajectories_) t.reserve(capacity);
   targets_.assign(b, graph::kInvalidNode);
 }
 
@@ -123,6 +126,15 @@ void BatchEnv::step(const int32_t* actions) {
 }
 
 void BatchEnv::stepTo(const graph::NodeId* targets) {
+  // Check every target before anything moves, so a bad one leaves the batch untouched.
+  for (int32_t b = 0; b < config_.batchSize; ++b) {
+    const graph::NodeId target = targets[b];
+    if (!obs_.active[b] || target == graph::kInvalidNode || target == states_[b].node) continue;
+    const graph::NavGraph& g = graphs_.graph(obs_.scanIndex[b]);
+    WINNAV_CHECK(
+        target >= 0 && target < g.numNodes() && std::isfinite(g.distanceM(states_[b].node, target)),
+        "env: item ", b, ": target node ", target, " is not reachable in scan '", g.scan(), "'");
+  }
   for (int32_t b = 0; b < config_.batchSize; ++b) {
     if (!obs_.active[b]) continue;
     const graph::NodeId target = targets[b];
@@ -132,9 +144,6 @@ void BatchEnv::stepTo(const graph::NodeId* targets) {
       continue;
     }
     const graph::NavGraph& g = graphs_.graph(obs_.scanIndex[b]);
-    WINNAV_CHECK(
-        target >= 0 && target < g.numNodes() && std::isfinite(g.distanceM(states_[b].node, target)),
-        "env: item ", b, ": target node ", target, " is not reachable in scan '", g.scan(), "'");
     while (states_[b].node != target) moveOneHop(b, g.nextHop(states_[b].node, target));
     if (actionsTaken_[b] >= config_.maxActions) obs_.active[b] = 0;
     refresh(b);

@@ -20,6 +20,9 @@ void CameraConfig::validate() const {
 }
 
 ViewState snapToView(graph::NodeId node, double headingRad, double elevationRad) {
+  WINNAV_CHECK(std::isfinite(headingRad) && std::isfinite(elevationRad),
+               "heading and elevation must be finite numbers, got heading ", headingRad,
+               ", elevation ", elevationRad);
   ViewState s;
   s.node = node;
   const double heading = wrapTwoPi(headingRad);

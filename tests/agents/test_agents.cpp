@@ -102,6 +102,16 @@ TEST(RuleAgentsRealData, ShortestIsPerfectOnReverieValUnseen) {
   EXPECT_NEAR(value(s, "spl"), 100, 1e-9);
 }
 
+TEST(RuleAgentsRealData, ShortestReachesAGoalViewpointOnReverieValSeen) {
+  // Three val_seen items end their reference path where the object is not visible; shortest
+  // goes to the nearest viewpoint that sees it instead, so it still succeeds everywhere.
+  WINNAV_REQUIRE_REAL_DATA(root);
+  const auto& d = realData(root, io::Task::kReverie, "val_seen");
+  const auto s = score(d, RuleAgent::kShortest);
+  EXPECT_DOUBLE_EQ(value(s, "sr"), 100);
+  EXPECT_DOUBLE_EQ(value(s, "rgs"), 100);
+}
+
 TEST(RuleAgentsRealData, RandomValidatesAndSplBelowSr) {
   WINNAV_REQUIRE_REAL_DATA(root);
   for (io::Task task : {io::Task::kR2R, io::Task::kReverie}) {

@@ -121,10 +121,11 @@ TEST_F(MetricsTest, StayingAtTheStart) {
   EXPECT_EQ(s.success, 0);
   // DTW([A], [A, B, C]) = 0 + 3 + 6.
   EXPECT_NEAR(s.ndtw, std::exp(-9.0 / 9.0), 1e-12);
-  // A start that is already the goal: success with SPL 1 (0/0 counts as efficient).
+  // A start that is already the goal: success, but SPL 0 (L* / max(TL, L*, 0.01) with L* = 0,
+  // as HAMT and the REVERIE evaluator compute it).
   const R2RScores here = scoreR2R(g, {C}, {C, C});
   EXPECT_EQ(here.success, 1);
-  EXPECT_DOUBLE_EQ(here.spl, 1);
+  EXPECT_DOUBLE_EQ(here.spl, 0);
   EXPECT_THROW(scoreR2R(g, {}, {A, B}), Error);
   EXPECT_THROW(scoreR2R(g, {A}, {}), Error);
 }

@@ -275,6 +275,37 @@ TEST_F(SubmissionTest, EvaluateReverie) {
   EXPECT_DOUBLE_EQ(value(atC, "rgs"), 0);
 }
 
+TEST_F(SubmissionTest, EvaluateRefusesEpisodesThatCannotBeScored) {
+  std::vector<io::ViewpointObjects> recs(1);
+  recs[0].scan = "metric";
+  recs[0].viewpoint = "E";
+  recs[0].objects = {{42, "vase", {3}, {}}};
+  const sim::ObjectIndex objects(graphs, recs);
+  // A REVERIE item whose goal object no viewpoint sees: every prediction would fail silently.
+  const sim::EpisodeSet unseen = sim::EpisodeSet::resolve({record(7, {"A", "B", "C"}, 1, 99)},
+                                                          io::Task::kReverie, "rev.json", graphs);
+  EXPECT_THAT(errorMessage([&] {
+                evaluate(unseen, graphs, {pred("7_99_0", {"A"}, 99)}, &objects, "p.json");
+              }),
+              AllOf(HasSubstr("p.json"), HasSubstr("'7_99_0'"), HasSubstr("visible from no")));
+  // A REVERIE item without objId: a predObjId of -1 must not score RGS 100.
+  io::EpisodeRecord noObj = record(7, {"A", "B", "C"}, 1);
+  noObj.id = "7_42";
+  const sim::EpisodeSet missing =
+      sim::EpisodeSet::resolve({noObj}, io::Task::kReverie, "rev.json", graphs);
+  EXPECT_THAT(errorMessage([&] {
+                evaluate(missing, graphs, {pred("7_42_0", {"A"}, -1)}, &objects, "p.json");
+              }),
+              HasSubstr("no goal objId"));
+  // A split that mixes scorable and test-style (start only) episodes.
+  const sim::EpisodeSet mixed = sim::EpisodeSet::resolve(
+      {record(7, {"A", "B", "C"}, 1), record(8, {"A"}, 1)}, io::Task::kR2R, "r2r.json", graphs);
+  EXPECT_THAT(errorMessage([&] {
+                evaluate(mixed, graphs, {pred("7_0", {"A"}), pred("8_0", {"A"})}, nullptr, "p.json");
+              }),
+              AllOf(HasSubstr("'8_0'"), HasSubstr("no reference path")));
+}
+
 TEST(TaskDataFiles, LoadsCheckedInDatasetRoot) {
   const TaskData r2r = TaskData::load(test::dataDir() / "good", io::Task::kR2R, "val_seen");
   EXPECT_EQ(r2r.graphs.numScans(), 1);

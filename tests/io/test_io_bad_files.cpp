@@ -300,6 +300,12 @@ TEST(JsonReader, AccessorsRejectWrongTypes) {
   EXPECT_THAT(errorMessage([&] { asNumberOrNumericString(Json("nan"), at); }),
               HasSubstr("expected a number"));
   EXPECT_THAT(errorMessage([&] { asFiniteNumber(Json(std::nan("")), at); }), HasSubstr("finite"));
+  // Integers beyond int64: no silent wrap-around (2^64 - 1 would become -1) and no undefined
+  // float-to-integer cast.
+  EXPECT_THAT(errorMessage([&] { asInt(Json::parse("18446744073709551615"), at); }),
+              HasSubstr("out of range"));
+  EXPECT_THAT(errorMessage([&] { asInt(Json(1e300), at); }), HasSubstr("expected an integer"));
+  EXPECT_EQ(asInt(Json::parse("9223372036854775807"), at), INT64_MAX);
   EXPECT_LE(describe(Json(std::string(200, 'x'))).size(), 60u);
 }
 

@@ -341,6 +341,26 @@ TEST(BatchEnvEquivalence, BatchedEqualsSingles) {
 namespace winnav::sim {
 namespace {
 
+TEST_F(BatchEnvTest, BadTargetLeavesTheWholeBatchUntouched) {
+  EnvConfig cfg;
+  cfg.batchSize = 2;
+  BatchEnv env(graphs, tables, cfg);
+  const Episode a = makeEpisode(g, {0, 1, 2}, 0.0), b = makeEpisode(g, {0, 6}, 0.0);
+  env.reset({&a, &b});
+  const std::vector<NodeId> targets{2, 7};  // item 1's target (isolated n7) is unreachable
+  EXPECT_THROW(env.stepTo(targets.data()), Error);
+  EXPECT_EQ(env.trajectory(0).size(), 1u);  // item 0 did not move either
+  EXPECT_EQ(env.actionsTaken(0), 0);
+  EXPECT_EQ(env.actionsTaken(1), 0);
+}
+
+TEST(ViewsTest, NonFiniteAnglesAreRejected) {
+  EXPECT_THROW(snapToView(0, std::nan(""), 0), Error);
+  EXPECT_THROW(snapToView(0, INFINITY, 0), Error);
+  EXPECT_THROW(snapToView(0, 0, -INFINITY), Error);
+  EXPECT_THROW(snapToView(0, 0, std::nan("")), Error);
+}
+
 TEST(CameraConfigTest, NarrowCameraThatLeavesGapsBetweenViewsIsRejected) {
   // A half field of view under 15° would leave a neighbour between two view headings that no
   // view sees: it could never be reached, and the teacher would stop short of the goal.

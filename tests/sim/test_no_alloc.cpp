@@ -85,3 +85,44 @@ TEST(BatchEnvAllocation, SteppingAllocatesNothing) {
 
 }  // namespace
 }  // namespace winnav::sim
+
+namespace winnav::sim {
+namespace {
+
+TEST(BatchEnvAllocation, LongestMultiHopMovesAllocateNothing) {
+  // A 41-node chain: every jump end to end is 40 hops, far beyond a few hops per action.
+  std::vector<test::NodeSpec> nodes;
+  std::vector<std::pair<int, int>> edges;
+  for (int k = 0; k <= 40; ++k) {
+    nodes.push_back({"c" + std::to_string(k), 0, 2.0 * k, 0});
+    if (k > 0) edges.emplace_back(k - 1, k);
+  }
+  std::vector<graph::NavGraph> built;
+  built.push_back(graph::NavGraph::build(test::makeScan("chain", nodes, edges)));
+  const graph::GraphSet graphs = graph::GraphSet::fromGraphs(std::move(built));
+  ASSERT_EQ(graphs.maxPathHops(), 40);
+  const CandidateTable tables(graphs);
+  EnvConfig cfg;
+  cfg.batchSize = 2;
+  cfg.maxActions = 15;
+  BatchEnv env(graphs, tables, cfg);
+  Episode ep;
+  ep.instrId = "c_0";
+  ep.path = {0, 40};
+  ep.start = 0;
+  ep.goal = 40;
+  env.reset({&ep, &ep});
+  std::vector<graph::NodeId> targets(2);
+  gAllocations = 0;
+  gCounting = true;
+  for (int a = 0; a < cfg.maxActions; ++a) {
+    targets[0] = targets[1] = a % 2 == 0 ? 40 : 0;
+    env.stepTo(targets.data());
+  }
+  gCounting = false;
+  EXPECT_EQ(gAllocations.load(), 0);
+  EXPECT_EQ(env.trajectory(0).size(), 1u + 15u * 40u);
+}
+
+}  // namespace
+}  // namespace winnav::sim

@@ -16,7 +16,7 @@ struct R2RScores {
   double neM = 0;            ///< navigation error d(p_last, goal)
   double success = 0;        ///< 1[NE < 3]
   double oracleSuccess = 0;  ///< 1[min_p d(p, goal) < 3]
-  double spl = 0;            ///< success · L*/max(TL, L*), L* = d(start, goal)
+  double spl = 0;            ///< success · L*/max(TL, L*, 0.01), L* = d(start, goal)
   double ndtw = 0;           ///< exp(−DTW(P, R)/(|R|·3)), P without consecutive repeats
   double sdtw = 0;           ///< success · nDTW
   double cls = 0;            ///< coverage weighted by length score

@@ -30,6 +30,8 @@ class GraphSet {
   int32_t require(const std::string& scan) const;
   /// Largest node degree over all scans (= most candidates any state can have).
   int32_t maxDegree() const;
+  /// Most edges on any shortest path over all scans.
+  int32_t maxPathHops() const;
   int64_t numNodes() const;
   int64_t numEdges() const;
   size_t memoryBytes() const;

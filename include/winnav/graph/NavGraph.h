@@ -39,6 +39,8 @@ class NavGraph {
   /// Number of undirected edges.
   int64_t numEdges() const { return static_cast<int64_t>(targets_.size()) / 2; }
   int32_t maxDegree() const { return maxDegree_; }
+  /// Most edges on any shortest path of this graph (an upper bound of one multi-hop move).
+  int32_t maxPathHops() const { return maxPathHops_; }
 
   /// Node of a viewpoint id, or nullopt when the id is not an included viewpoint of this scan.
   std::optional<NodeId> find(const std::string& viewpointId) const;
@@ -88,6 +90,7 @@ class NavGraph {
   std::vector<double> distM_;     // [N * N], row = source
   std::vector<NodeId> next_;      // [N * N], row = destination, column = current node
   int32_t maxDegree_ = 0;
+  int32_t maxPathHops_ = 0;
 };
 
 /// Euclidean distance between two points, metres.

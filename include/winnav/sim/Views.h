@@ -43,7 +43,7 @@ struct ViewState {
 
 /// The simulator's newEpisode with discretized views: heading wrapped to [0, 2π) and snapped to
 /// the nearest 30° step; elevation snapped to the nearest level (boundaries at ±15° belong to
-/// the horizon level).
+/// the horizon level). Throws Error for a NaN or infinite angle.
 ViewState snapToView(graph::NodeId node, double headingRad, double elevationRad);
 
 /// The simulator's discretized turn: headingSign < 0 / 0 / > 0 turns left / none / right by one
