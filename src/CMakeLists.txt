@@ -22,6 +22,7 @@ configure_file(world/CalibrationAsset.cpp.in ${CMAKE_CURRENT_BINARY_DIR}/Calibra
 set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS
              ${CMAKE_SOURCE_DIR}/assets/world/mp3d_calibration.json)
 winnav_add_module(world SOURCES world/House.cpp world/Camera.cpp world/Calibration.cpp
+                  world/HouseGenerator.cpp world/SceneGraph.cpp world/WorldDataset.cpp
                   ${CMAKE_CURRENT_BINARY_DIR}/CalibrationAsset.cpp world/Renderer.cpp
                   world/PlanDrawing.cpp world/Instructions.cpp
                   DEPS winnav_graph ${OpenCV_LIBS})

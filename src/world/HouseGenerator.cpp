@@ -57,8 +57,11 @@ std::array<uint8_t, 3> tint(Rng& rng, std::array<int, 3> base, int spread) {
 
 class Builder {
  public:
-  Builder(uint64_t seed, int32_t index, const GeneratorConfig& config, const RoomStatistics& cal)
-      : rng_(Rng::forItem(seed, static_cast<uint64_t>(index))), cal_(cal), config_(config) {
+  Builder(uint64_t seed, int32_t index, int32_t attempt, const GeneratorConfig& config,
+          const RoomStatistics& cal)
+      : rng_(Rng::forItem(seed, static_cast<uint64_t>(index) * 1000 + static_cast<uint64_t>(attempt))),
+        cal_(cal),
+        config_(config) {
     house_.scan = houseScanId(seed, index);
   }
 
@@ -81,6 +84,7 @@ class Builder {
       layoutFloor(f, std::max<int32_t>(perFloor[f], 2), floorLength, stairX0, stairNorth, length);
     }
     assignTypes();
+    fixDoorRooms();
     placeStairs();
     for (Room& r : house_.rooms) decorate(r);
     for (const Room& r : house_.rooms) furnish(r);
@@ -117,20 +121,27 @@ class Builder {
 
   // A door of width w on the shared horizontal wall y between x-ranges [a0,a1] and [b0,b1].
   void doorOnHorizontal(int32_t ra, int32_t rb, double y, double lo, double hi, double w) {
-    if (hi - lo < w + 0.4) return;
+    w = std::min(w, hi - lo - 0.4);  // narrow walls get narrower doors
+    if (w < 0.7) return;
     const double c = pick(rng_, lo + 0.2 + w / 2, hi - 0.2 - w / 2);
     addDoor(ra, rb, c - w / 2, y, c + w / 2, y);
   }
   void doorOnVertical(int32_t ra, int32_t rb, double x, double lo, double hi, double w) {
-    if (hi - lo < w + 0.4) return;
+    w = std::min(w, hi - lo - 0.4);
+    if (w < 0.7) return;
     const double c = pick(rng_, lo + 0.2 + w / 2, hi - 0.2 - w / 2);
     addDoor(ra, rb, x, c - w / 2, x, c + w / 2);
   }
 
   void layoutFloor(int32_t floor, int32_t numRooms, double& floorLength, double& stairX0,
                    bool stairNorth, double) {
-    const double hallDepth = pick(rng_, 1.4, 1.9);
-    const double northDepth = pick(rng_, 3.4, 5.0), southDepth = pick(rng_, 3.2, 4.8);
+    // All floors share one footprint: row depths are drawn once.
+    if (floor == 0) {
+      hallDepth_ = pick(rng_, 1.5, 1.9);
+      northDepth_ = pick(rng_, 3.4, 5.0);
+      southDepth_ = pick(rng_, 3.2, 4.8);
+    }
+    const double hallDepth = hallDepth_, northDepth = northDepth_, southDepth = southDepth_;
     // Main rooms along the hallway; some get an inner room behind them.
     int32_t numInner = 0;
     for (int32_t k = 0; k < numRooms / 4; ++k) numInner += rng_.uniform() < 0.7;
@@ -141,7 +152,8 @@ class Builder {
     numMain = std::max(numMain, 2);
     const bool hasStairs = house_.numFloors == 2;
     const int32_t slots = numMain + (hasStairs ? 1 : 0);
-    const int32_t northSlots = (slots + 1) / 2, southSlots = slots - northSlots;
+    int32_t northSlots = (slots + 1) / 2, southSlots = slots - northSlots;
+    if (hasStairs && !stairNorth && southSlots < 2) --northSlots, ++southSlots;  // never a row of stairs only
     std::vector<double> northW(static_cast<size_t>(northSlots)), southW(static_cast<size_t>(southSlots));
     for (auto& w : northW) w = pick(rng_, 2.8, 5.0);
     for (auto& w : southW) w = pick(rng_, 2.8, 5.0);
@@ -323,11 +335,52 @@ class Builder {
       if (r.floor == 0 && (r.type == "e" || r.type == "l") && front < 0) front = r.id;
     }
     if (front < 0) front = hallways_.front();
-    const Rect& fr = house_.rooms[front].rect;
-    doorOnVertical(front, -1, fr.x0, fr.y0, fr.y1, 1.0);
+    if (!frontDoor(front)) frontDoor(hallways_.front());
     // A hallway end becomes an entryway in some houses (entryways join hallways and stairs).
     if (rng_.uniform() < 0.5 && !endRooms_.empty() && house_.rooms[endRooms_.front()].floor == 0) {
       house_.rooms[endRooms_.front()].type = rng_.uniform() < 0.5 ? "e" : house_.rooms[endRooms_.front()].type;
+    }
+  }
+
+  // A door to the outside on an exterior wall of `room` (its first edge with no room beyond).
+  bool frontDoor(int32_t room) {
+    const Rect& r = house_.rooms[room].rect;
+    const int32_t floor = house_.rooms[room].floor;
+    auto outside = [&](double x, double y) {
+      for (const Room& other : house_.rooms) {
+        if (other.floor == floor && other.id != room && other.rect.contains(x, y)) return false;
+      }
+      return true;
+    };
+    const size_t before = house_.doors.size();
+    if (outside(r.x0 - 0.05, r.centerY()) && outside(r.x0 - 0.05, r.y0 + 0.6) && outside(r.x0 - 0.05, r.y1 - 0.6)) {
+      doorOnVertical(room, -1, r.x0, r.y0, r.y1, 1.0);
+    } else if (outside(r.x1 + 0.05, r.centerY()) && outside(r.x1 + 0.05, r.y0 + 0.6) && outside(r.x1 + 0.05, r.y1 - 0.6)) {
+      doorOnVertical(room, -1, r.x1, r.y0, r.y1, 1.0);
+    } else if (outside(r.centerX(), r.y0 - 0.05) && outside(r.x0 + 0.6, r.y0 - 0.05) && outside(r.x1 - 0.6, r.y0 - 0.05)) {
+      doorOnHorizontal(room, -1, r.y0, r.x0, r.x1, 1.0);
+    } else if (outside(r.centerX(), r.y1 + 0.05) && outside(r.x0 + 0.6, r.y1 + 0.05) && outside(r.x1 - 0.6, r.y1 + 0.05)) {
+      doorOnHorizontal(room, -1, r.y1, r.x0, r.x1, 1.0);
+    }
+    return house_.doors.size() > before;
+  }
+
+  // A door's second room is whatever lies on the far side of its opening (a wall can border
+  // two hallway rooms; the opening decides which one the door opens onto).
+  void fixDoorRooms() {
+    for (Door& d : house_.doors) {
+      const Rect& a = house_.rooms[d.roomA].rect;
+      double x = d.centerX(), y = d.centerY();
+      if (d.vertical()) {
+        x += std::abs(d.x0 - a.x0) < 1e-9 ? -0.05 : 0.05;
+      } else {
+        y += std::abs(d.y0 - a.y0) < 1e-9 ? -0.05 : 0.05;
+      }
+      int32_t other = -1;
+      for (const Room& r : house_.rooms) {
+        if (r.floor == d.floor && r.id != d.roomA && r.rect.contains(x, y)) other = r.id;
+      }
+      d.roomB = other;
     }
   }
 
@@ -342,10 +395,11 @@ class Builder {
     s.lowerRoom = stairRooms_[0];
     s.upperRoom = stairRooms_[1];
     const Rect& r = house_.rooms[s.lowerRoom].rect;
-    // A 1.1 m wide flight along the room's long side, away from the hallway door.
+    // A 1.1 m wide flight along the far wall, rising towards +x, with a landing of 1 m in
+    // front of its foot.
     const bool north = r.y0 >= 0;
-    s.rect = north ? Rect{r.x0 + 0.2, r.y1 - 1.2, r.x1 - 0.2, r.y1 - 0.1}
-                   : Rect{r.x0 + 0.2, r.y0 + 0.1, r.x1 - 0.2, r.y0 + 1.2};
+    s.rect = north ? Rect{r.x0 + 1.0, r.y1 - 1.2, r.x1 - 0.1, r.y1 - 0.1}
+                   : Rect{r.x0 + 1.0, r.y0 + 0.1, r.x1 - 0.1, r.y0 + 1.2};
     s.ascendsAlongX = true;
     house_.stairs.push_back(s);
   }
@@ -464,19 +518,19 @@ class Builder {
       place(r, "table", "kitchen table", 1.2, 0.8, 0, 0.75, M::kWood, {150, 110, 70}, false);
     } else if (t == "d") {
       place(r, "table", "dining table", 1.8, 1.0, 0, 0.75, M::kWood, {130, 90, 55}, false);
-      for (int k = 0; k < 2; ++k) place(r, "chair", "chair", 0.5, 0.5, 0, 0.95, M::kWood, {110, 80, 50}, false);
+      for (int k = 0; k < 2; ++k) place(r, "chair", "chair", 0.5, 0.5, 0, 0.95, M::kWood, {110, 80, 50}, false, false);
       wallThing("picture", "painting", 1.0, 1.3, 2.0, M::kScreen, {150, 90, 60});
     } else if (t == "l" || t == "f" || t == "n" || t == "v") {
       place(r, "sofa", "sofa", 2.0, 0.9, 0, 0.85, M::kFabric, {90, 100, 130}, true);
       place(r, "chair", "armchair", 0.9, 0.9, 0, 0.9, M::kFabric, {140, 80, 70}, false);
-      place(r, "table", "coffee table", 1.0, 0.6, 0, 0.45, M::kWood, {120, 85, 55}, false);
+      place(r, "table", "coffee table", 1.0, 0.6, 0, 0.45, M::kWood, {120, 85, 55}, false, false);
       place(r, "tv_monitor", "tv", 1.2, 0.3, 0.5, 1.2, M::kScreen, {30, 30, 35}, true);
       place(r, "plant", "plant", 0.5, 0.5, 0, 1.3, M::kPlant, {60, 130, 60}, true);
       place(r, "lighting", "lamp", 0.4, 0.4, 0, 1.6, M::kMetal, {230, 210, 150}, true);
       wallThing("window", "window", 1.2, 0.9, 2.1, M::kGlass, {170, 200, 230});
     } else if (t == "o") {
       place(r, "table", "desk", 1.4, 0.7, 0, 0.75, M::kWood, {140, 100, 60}, true);
-      place(r, "chair", "office chair", 0.6, 0.6, 0, 1.0, M::kFabric, {40, 40, 45}, false);
+      place(r, "chair", "office chair", 0.6, 0.6, 0, 1.0, M::kFabric, {40, 40, 45}, false, false);
       place(r, "shelving", "bookshelf", 1.0, 0.35, 0, 2.0, M::kWood, {110, 75, 45}, true);
       place(r, "plant", "plant", 0.4, 0.4, 0, 1.0, M::kPlant, {60, 130, 60}, true);
     } else if (t == "c") {
@@ -484,6 +538,8 @@ class Builder {
     } else if (t == "j" || t == "u") {
       place(r, "appliances", "washing machine", 0.65, 0.65, 0, 0.9, M::kMetal, {230, 230, 230}, true);
       place(r, "cabinet", "cabinet", 1.0, 0.5, 0, 1.0, M::kWood, {170, 150, 120}, true);
+    } else if (t == "s") {
+      wallThing("picture", "picture", 0.7, 1.3, 1.9, M::kScreen, {140, 110, 90});
     } else if (t == "h" || t == "e") {
       wallThing("picture", "picture", 0.7, 1.3, 1.9, M::kScreen, {120, 100, 150});
       place(r, "plant", "plant", 0.4, 0.4, 0, 1.1, M::kPlant, {60, 130, 60}, true);
@@ -493,7 +549,7 @@ class Builder {
       place(r, "cabinet", "cabinet", 1.0, 0.5, 0, 1.0, M::kWood, {170, 150, 120}, true);
     } else {
       place(r, "table", "table", 1.0, 0.7, 0, 0.75, M::kWood, {140, 100, 60}, false);
-      place(r, "chair", "chair", 0.5, 0.5, 0, 0.95, M::kWood, {110, 80, 50}, false);
+      place(r, "chair", "chair", 0.5, 0.5, 0, 0.95, M::kWood, {110, 80, 50}, false, false);
     }
     // Open door leaves flush against the wall beside each door of the room.
     for (const Door& d : house_.doors) {
@@ -534,14 +590,15 @@ class Builder {
   std::vector<Cell> cells_;
   std::vector<Neighbour> neighbours_;
   std::vector<int32_t> hallways_, stairRooms_, endRooms_;
+  double hallDepth_ = 1.6, northDepth_ = 4, southDepth_ = 4;
 };
 
 }  // namespace
 
-House generateHouse(uint64_t seed, int32_t index, const GeneratorConfig& config,
+House generateHouse(uint64_t seed, int32_t index, int32_t attempt, const GeneratorConfig& config,
                     const RoomStatistics& calibration) {
   config.validate();
-  Builder builder(seed, index, config, calibration);
+  Builder builder(seed, index, attempt, config, calibration);
   return builder.build();
 }
 

@@ -26,8 +26,10 @@ struct GeneratorConfig {
 /// Scan id of house `index` of a world generated with `seed` ("s<seed>h<index:03>").
 std::string houseScanId(uint64_t seed, int32_t index);
 
-/// Generates house `index` of the world seeded `seed`. Same arguments, same house.
-House generateHouse(uint64_t seed, int32_t index, const GeneratorConfig& config = {},
+/// Generates house `index` of the world seeded `seed`; `attempt` draws another house for the
+/// same slot (used when a draw fails a check). Same arguments, same house.
+House generateHouse(uint64_t seed, int32_t index, int32_t attempt = 0,
+                    const GeneratorConfig& config = {},
                     const RoomStatistics& calibration = matterportCalibration());
 
 }  // namespace winnav::world
