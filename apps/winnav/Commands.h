@@ -39,6 +39,43 @@ struct BenchOptions {
 void benchEnv(const BenchOptions& o);
 void benchEval(const BenchOptions& o);
 
+struct WorldGenerateOptions {
+  std::string out;
+  int32_t houses = 0;  ///< 0: the default benchmark (60 / 10 / 10)
+  uint64_t seed = 0;
+  bool render = false;
+};
+void worldGenerate(const WorldGenerateOptions& o);
+
+struct WorldRenderOptions {
+  std::string data, scan, viewpoint, out;
+  int32_t view = -1;  ///< -1: the whole panorama (3 rows of 12 views)
+  int32_t widthPx = 160, heightPx = 120;
+};
+void worldRender(const WorldRenderOptions& o);
+
+struct WorldPlanOptions {
+  std::string data, scan, out;
+  int64_t pathId = -1;
+};
+void worldPlan(const WorldPlanOptions& o);
+
+struct WorldCalibrateOptions {
+  std::string data, out;
+};
+void worldCalibrate(const WorldCalibrateOptions& o);
+
+struct WorldStatsOptions {
+  std::string data, compare;
+};
+void worldStats(const WorldStatsOptions& o);
+
+struct BenchWorldOptions {
+  int32_t houses = 10;
+  uint64_t seed = 0;
+};
+void benchWorld(const BenchWorldOptions& o);
+
 /// --data if given, else the shared Matterport3D data (../shared/data/mp3d); throws if neither.
 std::string resolveDataRoot(const std::string& given);
 

@@ -58,6 +58,47 @@ int main(int argc, char** argv) {
   baseCmd->add_flag("--json", base.json, "print JSON instead of tables");
   baseCmd->callback([&] { baselines(base); });
 
+  auto* worldCmd = app.add_subcommand("world", "The procedural world: generate, render, draw, compare");
+  worldCmd->require_subcommand(1);
+  WorldGenerateOptions gen;
+  auto* genCmd = worldCmd->add_subcommand("generate", "Generate a procedural world as a dataset root");
+  genCmd->add_option("--out", gen.out, "dataset root to write")->required();
+  genCmd->add_option("--houses", gen.houses, "number of houses (default: 60 train / 10 val_unseen / 10 test)")
+      ->check(CLI::Range(3, 999));
+  genCmd->add_option("--seed", gen.seed, "world seed")->check(CLI::NonNegativeNumber);
+  genCmd->add_flag("--render", gen.render, "also render every viewpoint's panorama to renders/");
+  genCmd->callback([&] { worldGenerate(gen); });
+  WorldRenderOptions ren;
+  auto* renCmd = worldCmd->add_subcommand("render", "Render a viewpoint's panorama or one view to PNG");
+  renCmd->add_option("--data", ren.data, "procedural dataset root")->required();
+  renCmd->add_option("--scan", ren.scan, "scan id")->required();
+  renCmd->add_option("--viewpoint", ren.viewpoint, "viewpoint id")->required();
+  renCmd->add_option("--out", ren.out, "PNG file")->required();
+  renCmd->add_option("--view", ren.view, "view index 0..35 (default: all 36 as a panorama)");
+  renCmd->add_option("--width", ren.widthPx, "pixels")->check(CLI::Range(8, 4096));
+  renCmd->add_option("--height", ren.heightPx, "pixels")->check(CLI::Range(6, 4096));
+  renCmd->callback([&] { worldRender(ren); });
+  WorldPlanOptions plan;
+  auto* planCmd = worldCmd->add_subcommand("plan", "Draw the top-down plan of a house to PNG");
+  planCmd->add_option("--data", plan.data, "procedural dataset root")->required();
+  planCmd->add_option("--scan", plan.scan, "scan id")->required();
+  planCmd->add_option("--out", plan.out, "PNG file")->required();
+  planCmd->add_option("--path-id", plan.pathId, "draw this R2R path");
+  planCmd->callback([&] { worldPlan(plan); });
+  WorldCalibrateOptions cal;
+  auto* calCmd = worldCmd->add_subcommand(
+      "calibrate", "Compute the room-type statistics of Matterport3D train scans (the generator's asset)");
+  calCmd->add_option("--data", cal.data, "Matterport3D dataset root (default ../shared/data/mp3d)");
+  calCmd->add_option("--out", cal.out, "JSON file to write")->required();
+  calCmd->callback([&] { worldCalibrate(cal); });
+  WorldStatsOptions stats;
+  auto* statsCmd = worldCmd->add_subcommand(
+      "stats", "Room types and adjacency of a world's train houses next to Matterport3D");
+  statsCmd->add_option("--data", stats.data, "dataset root")->required();
+  statsCmd->add_option("--compare", stats.compare,
+                       "reference dataset root (default: the embedded Matterport3D calibration)");
+  statsCmd->callback([&] { worldStats(stats); });
+
   auto* bench = app.add_subcommand("bench", "Benchmarks against reference implementations");
   bench->require_subcommand(1);
   BenchOptions benchOpts;
@@ -73,6 +114,12 @@ int main(int argc, char** argv) {
     const std::string which = name;
     cmd->callback([&, which] { which == "env" ? benchEnv(benchOpts) : benchEval(benchOpts); });
   }
+
+  BenchWorldOptions benchWorldOpts;
+  auto* benchWorldCmd = bench->add_subcommand("world", "Houses generated per second and views rendered per second");
+  benchWorldCmd->add_option("--houses", benchWorldOpts.houses, "houses to generate")->check(CLI::Range(1, 200));
+  benchWorldCmd->add_option("--seed", benchWorldOpts.seed, "world seed")->check(CLI::NonNegativeNumber);
+  benchWorldCmd->callback([&] { benchWorld(benchWorldOpts); });
 
   try {
     app.parse(argc, argv);

@@ -78,6 +78,25 @@ ScanConnectivity loadConnectivity(const std::filesystem::path& file) {
   return result;
 }
 
+void writeConnectivity(const ScanConnectivity& scan, const std::filesystem::path& file) {
+  Json doc = Json::array();
+  for (const ViewpointRecord& vp : scan.viewpoints) {
+    Json visible = Json::array(), unobstructed = Json::array();
+    for (const uint8_t v : vp.visible) visible.push_back(v != 0);
+    for (const uint8_t u : vp.unobstructed) unobstructed.push_back(u != 0);
+    doc.push_back({{"image_id", vp.id},
+                   {"pose", vp.pose},
+                   {"included", vp.included},
+                   {"visible", std::move(visible)},
+                   {"unobstructed", std::move(unobstructed)},
+                   {"height", vp.heightM}});
+  }
+  std::ofstream out(file);
+  WINNAV_CHECK(out.good(), file.string(), ": cannot open for writing");
+  out << doc.dump() << '\n';
+  WINNAV_CHECK(out.good(), file.string(), ": write failed");
+}
+
 std::vector<std::string> loadScanList(const std::filesystem::path& file) {
   std::ifstream in(file);
   WINNAV_CHECK(in.good(), file.string(), ": cannot open file");

@@ -30,7 +30,8 @@ struct TypeInfo {
 };
 constexpr TypeInfo kMainTypes[] = {
     {"b", 1}, {"a", 2}, {"o", 2}, {"k", 0}, {"l", 0}, {"d", 0}, {"f", 2}, {"n", 2},
-    {"j", 0}, {"t", 0}, {"z", 2}, {"u", 0}, {"r", 0}, {"v", 0}, {"w", 2}, {"g", 0}};
+    {"j", 0}, {"t", 0}, {"z", 2}, {"u", 0}, {"r", 0}, {"v", 0}, {"w", 2}, {"g", 0},
+    {"c", 2}, {"e", 0}, {"p", 0}, {"y", 1}, {"m", 2}, {"S", 2}};
 constexpr const char* kInnerTypes[] = {"a", "c", "t"};
 
 double pick(Rng& rng, double lo, double hi) { return lo + (hi - lo) * rng.uniform(); }
@@ -145,7 +146,7 @@ class Builder {
     // Main rooms along the hallway; some get an inner room behind them.
     int32_t numInner = 0;
     for (int32_t k = 0; k < numRooms / 4; ++k) numInner += rng_.uniform() < 0.7;
-    const bool splitHall = numRooms >= 8 && rng_.uniform() < 0.5;
+    const bool splitHall = numRooms >= 7 && rng_.uniform() < 0.75;
     const bool endRoom = numRooms >= 6 && rng_.uniform() < 0.5;
     int32_t numMain = numRooms - numInner - (splitHall ? 2 : 1) - (endRoom ? 1 : 0);
     if (house_.numFloors == 2) numMain += 0;  // the stair room is added separately
@@ -269,8 +270,9 @@ class Builder {
       if (cells_[i].isMain) mains.push_back(i);
     }
     // Essentials first: kitchen, living room and a bathroom downstairs, a bedroom somewhere.
-    std::vector<std::string> essentials{"k", "l", "a", "b"};
-    if (mains.size() >= 6) essentials.push_back("d");
+    std::vector<std::string> essentials{"k", "b", "a"};
+    if (mains.size() >= 5) essentials.push_back("l");
+    if (mains.size() >= 8) essentials.push_back("d");
     if (mains.size() >= 7) essentials.push_back("b");
     std::vector<size_t> order = mains;
     for (size_t i = order.size(); i > 1; --i) std::swap(order[i - 1], order[static_cast<size_t>(rng_.uniformInt(0, static_cast<int64_t>(i) - 1))]);
@@ -301,6 +303,8 @@ class Builder {
                                       std::string(info.code) == "d" || std::string(info.code) == "g")) {
           count *= 0.05;
         }
+        // Many bathrooms are en-suite (inner rooms), so fewer open onto hallways.
+        if (std::string(info.code) == "a") count *= 0.6;
         w.push_back(count + 0.5);
       }
       room.type = kMainTypes[weightedIndex(rng_, w)].code;
@@ -326,20 +330,26 @@ class Builder {
       const double p = std::clamp(pair / viaHall, 0.03, 0.9);
       if (rng_.uniform() < p) {
         const double lo = std::max(a.rect.y0, b.rect.y0), hi = std::min(a.rect.y1, b.rect.y1);
+        const size_t before = house_.doors.size();
         doorOnVertical(n.a, n.b, n.x, lo, hi, 0.9);
+        // Open-plan living spaces often reach the hallway only through their neighbour.
+        const auto openPlan = [](const std::string& t) { return t == "k" || t == "d" || t == "l" || t == "f" || t == "n"; };
+        if (house_.doors.size() > before && openPlan(b.type) && rng_.uniform() < 0.6) dropHallDoor(n.b, n.a);
       }
     }
-    // Front door: the entryway if there is one, else the end room or a ground-floor hallway.
+    // A ground-floor room closing the hallway becomes the entryway in most houses.
+    if (!endRooms_.empty() && house_.rooms[endRooms_.front()].floor == 0 && rng_.uniform() < 0.7) {
+      house_.rooms[endRooms_.front()].type = "e";
+    }
+    // Front door: the entryway if there is one, else a living room or a ground-floor hallway.
     int32_t front = -1;
-    for (const Room& r : house_.rooms) {
-      if (r.floor == 0 && (r.type == "e" || r.type == "l") && front < 0) front = r.id;
+    for (const char* t : {"e", "l"}) {
+      for (const Room& r : house_.rooms) {
+        if (front < 0 && r.floor == 0 && r.type == t) front = r.id;
+      }
     }
     if (front < 0) front = hallways_.front();
     if (!frontDoor(front)) frontDoor(hallways_.front());
-    // A hallway end becomes an entryway in some houses (entryways join hallways and stairs).
-    if (rng_.uniform() < 0.5 && !endRooms_.empty() && house_.rooms[endRooms_.front()].floor == 0) {
-      house_.rooms[endRooms_.front()].type = rng_.uniform() < 0.5 ? "e" : house_.rooms[endRooms_.front()].type;
-    }
   }
 
   // A door to the outside on an exterior wall of `room` (its first edge with no room beyond).
@@ -382,6 +392,22 @@ class Builder {
       }
       d.roomB = other;
     }
+  }
+
+  // Removes `room`'s door to a hallway, if `via` keeps one of its own.
+  void dropHallDoor(int32_t room, int32_t via) {
+    auto hallDoor = [&](int32_t r) {
+      for (size_t i = 0; i < house_.doors.size(); ++i) {
+        const Door& d = house_.doors[i];
+        const int32_t other = d.roomA == r ? d.roomB : d.roomB == r ? d.roomA : -2;
+        if (other >= 0 && house_.rooms[other].type == "h") return static_cast<int64_t>(i);
+      }
+      return int64_t{-1};
+    };
+    const int64_t mine = hallDoor(room);
+    if (mine < 0 || hallDoor(via) < 0) return;
+    house_.doors.erase(house_.doors.begin() + mine);
+    for (size_t i = 0; i < house_.doors.size(); ++i) house_.doors[i].id = static_cast<int32_t>(i);
   }
 
   int64_t roomCount(const std::string& code) const {

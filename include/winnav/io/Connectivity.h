@@ -35,6 +35,10 @@ struct ScanConnectivity {
 /// asymmetric `unobstructed`.
 ScanConnectivity loadConnectivity(const std::filesystem::path& file);
 
+/// Writes a scan in the Matterport3D connectivity format (one JSON list). Throws Error naming
+/// the file when it cannot be written.
+void writeConnectivity(const ScanConnectivity& scan, const std::filesystem::path& file);
+
 /// Reads `scans.txt`: one scan id per line (blank lines ignored). Throws on duplicates.
 std::vector<std::string> loadScanList(const std::filesystem::path& file);
 
