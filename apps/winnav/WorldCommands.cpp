@@ -1,4 +1,6 @@
 // `winnav world ...` and `winnav bench world`: the procedural world from the command line.
+#include <unistd.h>
+
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
@@ -47,6 +49,12 @@ size_t viewpointIndex(const LoadedScan& s, const std::string& viewpoint) {
 }
 
 void progressBar(const char* what, int32_t done, int32_t total) {
+  if (!isatty(fileno(stderr))) {  // a log file gets a line per quarter, not a redrawn bar
+    if (done == total || (4 * done / total) != (4 * (done - 1) / total)) {
+      std::fprintf(stderr, "%s: %d/%d\n", what, done, total);
+    }
+    return;
+  }
   const int width = 30;
   const int filled = total > 0 ? width * done / total : width;
   std::fprintf(stderr, "\r%s [%s%s] %d/%d", what, std::string(static_cast<size_t>(filled), '#').c_str(),
@@ -202,6 +210,11 @@ void benchWorld(const BenchWorldOptions& o) {
               o.houses, genS, o.houses / genS);
   // Views per second at 160x120 on 1 and 2 threads.
   std::vector<world::ViewImage> views;
+  {  // warm-up: first-touch of buffers and textures is not rendering speed
+    const world::Renderer renderer(houses.front().first, world::RenderConfig{});
+    const auto& vp = houses.front().second.viewpoints.front();
+    for (int k = 0; k < 3; ++k) renderer.renderPanorama(vp.x, vp.y, vp.z, views);
+  }
   double perThread[3] = {0, 0, 0};
   for (const int32_t threads : {1, 2}) {
     world::RenderConfig rc;
@@ -218,8 +231,9 @@ void benchWorld(const BenchWorldOptions& o) {
     }
     perThread[threads] = static_cast<double>(rendered) / secondsSince(t1);
   }
-  std::printf("renderer 160x120 RGB-D: %.0f views/s on 1 thread, %.0f views/s on 2 threads (%.2fx)\n",
-              perThread[1], perThread[2], perThread[2] / perThread[1]);
+  std::printf("renderer 160x120 RGB-D: %.0f views/s on 1 thread, %.0f views/s on 2 threads "
+              "(%.0f per core, %.2fx)\n",
+              perThread[1], perThread[2], perThread[2] / 2, perThread[2] / perThread[1]);
   const double perHouse = static_cast<double>(viewpoints) / o.houses;
   const double all = perHouse * 80 * 36;
   std::printf("default benchmark (80 houses, ~%.0f viewpoints each): %.0f views -> %.0f s to render on 2 threads\n",

@@ -90,11 +90,18 @@ struct HouseOutput {
   std::map<std::string, std::vector<ReverieEpisode>> reverie;
 };
 
-std::vector<PathStep> stepsOf(const Scene& scene, const std::vector<graph::NodeId>& path) {
+std::vector<PathStep> stepsOf(const House& house, const Scene& scene,
+                              const std::vector<graph::NodeId>& path) {
   std::vector<PathStep> steps;
   for (const graph::NodeId n : path) {
     const SceneViewpoint& v = scene.viewpoints[n];
-    steps.push_back({v.x, v.y, v.z, v.room});
+    int32_t room = v.room;
+    // Two hallway rooms in a row are one hallway to a person giving directions.
+    if (!steps.empty() && house.rooms[steps.back().room].type == house.rooms[room].type &&
+        house.rooms[steps.back().room].floor == house.rooms[room].floor) {
+      room = steps.back().room;
+    }
+    steps.push_back({v.x, v.y, v.z, room});
   }
   return steps;
 }
@@ -127,7 +134,7 @@ void sampleR2R(const HouseOutput& out, const graph::NavGraph& g, int32_t count, 
     ep.path = path;
     ep.headingRad = rng.uniform() * kTwoPi;
     ep.distanceM = g.distanceM(s, t);
-    ep.instructions = texts(describePath(out.house, stepsOf(out.scene, path), ep.headingRad, 3, rng));
+    ep.instructions = texts(describePath(out.house, stepsOf(out.house, out.scene, path), ep.headingRad, 3, rng));
     episodes.push_back(std::move(ep));
   }
 }
@@ -285,7 +292,8 @@ WorldSummary generateWorld(const std::filesystem::path& root, const WorldConfig&
     for (size_t v = 0; v < h.scene.viewpoints.size(); ++v) {
       const SceneViewpoint& vp = h.scene.viewpoints[v];
       const Room& room = h.house.rooms[static_cast<size_t>(vp.room)];
-      const int index = labelInfo()["label2index"].value(room.type, 24);
+      static const Json labelIndex = labelInfo()["label2index"];
+      const int index = labelIndex.value(room.type, 24);
       labels[vp.id] = {{"name", vp.id},
                        {"panorama_index", std::to_string(v)},
                        {"region_index", std::to_string(vp.room)},

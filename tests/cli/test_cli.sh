@@ -28,7 +28,8 @@ sys.exit(0 if list(obj.keys()) == sys.argv[2:] else 1)
 PY
 }
 
-for cmd in "" "sim" "sim inspect" "agent" "agent run" "eval" "baselines" "bench" "bench env" "bench eval"; do
+for cmd in "" "sim" "sim inspect" "agent" "agent run" "eval" "baselines" "bench" "bench env" "bench eval" \
+           "bench world" "world" "world generate" "world render" "world plan" "world stats" "world calibrate"; do
   # shellcheck disable=SC2086
   check "--help for '$cmd'" "$W" $cmd --help >/dev/null
 done
@@ -61,6 +62,24 @@ json.dump(preds, open(sys.argv[2], "w"))
 PY
 check "submission with a bad move" one_error_line "moves from 'aaa' to 'ccc'" "$W" eval --data "$D" --task r2r --split val_seen --preds "$T/bad_edge.json"
 check "writer leaves nothing on failure" bash -c "! '$W' agent run --agent shortest --data '$D' --task r2r --split val_seen --out '$T/no/such/dir/p.json' 2>/dev/null && [ ! -e '$T/no/such/dir/p.json' ]"
+
+# The procedural world: generate a small one, then every foundation command runs on it.
+check "world generate" bash -c "'$W' world generate --out '$T/world' --houses 4 --seed 2 > '$T/gen.txt' 2>&1"
+check "world layout" test -f "$T/world/connectivity/scans.txt" -a -f "$T/world/R2R/R2R_val_unseen.json" -a -f "$T/world/REVERIE/objpos.json" -a -f "$T/world/regions/vp2room_label.json" -a -f "$T/world/world.json"
+check "world stats" bash -c "'$W' world stats --data '$T/world' | grep -q 'Jensen-Shannon'"
+SCAN=$(head -1 "$T/world/connectivity/scans.txt")
+VP=$(python3 -c "import json; print(json.load(open('$T/world/connectivity/${SCAN}_connectivity.json'))[0]['image_id'])")
+PID=$(python3 -c "import json; print([e['path_id'] for e in json.load(open('$T/world/R2R/R2R_train.json')) if e['scan'] == '$SCAN'][0])")
+check "world plan with a path" bash -c "'$W' world plan --data '$T/world' --scan $SCAN --path-id $PID --out '$T/plan.png' >/dev/null 2>&1 && python3 -c \"import sys; sys.exit(0 if open('$T/plan.png','rb').read(8) == b'\\x89PNG\\r\\n\\x1a\\n' else 1)\""
+check "world render panorama" bash -c "'$W' world render --data '$T/world' --scan $SCAN --viewpoint $VP --out '$T/pano.png' 2>/dev/null && test -s '$T/pano.png'"
+check "world render one view" bash -c "'$W' world render --data '$T/world' --scan $SCAN --viewpoint $VP --view 13 --out '$T/view.png' 2>/dev/null && test -s '$T/view.png'"
+check "baselines on the world" bash -c "'$W' baselines --data '$T/world' --json 2>/dev/null | python3 -c \"import json,sys; d=json.load(sys.stdin); sys.exit(0 if d['r2r']['shortest']['sr']==100 and d['reverie']['shortest']['sr']==100 else 1)\""
+check "sim inspect on the world" bash -c "'$W' sim inspect --data '$T/world' --scan $SCAN --viewpoint $VP --heading 0 --elevation 0 > /dev/null"
+check "world render unknown viewpoint" one_error_line "zzz" "$W" world render --data "$T/world" --scan "$SCAN" --viewpoint zzz --out "$T/x.png"
+check "world plan unknown path" one_error_line "no R2R path" "$W" world plan --data "$T/world" --scan "$SCAN" --path-id 987654 --out "$T/x.png"
+mkdir -p "$T/mine" && echo keep > "$T/mine/notes.txt"
+check "world generate refuses a foreign folder" one_error_line "refusing" "$W" world generate --out "$T/mine" --houses 3
+check "foreign file kept" grep -q keep "$T/mine/notes.txt"
 
 echo "$passes passed, $failures failed"
 [ "$failures" -eq 0 ]
