@@ -1,5 +1,5 @@
 cmake_minimum_required(VERSION 3.22)
-project(winnav VERSION 0.1.0 LANGUAGES CXX)
+project(winnav VERSION 0.1.0 LANGUAGES C CXX)
 
 set(CMAKE_CXX_STANDARD 17)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
@@ -13,6 +13,8 @@ find_package(Threads REQUIRED)
 find_package(nlohmann_json 3.10 REQUIRED)
 find_package(CLI11 REQUIRED)
 find_package(spdlog REQUIRED)
+find_package(OpenCV REQUIRED COMPONENTS core imgproc imgcodecs features2d)
+find_package(HDF5 REQUIRED COMPONENTS C)
 
 # Default location of the shared real data (tests skip when it is absent).
 set(WINNAV_DEFAULT_DATA_DIR "${CMAKE_SOURCE_DIR}/../shared/data" CACHE PATH
@@ -37,9 +39,13 @@ function(winnav_add_module name)
 endfunction()
 
 add_subdirectory(src)
-add_subdirectory(apps/winnav)
 
 if(WINNAV_BUILD_TESTS)
   enable_testing()
   add_subdirectory(tests)
 endif()
+# LibTorch targets (models/, train/) and their tests.
+if(EXISTS ${CMAKE_SOURCE_DIR}/cmake/torch_modules.cmake)
+  include(cmake/torch_modules.cmake)
+endif()
+add_subdirectory(apps/winnav)

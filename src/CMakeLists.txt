@@ -15,7 +15,6 @@ target_compile_definitions(winnav_core PRIVATE
   WINNAV_DEFAULT_DATA_DIR="${WINNAV_DEFAULT_DATA_DIR}"
   WINNAV_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
 
-find_package(OpenCV REQUIRED COMPONENTS core imgproc imgcodecs features2d)
 # The calibration asset is compiled in, so the generator runs where the real data is absent.
 file(READ ${CMAKE_SOURCE_DIR}/assets/world/mp3d_calibration.json WINNAV_CALIBRATION_JSON)
 configure_file(world/CalibrationAsset.cpp.in ${CMAKE_CURRENT_BINARY_DIR}/CalibrationAsset.cpp @ONLY)
@@ -27,3 +26,7 @@ winnav_add_module(world SOURCES world/House.cpp world/Camera.cpp world/Calibrati
                   world/PlanDrawing.cpp world/Instructions.cpp
                   DEPS winnav_graph ${OpenCV_LIBS})
 target_include_directories(winnav_world SYSTEM PRIVATE ${OpenCV_INCLUDE_DIRS})
+
+winnav_add_module(features SOURCES features/FeatureStore.cpp features/SemanticSensor.cpp
+                  DEPS winnav_world ${HDF5_C_LIBRARIES})
+target_include_directories(winnav_features SYSTEM PUBLIC ${HDF5_C_INCLUDE_DIRS})

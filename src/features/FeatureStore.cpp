@@ -1,0 +1,326 @@
+#include "winnav/features/FeatureStore.h"
+
+#include <hdf5.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstring>
+#include <fstream>
+#include <sstream>
+
+#include "winnav/core/Error.h"
+
+namespace winnav::features {
+
+InMemoryStore::InMemoryStore(int32_t dim, std::string source) : dim_(dim), source_(std::move(source)) {
+  WINNAV_CHECK(dim > 0 && dim <= (1 << 20), source_, ": feature size must be 1..2^20, got ", dim);
+}
+
+void InMemoryStore::put(const std::string& key, const std::vector<float>& values,
+                        const std::vector<float>& depthM) {
+  const size_t n = static_cast<size_t>(kNumViews) * dim_;
+  WINNAV_CHECK(values.size() == n, source_, ": key '", key, "': expected 36 x ", dim_, " = ", n,
+               " values, got ", values.size());
+  WINNAV_CHECK(depthM.empty() || depthM.size() == static_cast<size_t>(kNumViews), source_,
+               ": key '", key, "': depth summary must have 36 values, got ", depthM.size());
+  for (size_t i = 0; i < values.size(); ++i) {
+    WINNAV_CHECK(std::isfinite(values[i]), source_, ": key '", key, "': feature [", i / dim_,
+                 ", ", i % dim_, "] is ", values[i]);
+  }
+  for (size_t i = 0; i < depthM.size(); ++i) {
+    WINNAV_CHECK(std::isfinite(depthM[i]) && depthM[i] >= 0, source_, ": key '", key,
+                 "': depth [", i, "] is ", depthM[i]);
+  }
+  auto it = index_.find(key);
+  size_t offset = 0;
+  if (it == index_.end()) {
+    offset = values_.size() / n;
+    values_.insert(values_.end(), values.begin(), values.end());
+    depth_.resize(depth_.size() + kNumViews, 0.f);
+    index_.emplace(key, Entry{offset, !depthM.empty()});
+  } else {
+    offset = it->second.offset;
+    std::copy(values.begin(), values.end(), values_.begin() + static_cast<std::ptrdiff_t>(offset * n));
+    it->second.hasDepth = !depthM.empty();
+  }
+  if (!depthM.empty()) {
+    std::copy(depthM.begin(), depthM.end(), depth_.begin() + static_cast<std::ptrdiff_t>(offset * kNumViews));
+  }
+}
+
+const float* InMemoryStore::features(const std::string& key) const {
+  const auto it = index_.find(key);
+  WINNAV_CHECK(it != index_.end(), source_, ": no features for key '", key, "'");
+  return values_.data() + it->second.offset * static_cast<size_t>(kNumViews) * dim_;
+}
+
+const float* InMemoryStore::depthM(const std::string& key) const {
+  const auto it = index_.find(key);
+  WINNAV_CHECK(it != index_.end(), source_, ": no features for key '", key, "'");
+  return it->second.hasDepth ? depth_.data() + it->second.offset * kNumViews : nullptr;
+}
+
+std::vector<std::string> InMemoryStore::keys() const {
+  std::vector<std::string> out;
+  out.reserve(index_.size());
+  for (const auto& kv : index_) out.push_back(kv.first);
+  std::sort(out.begin(), out.end());
+  return out;
+}
+
+namespace {
+
+// RAII for HDF5 handles.
+class Handle {
+ public:
+  Handle(hid_t id, herr_t (*close)(hid_t)) : id_(id), close_(close) {}
+  ~Handle() {
+    if (id_ >= 0) close_(id_);
+  }
+  Handle(const Handle&) = delete;
+  Handle& operator=(const Handle&) = delete;
+  hid_t get() const { return id_; }
+  bool ok() const { return id_ >= 0; }
+
+ private:
+  hid_t id_;
+  herr_t (*close_)(hid_t);
+};
+
+void quietHdf5() { H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr); }
+
+std::vector<std::string> datasetNames(hid_t group) {
+  std::vector<std::string> names;
+  H5Literate(
+      group, H5_INDEX_NAME, H5_ITER_INC, nullptr,
+      [](hid_t g, const char* name, const H5L_info_t*, void* data) -> herr_t {
+        H5O_info_t info;
+        if (H5Oget_info_by_name(g, name, &info, H5P_DEFAULT) >= 0 && info.type == H5O_TYPE_DATASET) {
+          static_cast<std::vector<std::string>*>(data)->push_back(name);
+        }
+        return 0;
+      },
+      &names);
+  return names;
+}
+
+// Reads a float dataset of rank `rank` into out; returns its dims.
+std::vector<hsize_t> readFloats(hid_t parent, const std::string& name, const std::string& file,
+                                std::vector<float>& out) {
+  Handle ds(H5Dopen2(parent, name.c_str(), H5P_DEFAULT), H5Dclose);
+  WINNAV_CHECK(ds.ok(), file, ": key '", name, "': cannot open dataset");
+  Handle type(H5Dget_type(ds.get()), H5Tclose);
+  WINNAV_CHECK(H5Tget_class(type.get()) == H5T_FLOAT, file, ": key '", name,
+               "': dataset is not floating point");
+  Handle space(H5Dget_space(ds.get()), H5Sclose);
+  const int rank = H5Sget_simple_extent_ndims(space.get());
+  WINNAV_CHECK(rank >= 1 && rank <= 2, file, ": key '", name, "': rank ", rank, " (expected [36, D])");
+  std::vector<hsize_t> dims(static_cast<size_t>(rank));
+  H5Sget_simple_extent_dims(space.get(), dims.data(), nullptr);
+  size_t count = 1;
+  for (hsize_t d : dims) count *= d;
+  out.resize(count);
+  // HDF5 converts float64 files to float32 on read.
+  WINNAV_CHECK(H5Dread(ds.get(), H5T_NATIVE_FLOAT, H5S_ALL, H5S_ALL, H5P_DEFAULT, out.data()) >= 0,
+               file, ": key '", name, "': read failed (truncated file?)");
+  return dims;
+}
+
+void writeFloats(hid_t parent, const std::string& name, const float* data,
+                 const std::vector<hsize_t>& dims, const std::string& file) {
+  Handle space(H5Screate_simple(static_cast<int>(dims.size()), dims.data(), nullptr), H5Sclose);
+  Handle ds(H5Dcreate2(parent, name.c_str(), H5T_IEEE_F32LE, space.get(), H5P_DEFAULT, H5P_DEFAULT,
+                       H5P_DEFAULT),
+            H5Dclose);
+  WINNAV_CHECK(ds.ok(), file, ": key '", name, "': cannot create dataset");
+  WINNAV_CHECK(H5Dwrite(ds.get(), H5T_NATIVE_FLOAT, H5S_ALL, H5S_ALL, H5P_DEFAULT, data) >= 0, file,
+               ": key '", name, "': write failed");
+}
+
+const char kBase64[] = "ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789+/";
+
+std::string base64Encode(const uint8_t* data, size_t n) {
+  std::string out;
+  out.reserve((n + 2) / 3 * 4);
+  for (size_t i = 0; i < n; i += 3) {
+    const uint32_t v = (uint32_t{data[i]} << 16) | (i + 1 < n ? uint32_t{data[i + 1]} << 8 : 0) |
+                       (i + 2 < n ? uint32_t{data[i + 2]} : 0);
+    out += kBase64[(v >> 18) & 63];
+    out += kBase64[(v >> 12) & 63];
+    out += i + 1 < n ? kBase64[(v >> 6) & 63] : '=';
+    out += i + 2 < n ? kBase64[v & 63] : '=';
+  }
+  return out;
+}
+
+bool base64Decode(const std::string& text, std::vector<uint8_t>& out) {
+  int8_t table[256];
+  std::memset(table, -1, sizeof table);
+  for (int i = 0; i < 64; ++i) table[static_cast<uint8_t>(kBase64[i])] = static_cast<int8_t>(i);
+  out.clear();
+  uint32_t buffer = 0;
+  int bits = 0;
+  for (const char c : text) {
+    if (c == '=') break;
+    const int8_t v = table[static_cast<uint8_t>(c)];
+    if (v < 0) return false;
+    buffer = (buffer << 6) | static_cast<uint32_t>(v);
+    bits += 6;
+    if (bits >= 8) {
+      bits -= 8;
+      out.push_back(static_cast<uint8_t>((buffer >> bits) & 0xFF));
+    }
+  }
+  return true;
+}
+
+std::string extensionOf(const std::filesystem::path& file) {
+  std::string ext = file.extension().string();
+  std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char c) { return std::tolower(c); });
+  return ext;
+}
+
+}  // namespace
+
+std::unique_ptr<InMemoryStore> loadHdf5(const std::filesystem::path& path) {
+  quietHdf5();
+  const std::string file = path.string();
+  std::error_code ec;
+  WINNAV_CHECK(std::filesystem::is_regular_file(path, ec), file, ": cannot open file");
+  WINNAV_CHECK(H5Fis_hdf5(file.c_str()) > 0, file, ": not an HDF5 file (or truncated)");
+  Handle h5(H5Fopen(file.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT), H5Fclose);
+  WINNAV_CHECK(h5.ok(), file, ": cannot open as HDF5 (truncated or damaged?)");
+  const std::vector<std::string> names = datasetNames(h5.get());
+  WINNAV_CHECK(!names.empty(), file, ": no feature datasets at the root");
+  std::unique_ptr<InMemoryStore> store;
+  std::vector<float> values;
+  for (const std::string& name : names) {
+    const auto dims = readFloats(h5.get(), name, file, values);
+    WINNAV_CHECK(dims.size() == 2 && dims[0] == static_cast<hsize_t>(kNumViews), file, ": key '",
+                 name, "': shape must be [36, D], got [", dims[0],
+                 dims.size() == 2 ? ", " + std::to_string(dims[1]) : std::string(), "]");
+    if (!store) store = std::make_unique<InMemoryStore>(static_cast<int32_t>(dims[1]), file);
+    WINNAV_CHECK(static_cast<int32_t>(dims[1]) == store->dim(), file, ": key '", name,
+                 "': feature size ", dims[1], " differs from the first key's ", store->dim());
+    store->put(name, values);
+  }
+  const htri_t hasDepth = H5Lexists(h5.get(), "depth", H5P_DEFAULT);
+  if (hasDepth > 0) {
+    Handle group(H5Gopen2(h5.get(), "depth", H5P_DEFAULT), H5Gclose);
+    WINNAV_CHECK(group.ok(), file, ": '/depth' is not a group");
+    std::vector<float> depth;
+    for (const std::string& name : datasetNames(group.get())) {
+      const auto dims = readFloats(group.get(), name, file, depth);
+      WINNAV_CHECK(dims.size() == 1 && dims[0] == static_cast<hsize_t>(kNumViews), file,
+                   ": depth of key '", name, "': shape must be [36]");
+      WINNAV_CHECK(store->contains(name), file, ": depth of key '", name, "' has no features");
+      std::vector<float> feats(store->features(name),
+                               store->features(name) + static_cast<size_t>(kNumViews) * store->dim());
+      store->put(name, feats, depth);
+    }
+  }
+  return store;
+}
+
+void writeHdf5(const FeatureStore& store, const std::filesystem::path& path) {
+  quietHdf5();
+  const std::string file = path.string();
+  const std::string tmp = file + ".tmp";
+  {
+    Handle h5(H5Fcreate(tmp.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, H5P_DEFAULT), H5Fclose);
+    WINNAV_CHECK(h5.ok(), file, ": cannot create HDF5 file");
+    const auto keys = store.keys();
+    for (const std::string& key : keys) {
+      writeFloats(h5.get(), key, store.features(key),
+                  {static_cast<hsize_t>(kNumViews), static_cast<hsize_t>(store.dim())}, file);
+    }
+    bool anyDepth = false;
+    for (const std::string& key : keys) anyDepth = anyDepth || store.depthM(key) != nullptr;
+    if (anyDepth) {
+      Handle group(H5Gcreate2(h5.get(), "depth", H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT), H5Gclose);
+      for (const std::string& key : keys) {
+        if (const float* d = store.depthM(key)) writeFloats(group.get(), key, d, {kNumViews}, file);
+      }
+    }
+  }
+  std::error_code ec;
+  std::filesystem::rename(tmp, path, ec);
+  WINNAV_CHECK(!ec, file, ": cannot move the finished file into place: ", ec.message());
+}
+
+std::unique_ptr<InMemoryStore> loadTsv(const std::filesystem::path& path) {
+  const std::string file = path.string();
+  std::ifstream in(path);
+  WINNAV_CHECK(in.good(), file, ": cannot open file");
+  std::unique_ptr<InMemoryStore> store;
+  std::string line;
+  size_t lineNo = 0;
+  std::vector<uint8_t> bytes;
+  std::vector<float> values;
+  while (std::getline(in, line)) {
+    ++lineNo;
+    if (line.empty()) continue;
+    std::vector<std::string> cols;
+    std::stringstream ss(line);
+    std::string col;
+    while (std::getline(ss, col, '\t')) cols.push_back(col);
+    WINNAV_CHECK(cols.size() == 6, file, ": line ", lineNo, ": expected 6 tab-separated columns "
+                 "(scanId, viewpointId, image_w, image_h, vfov, features), got ", cols.size());
+    WINNAV_CHECK(base64Decode(cols[5], bytes), file, ": line ", lineNo,
+                 ": column 'features' is not base64");
+    WINNAV_CHECK(bytes.size() % (4 * kNumViews) == 0 && !bytes.empty(), file, ": line ", lineNo,
+                 ": column 'features' holds ", bytes.size(), " bytes, not 36·D float32 values");
+    const auto dim = static_cast<int32_t>(bytes.size() / (4 * kNumViews));
+    if (!store) store = std::make_unique<InMemoryStore>(dim, file);
+    WINNAV_CHECK(dim == store->dim(), file, ": line ", lineNo, ": feature size ", dim,
+                 " differs from the first line's ", store->dim());
+    values.resize(bytes.size() / 4);
+    std::memcpy(values.data(), bytes.data(), bytes.size());
+    try {
+      store->put(featureKey(cols[0], cols[1]), values);
+    } catch (const Error& e) {
+      fail(file, ": line ", lineNo, ": ", e.what());
+    }
+  }
+  WINNAV_CHECK(store != nullptr, file, ": no rows");
+  return store;
+}
+
+void writeTsv(const FeatureStore& store, const std::filesystem::path& path) {
+  const std::string tmp = path.string() + ".tmp";
+  {
+    std::ofstream out(tmp);
+    WINNAV_CHECK(out.good(), path.string(), ": cannot open for writing");
+    for (const std::string& key : store.keys()) {
+      // Viewpoint ids have no '_' in either world, so the last '_' splits scan and viewpoint.
+      const auto split = key.rfind('_');
+      WINNAV_CHECK(split != std::string::npos, path.string(), ": key '", key,
+                   "' is not <scan>_<viewpoint>");
+      const float* f = store.features(key);
+      out << key.substr(0, split) << '\t' << key.substr(split + 1) << "\t640\t480\t60\t"
+          << base64Encode(reinterpret_cast<const uint8_t*>(f),
+                          sizeof(float) * static_cast<size_t>(kNumViews) * store.dim())
+          << '\n';
+    }
+    WINNAV_CHECK(out.good(), path.string(), ": write failed");
+  }
+  std::error_code ec;
+  std::filesystem::rename(tmp, path, ec);
+  WINNAV_CHECK(!ec, path.string(), ": cannot move the finished file into place");
+}
+
+std::unique_ptr<InMemoryStore> loadStore(const std::filesystem::path& file) {
+  const std::string ext = extensionOf(file);
+  if (ext == ".hdf5" || ext == ".h5") return loadHdf5(file);
+  if (ext == ".tsv") return loadTsv(file);
+  fail(file.string(), ": unknown feature file type '", ext, "' (expected .hdf5, .h5 or .tsv)");
+}
+
+void writeStore(const FeatureStore& store, const std::filesystem::path& file) {
+  const std::string ext = extensionOf(file);
+  if (ext == ".hdf5" || ext == ".h5") return writeHdf5(store, file);
+  if (ext == ".tsv") return writeTsv(store, file);
+  fail(file.string(), ": unknown feature file type '", ext, "' (expected .hdf5, .h5 or .tsv)");
+}
+
+}  // namespace winnav::features

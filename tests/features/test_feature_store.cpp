@@ -1,0 +1,151 @@
+// Feature stores: in-memory, HDF5 (HAMT/DUET layout, float32 and float64) and TSV (R2R ResNet
+// layout), conversions between them, and named errors for broken files.
+#include <hdf5.h>
+
+#include <cmath>
+#include <fstream>
+
+#include "TestUtil.h"
+#include "winnav/features/FeatureStore.h"
+
+namespace winnav::features {
+namespace {
+
+namespace fs = std::filesystem;
+using ::testing::AllOf;
+using ::testing::HasSubstr;
+
+std::vector<float> pattern(int32_t dim, float seed) {
+  std::vector<float> v(static_cast<size_t>(kNumViews) * dim);
+  for (size_t i = 0; i < v.size(); ++i) v[i] = std::sin(seed + 0.37f * static_cast<float>(i));
+  return v;
+}
+
+InMemoryStore sampleStore() {
+  InMemoryStore s(5);
+  s.put("scanA_vp1", pattern(5, 1), std::vector<float>(36, 2.5f));
+  s.put("scanA_vp2", pattern(5, 2));
+  s.put("scanB_vp9", pattern(5, 3));
+  return s;
+}
+
+void expectSame(const FeatureStore& a, const FeatureStore& b, bool withDepth) {
+  ASSERT_EQ(a.keys(), b.keys());
+  ASSERT_EQ(a.dim(), b.dim());
+  for (const auto& key : a.keys()) {
+    for (int i = 0; i < kNumViews * a.dim(); ++i) EXPECT_EQ(a.features(key)[i], b.features(key)[i]) << key;
+    if (!withDepth) continue;
+    ASSERT_EQ(a.depthM(key) == nullptr, b.depthM(key) == nullptr) << key;
+    if (a.depthM(key)) {
+      for (int i = 0; i < kNumViews; ++i) EXPECT_EQ(a.depthM(key)[i], b.depthM(key)[i]);
+    }
+  }
+}
+
+// Writes one HDF5 dataset of the given type and shape (for HAMT-style and broken files).
+void writeDataset(const fs::path& file, const std::string& name, hid_t type,
+                  const std::vector<hsize_t>& dims, const void* data, bool create = true) {
+  H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr);
+  const hid_t f = create ? H5Fcreate(file.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, H5P_DEFAULT)
+                         : H5Fopen(file.c_str(), H5F_ACC_RDWR, H5P_DEFAULT);
+  const hid_t space = H5Screate_simple(static_cast<int>(dims.size()), dims.data(), nullptr);
+  const hid_t ds = H5Dcreate2(f, name.c_str(), type, space, H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT);
+  H5Dwrite(ds, type == H5T_IEEE_F64LE ? H5T_NATIVE_DOUBLE : type == H5T_STD_I32LE ? H5T_NATIVE_INT : H5T_NATIVE_FLOAT,
+           H5S_ALL, H5S_ALL, H5P_DEFAULT, data);
+  H5Dclose(ds);
+  H5Sclose(space);
+  H5Fclose(f);
+}
+
+TEST(FeatureStore, InMemoryLookupsAndErrors) {
+  const InMemoryStore s = sampleStore();
+  EXPECT_EQ(s.size(), 3u);
+  EXPECT_TRUE(s.contains("scanA_vp2"));
+  EXPECT_FLOAT_EQ(s.features("scanA_vp2")[7], pattern(5, 2)[7]);
+  ASSERT_NE(s.depthM("scanA_vp1"), nullptr);
+  EXPECT_EQ(s.depthM("scanA_vp2"), nullptr);
+  EXPECT_THAT(test::errorMessage([&] { s.features("nope_x"); }), HasSubstr("no features for key 'nope_x'"));
+  InMemoryStore t(4);
+  EXPECT_THAT(test::errorMessage([&] { t.put("k_v", std::vector<float>(10)); }),
+              AllOf(HasSubstr("'k_v'"), HasSubstr("36 x 4")));
+  auto bad = pattern(4, 0);
+  bad[40] = NAN;
+  EXPECT_THAT(test::errorMessage([&] { t.put("k_v", bad); }), AllOf(HasSubstr("[10, 0]"), HasSubstr("nan")));
+  EXPECT_THROW(InMemoryStore(0), Error);
+}
+
+TEST(FeatureStoreFiles, Hdf5RoundTripKeepsValuesAndDepth) {
+  test::TempDir dir;
+  const InMemoryStore s = sampleStore();
+  writeHdf5(s, dir.path() / "f.hdf5");
+  EXPECT_FALSE(fs::exists(dir.path() / "f.hdf5.tmp"));
+  const auto back = loadHdf5(dir.path() / "f.hdf5");
+  expectSame(s, *back, true);
+  EXPECT_EQ(back->source(), (dir.path() / "f.hdf5").string());
+}
+
+TEST(FeatureStoreFiles, TsvRoundTripAndConversions) {
+  test::TempDir dir;
+  const InMemoryStore s = sampleStore();
+  writeStore(s, dir.path() / "f.tsv");
+  const auto tsv = loadStore(dir.path() / "f.tsv");
+  expectSame(s, *tsv, false);  // the TSV layout has no depth
+  writeStore(*tsv, dir.path() / "g.h5");
+  expectSame(*tsv, *loadStore(dir.path() / "g.h5"), false);
+  EXPECT_THAT(test::errorMessage([&] { loadStore(dir.path() / "f.npy"); }), HasSubstr("unknown feature file type"));
+}
+
+TEST(FeatureStoreFiles, ReadsFloat64HamtStyleFiles) {
+  test::TempDir dir;
+  std::vector<double> values(36 * 768);
+  for (size_t i = 0; i < values.size(); ++i) values[i] = 0.001 * static_cast<double>(i % 997);
+  const fs::path file = dir.path() / "vit.hdf5";
+  writeDataset(file, "zsNo4HB9uLZ_0753202108e24c0094f09c60b8f36127", H5T_IEEE_F64LE, {36, 768}, values.data());
+  const auto store = loadHdf5(file);
+  EXPECT_EQ(store->dim(), 768);
+  const float* f = store->features("zsNo4HB9uLZ_0753202108e24c0094f09c60b8f36127");
+  EXPECT_FLOAT_EQ(f[1234], static_cast<float>(values[1234]));
+  EXPECT_EQ(store->depthM("zsNo4HB9uLZ_0753202108e24c0094f09c60b8f36127"), nullptr);
+}
+
+TEST(FeatureStoreBadFiles, BrokenHdf5FilesAreRejectedWithTheKey) {
+  test::TempDir dir;
+  const fs::path p = dir.path();
+  std::vector<float> v(36 * 8, 1.f);
+  writeDataset(p / "shape.hdf5", "scan_vp", H5T_IEEE_F32LE, {35, 8}, v.data());
+  EXPECT_THAT(test::errorMessage([&] { loadHdf5(p / "shape.hdf5"); }),
+              AllOf(HasSubstr("shape.hdf5"), HasSubstr("'scan_vp'"), HasSubstr("[36, D]")));
+  v[17] = INFINITY;
+  writeDataset(p / "inf.hdf5", "scan_vp", H5T_IEEE_F32LE, {36, 8}, v.data());
+  EXPECT_THAT(test::errorMessage([&] { loadHdf5(p / "inf.hdf5"); }), AllOf(HasSubstr("'scan_vp'"), HasSubstr("inf")));
+  v[17] = 1.f;
+  writeDataset(p / "dims.hdf5", "scan_a", H5T_IEEE_F32LE, {36, 8}, v.data());
+  writeDataset(p / "dims.hdf5", "scan_b", H5T_IEEE_F32LE, {36, 4}, v.data(), false);
+  EXPECT_THAT(test::errorMessage([&] { loadHdf5(p / "dims.hdf5"); }), AllOf(HasSubstr("'scan_b'"), HasSubstr("differs")));
+  std::vector<int> ints(36 * 8, 3);
+  writeDataset(p / "ints.hdf5", "scan_vp", H5T_STD_I32LE, {36, 8}, ints.data());
+  EXPECT_THAT(test::errorMessage([&] { loadHdf5(p / "ints.hdf5"); }), HasSubstr("not floating point"));
+  // Truncated: the first half of a valid file.
+  writeHdf5(sampleStore(), p / "whole.hdf5");
+  std::ifstream in(p / "whole.hdf5", std::ios::binary);
+  std::string bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  std::ofstream(p / "half.hdf5", std::ios::binary) << bytes.substr(0, bytes.size() / 2);
+  EXPECT_THAT(test::errorMessage([&] { loadHdf5(p / "half.hdf5"); }), HasSubstr("half.hdf5"));
+  EXPECT_THAT(test::errorMessage([&] { loadHdf5(p / "missing.hdf5"); }), HasSubstr("cannot open"));
+}
+
+TEST(FeatureStoreBadFiles, CheckedInBrokenFiles) {
+  const fs::path bad = test::dataDir() / "bad" / "features";
+  EXPECT_THAT(test::errorMessage([&] { loadStore(bad / "not_hdf5.hdf5"); }),
+              AllOf(HasSubstr("not_hdf5.hdf5"), HasSubstr("not an HDF5 file")));
+  EXPECT_THAT(test::errorMessage([&] { loadStore(bad / "five_columns.tsv"); }),
+              AllOf(HasSubstr("five_columns.tsv"), HasSubstr("line 1"), HasSubstr("6 tab-separated")));
+  EXPECT_THAT(test::errorMessage([&] { loadStore(bad / "bad_base64.tsv"); }),
+              AllOf(HasSubstr("line 2"), HasSubstr("not base64")));
+  EXPECT_THAT(test::errorMessage([&] { loadStore(bad / "short_features.tsv"); }),
+              AllOf(HasSubstr("line 1"), HasSubstr("not 36")));
+  EXPECT_THAT(test::errorMessage([&] { loadStore(bad / "nan.tsv"); }), AllOf(HasSubstr("line 1"), HasSubstr("nan")));
+}
+
+}  // namespace
+}  // namespace winnav::features
