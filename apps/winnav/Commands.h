@@ -2,7 +2,13 @@
 // Command implementations of the winnav CLI: each takes parsed options, calls the library and
 // prints. Errors propagate as winnav::Error and are reported by main().
 #include <cstdint>
+#include <filesystem>
+#include <memory>
 #include <string>
+
+namespace winnav::features {
+class InMemoryStore;
+}
 
 namespace winnav::cli {
 
@@ -75,6 +81,36 @@ struct BenchWorldOptions {
   uint64_t seed = 0;
 };
 void benchWorld(const BenchWorldOptions& o);
+
+struct FeaturesBuildOptions {
+  std::string data, kind = "semantic", model;
+  std::filesystem::path out;
+  double noise = 0;
+  uint64_t seed = 0;
+};
+void featuresBuild(const FeaturesBuildOptions& o);
+struct FeaturesInfoOptions {
+  std::string file;
+};
+void featuresInfo(const FeaturesInfoOptions& o);
+struct FeaturesConvertOptions {
+  std::string in, out;
+};
+void featuresConvert(const FeaturesConvertOptions& o);
+struct FeaturesTrainOptions {
+  std::string data, out;
+  int32_t epochs = 0;  ///< 0: the trainer's default
+  uint64_t seed = 0;
+};
+void featuresTrainCnn(const FeaturesTrainOptions& o);
+struct BenchFeaturesOptions {
+  std::string file, data, model;
+  int32_t batchSize = 64;
+};
+void benchFeatures(const BenchFeaturesOptions& o);
+/// CNN features of every viewpoint of a procedural root (CnnCommands.cpp).
+std::unique_ptr<features::InMemoryStore> buildCnnStore(const std::string& data, const std::string& model);
+void benchCnnExtraction(const std::string& data, const std::string& model, int32_t batchSize);
 
 /// --data if given, else the shared Matterport3D data (../shared/data/mp3d); throws if neither.
 std::string resolveDataRoot(const std::string& given);

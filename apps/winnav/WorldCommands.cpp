@@ -48,6 +48,10 @@ size_t viewpointIndex(const LoadedScan& s, const std::string& viewpoint) {
   fail("--viewpoint: '", viewpoint, "' is not a viewpoint of scan '", s.house.scan, "'");
 }
 
+double percent(double part, int64_t total) {
+  return 100.0 * part / static_cast<double>(std::max<int64_t>(1, total));
+}
+
 void progressBar(const char* what, int32_t done, int32_t total) {
   if (!isatty(fileno(stderr))) {  // a log file gets a line per quarter, not a redrawn bar
     if (done == total || (4 * done / total) != (4 * (done - 1) / total)) {
@@ -177,7 +181,7 @@ void worldStats(const WorldStatsOptions& o) {
     const auto it = ours.roomCounts.find(c);
     const double mine = it == ours.roomCounts.end() ? 0.0 : static_cast<double>(it->second);
     std::printf("%-14s %10.1f %10.1f\n", world::roomTypeName(c).c_str(),
-                100.0 * mine / std::max<int64_t>(1, oursRooms), 100.0 * n / std::max<int64_t>(1, refRooms));
+                percent(mine, oursRooms), percent(n, refRooms));
   }
   std::vector<std::pair<int64_t, std::pair<std::string, std::string>>> top;
   for (const auto& [k, n] : ref.adjacencyCounts) top.emplace_back(n, k);
@@ -187,8 +191,8 @@ void worldStats(const WorldStatsOptions& o) {
     const auto& [a, b] = top[i].second;
     const std::string name = world::roomTypeName(a) + " - " + world::roomTypeName(b);
     std::printf("%-30s %10.1f %10.1f\n", name.c_str(),
-                100.0 * static_cast<double>(ours.adjacency(a, b)) / std::max<int64_t>(1, oursPairs),
-                100.0 * static_cast<double>(top[i].first) / std::max<int64_t>(1, refPairs));
+                percent(static_cast<double>(ours.adjacency(a, b)), oursPairs),
+                percent(static_cast<double>(top[i].first), refPairs));
   }
   std::printf("\nJensen-Shannon divergence (base 2) of the adjacency distributions: %.3f\n",
               world::adjacencyJsDivergence(ours, ref));

@@ -99,6 +99,34 @@ int main(int argc, char** argv) {
                        "reference dataset root (default: the embedded Matterport3D calibration)");
   statsCmd->callback([&] { worldStats(stats); });
 
+  auto* feat = app.add_subcommand("features", "View features: build, train the CNN, inspect, convert");
+  feat->require_subcommand(1);
+  FeaturesBuildOptions fb;
+  auto* fbCmd = feat->add_subcommand("build", "Build view features for every viewpoint of a dataset root");
+  fbCmd->add_option("--data", fb.data, "dataset root")->required();
+  fbCmd->add_option("--kind", fb.kind, "semantic | cnn")->check(CLI::IsMember({"semantic", "cnn"}));
+  fbCmd->add_option("--model", fb.model, "CNN model (--kind cnn), from features train-cnn");
+  fbCmd->add_option("--noise", fb.noise, "semantic sensor noise in [0, 1] (0 = oracle)")->check(CLI::Range(0.0, 1.0));
+  fbCmd->add_option("--seed", fb.seed, "noise seed")->check(CLI::NonNegativeNumber);
+  fbCmd->add_option("--out", fb.out, "output .hdf5 (or .tsv)")->required();
+  fbCmd->callback([&] { featuresBuild(fb); });
+  FeaturesTrainOptions ft;
+  auto* ftCmd = feat->add_subcommand("train-cnn", "Train the CNN view encoder on a procedural world's train houses");
+  ftCmd->add_option("--data", ft.data, "procedural dataset root")->required();
+  ftCmd->add_option("--out", ft.out, "model file (MODEL.pt)")->required();
+  ftCmd->add_option("--epochs", ft.epochs, "epochs (default: the trainer's)")->check(CLI::Range(1, 1000));
+  ftCmd->add_option("--seed", ft.seed, "seed")->check(CLI::NonNegativeNumber);
+  ftCmd->callback([&] { featuresTrainCnn(ft); });
+  FeaturesInfoOptions fi;
+  auto* fiCmd = feat->add_subcommand("info", "Keys, shape, dtype and value statistics of a feature file");
+  fiCmd->add_option("file", fi.file, "feature file (.hdf5/.h5/.tsv)")->required();
+  fiCmd->callback([&] { featuresInfo(fi); });
+  FeaturesConvertOptions fc;
+  auto* fcCmd = feat->add_subcommand("convert", "Convert between HDF5 and TSV feature files");
+  fcCmd->add_option("in", fc.in, "input file")->required();
+  fcCmd->add_option("out", fc.out, "output file")->required();
+  fcCmd->callback([&] { featuresConvert(fc); });
+
   auto* bench = app.add_subcommand("bench", "Benchmarks against reference implementations");
   bench->require_subcommand(1);
   BenchOptions benchOpts;
@@ -114,6 +142,14 @@ int main(int argc, char** argv) {
     const std::string which = name;
     cmd->callback([&, which] { which == "env" ? benchEnv(benchOpts) : benchEval(benchOpts); });
   }
+
+  BenchFeaturesOptions benchFeat;
+  auto* benchFeatCmd = bench->add_subcommand("features", "Feature store lookup latency and CNN extraction views/s");
+  benchFeatCmd->add_option("--features", benchFeat.file, "feature file")->required();
+  benchFeatCmd->add_option("--data", benchFeat.data, "procedural dataset root (for --model)");
+  benchFeatCmd->add_option("--model", benchFeat.model, "CNN model: also measure extraction views/s");
+  benchFeatCmd->add_option("--batch", benchFeat.batchSize, "batch size")->check(CLI::Range(1, 4096));
+  benchFeatCmd->callback([&] { benchFeatures(benchFeat); });
 
   BenchWorldOptions benchWorldOpts;
   auto* benchWorldCmd = bench->add_subcommand("world", "Houses generated per second and views rendered per second");

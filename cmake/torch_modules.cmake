@@ -1,0 +1,20 @@
+# Targets that use LibTorch: models/ (tensors only: core + LibTorch) and train/ (joins the models
+# to the procedural world and the feature stores), with one test binary each. Included from the
+# top-level CMakeLists.txt after src/ and tests/, so winnav_add_module and winnav_add_test exist;
+# package targets are directory-scoped, hence found again here.
+find_package(Torch REQUIRED)
+find_package(OpenCV REQUIRED COMPONENTS core imgproc imgcodecs)
+
+winnav_add_module(models SOURCES ${CMAKE_SOURCE_DIR}/src/models/ViewCnn.cpp
+                  DEPS winnav_core ${TORCH_LIBRARIES})
+winnav_add_module(train SOURCES ${CMAKE_SOURCE_DIR}/src/train/CnnTrainer.cpp
+                  DEPS winnav_models winnav_features winnav_world)
+target_include_directories(winnav_train SYSTEM PRIVATE ${OpenCV_INCLUDE_DIRS})
+target_link_libraries(winnav_train PRIVATE ${OpenCV_LIBS})
+
+if(WINNAV_BUILD_TESTS)
+  find_package(GTest REQUIRED)
+  include(GoogleTest)
+  winnav_add_test(models winnav_models ${CMAKE_SOURCE_DIR}/tests/models/test_view_cnn.cpp)
+  winnav_add_test(train winnav_train ${CMAKE_SOURCE_DIR}/tests/train/test_cnn_trainer.cpp)
+endif()

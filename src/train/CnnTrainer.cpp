@@ -1,0 +1,742 @@
+#include "winnav/train/CnnTrainer.h"
+
+#include <torch/nn/functional/loss.h>
+#include <torch/optim/adamw.h>
+#include <torch/serialize.h>
+#include <torch/torch.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <numeric>
+#include <opencv2/imgcodecs.hpp>
+#include <opencv2/imgproc.hpp>
+#include <set>
+#include <unordered_map>
+
+#include "winnav/core/Error.h"
+#include "winnav/core/Parallel.h"
+#include "winnav/io/Connectivity.h"
+#include "winnav/io/DatasetPaths.h"
+#include "winnav/io/Episodes.h"
+#include "winnav/io/RoomLabels.h"
+#include "winnav/models/ViewCnn.h"
+#include "winnav/world/Renderer.h"
+
+namespace winnav::train {
+namespace fs = std::filesystem;
+using Json = nlohmann::json;
+
+const std::array<const char*, kNumRoomClasses>& roomClassCodes() {
+  static const std::array<const char*, kNumRoomClasses> kCodes{
+      "a", "b", "c", "d", "e", "f", "g", "h", "i", "j", "k", "l", "m", "n", "o",
+      "p", "r", "s", "t", "u", "v", "w", "x", "y", "z", "B", "C", "D", "S", "Z"};
+  return kCodes;
+}
+
+const std::array<const char*, kNumObjectClasses>& objectClassNames() {
+  static const std::array<const char*, kNumObjectClasses> kNames{
+      "void",          "wall",       "floor",      "chair",       "door",
+      "table",         "picture",    "cabinet",    "cushion",     "window",
+      "sofa",          "bed",        "curtain",    "chest_of_drawers", "plant",
+      "sink",          "stairs",     "ceiling",    "toilet",      "stool",
+      "towel",         "mirror",     "tv_monitor", "shower",      "column",
+      "bathtub",       "counter",    "fireplace",  "lighting",    "beam",
+      "railing",       "shelving",   "blinds",     "gym_equipment", "seating",
+      "board_panel",   "furniture",  "appliances", "clothes",     "objects",
+      "misc",          "unlabeled"};
+  return kNames;
+}
+
+int32_t roomClassIndex(const std::string& code) {
+  const auto& codes = roomClassCodes();
+  for (int32_t i = 0; i < kNumRoomClasses; ++i) {
+    if (code == codes[i]) return i;
+  }
+  return -1;
+}
+
+int32_t objectClassIndex(const std::string& category) {
+  const auto& names = objectClassNames();
+  for (int32_t i = 0; i < kNumObjectClasses; ++i) {
+    if (category == names[i]) return i;
+  }
+  return -1;
+}
+
+int32_t viewRoomClass(const world::House& house, const world::SceneViewpoint& vp,
+                      int32_t viewIndex) {
+  WINNAV_CHECK(viewIndex >= 0 && viewIndex < 36, "viewRoomClass: view index ", viewIndex,
+               " is outside 0..35");
+  int32_t room = house.roomAt(vp.x, vp.y, vp.floor);
+  if (room < 0) return -1;
+  const double heading = (viewIndex % 12) * (M_PI / 6);
+  const double dx = std::sin(heading), dy = std::cos(heading);
+  constexpr double kStepM = 0.05, kMaxM = 200.0;
+  double px = vp.x, py = vp.y;
+  for (double s = kStepM; s < kMaxM; s += kStepM) {
+    const double x = vp.x + s * dx, y = vp.y + s * dy;
+    if (!world::segmentClear(house, vp.floor, px, py, x, y, false)) break;
+    px = x, py = y;
+    room = house.roomAt(x, y, vp.floor);
+  }
+  return roomClassIndex(house.rooms[room].type);
+}
+
+ViewLabels labelViews(const world::House& house, const world::SceneViewpoint& vp,
+                      const world::SceneConfig& scene) {
+  ViewLabels labels;
+  for (int32_t ix = 0; ix < 36; ++ix) {
+    // The label depends on the heading only; the three elevations share it.
+    labels.roomClass[ix] = ix < 12 ? viewRoomClass(house, vp, ix) : labels.roomClass[ix % 12];
+  }
+  std::unordered_map<int64_t, int32_t> classOf;
+  for (const world::Object& o : house.objects) classOf[o.objId] = objectClassIndex(o.category);
+  constexpr double kMinAreaPx = 0.01 * 640 * 480;
+  for (const io::BBoxObject& seen : world::objectsSeenFrom(house, vp, scene)) {
+    const auto it = classOf.find(seen.objId);
+    if (it == classOf.end() || it->second < 0) continue;
+    for (size_t k = 0; k < seen.visibleViews.size(); ++k) {
+      const auto& box = seen.boxesPx[k];
+      if (static_cast<double>(box[2]) * box[3] >= kMinAreaPx) {
+        labels.objects[seen.visibleViews[k]][it->second] = 1;
+      }
+    }
+  }
+  return labels;
+}
+
+void CnnTrainConfig::validate() const {
+  WINNAV_CHECK(epochs >= 1 && epochs <= 10000, "cnn config: epochs must be in 1..10000, got ", epochs);
+  WINNAV_CHECK(batchSize >= 1 && batchSize <= 65536, "cnn config: batchSize must be in 1..65536, got ",
+               batchSize);
+  WINNAV_CHECK(std::isfinite(lr) && lr > 0 && lr < 1, "cnn config: lr must be in (0, 1), got ", lr);
+  WINNAV_CHECK(std::isfinite(weightDecay) && weightDecay >= 0,
+               "cnn config: weightDecay must be >= 0, got ", weightDecay);
+  WINNAV_CHECK(imageWidth >= 4 && imageWidth <= 1024 && imageHeight >= 4 && imageHeight <= 1024,
+               "cnn config: image size must be 4..1024 pixels, got ", imageWidth, "x", imageHeight);
+  WINNAV_CHECK(viewsPerViewpoint >= 1 && viewsPerViewpoint <= 12,
+               "cnn config: viewsPerViewpoint must be in 1..12, got ", viewsPerViewpoint);
+  WINNAV_CHECK(maxTrainHouses >= 0, "cnn config: maxTrainHouses must be >= 0, got ", maxTrainHouses);
+  WINNAV_CHECK(threads >= 1 && threads <= 256, "cnn config: threads must be in 1..256, got ", threads);
+  WINNAV_CHECK(width >= 1 && featureDim >= 1 && numBlocks >= 1 && numBlocks <= 8 && stemStride >= 1,
+               "cnn config: width, featureDim, stemStride must be >= 1 and numBlocks in 1..8");
+  WINNAV_CHECK(dropout >= 0 && dropout < 1, "cnn config: dropout must be in [0, 1), got ", dropout);
+}
+
+namespace {
+
+Json configJson(const CnnTrainConfig& c) {
+  return {{"epochs", c.epochs},         {"batchSize", c.batchSize},
+          {"lr", c.lr},                 {"weightDecay", c.weightDecay},
+          {"imageWidth", c.imageWidth}, {"imageHeight", c.imageHeight},
+          {"viewsPerViewpoint", c.viewsPerViewpoint}, {"maxTrainHouses", c.maxTrainHouses},
+          {"flipAugment", c.flipAugment}, {"seed", c.seed},
+          {"threads", c.threads},       {"width", c.width},
+          {"featureDim", c.featureDim}, {"numBlocks", c.numBlocks},
+          {"stemStride", c.stemStride}, {"dropout", c.dropout}};
+}
+
+models::ViewCnnOptions optionsOf(const CnnTrainConfig& c) {
+  return models::ViewCnnOptions{}
+      .inChannels(4)
+      .featureDim(c.featureDim)
+      .numRoomTypes(kNumRoomClasses)
+      .numObjectClasses(kNumObjectClasses)
+      .width(c.width)
+      .numBlocks(c.numBlocks)
+      .stemStride(c.stemStride)
+      .dropout(c.dropout);
+}
+
+Json optionsJson(const models::ViewCnnOptions& o) {
+  return {{"inChannels", o.inChannels()},   {"featureDim", o.featureDim()},
+          {"numRoomTypes", o.numRoomTypes()}, {"numObjectClasses", o.numObjectClasses()},
+          {"width", o.width()},             {"numBlocks", o.numBlocks()},
+          {"stemStride", o.stemStride()},   {"dropout", o.dropout()}};
+}
+
+// A saved model: the module in eval mode and the image size it was trained at.
+struct LoadedModel {
+  models::ViewCnn net{nullptr};
+  int32_t imageWidth = 0, imageHeight = 0;
+};
+
+LoadedModel loadModel(const fs::path& modelPath) {
+  const fs::path sidecar = modelPath.string() + ".json";
+  std::ifstream in(sidecar);
+  WINNAV_CHECK(in.good(), sidecar.string(), ": cannot open the model's sidecar");
+  Json doc;
+  try {
+    doc = Json::parse(in);
+    const Json& o = doc.at("options");
+    const Json& c = doc.at("config");
+    LoadedModel m;
+    m.net = models::ViewCnn(models::ViewCnnOptions{}
+                                .inChannels(o.at("inChannels").get<int64_t>())
+                                .featureDim(o.at("featureDim").get<int64_t>())
+                                .numRoomTypes(o.at("numRoomTypes").get<int64_t>())
+                                .numObjectClasses(o.at("numObjectClasses").get<int64_t>())
+                                .width(o.at("width").get<int64_t>())
+                                .numBlocks(o.at("numBlocks").get<int64_t>())
+                                .stemStride(o.at("stemStride").get<int64_t>())
+                                .dropout(o.at("dropout").get<double>()));
+    m.imageWidth = c.at("imageWidth").get<int32_t>();
+    m.imageHeight = c.at("imageHeight").get<int32_t>();
+    WINNAV_CHECK(m.net->options().inChannels() == 4 &&
+                     m.net->options().numRoomTypes() == kNumRoomClasses &&
+                     m.net->options().numObjectClasses() == kNumObjectClasses,
+                 sidecar.string(), ": options: not a 4-channel, 30-room, 42-object ViewCnn");
+    WINNAV_CHECK(fs::exists(modelPath), modelPath.string(), ": model file is missing");
+    try {
+      torch::load(m.net, modelPath.string());
+    } catch (const c10::Error& e) {
+      fail(modelPath.string(), ": cannot load the model: ", e.what_without_backtrace());
+    }
+    m.net->eval();
+    return m;
+  } catch (const Json::exception& e) {
+    fail(sidecar.string(), ": ", e.what());
+  }
+}
+
+// One house with the viewpoints to render.
+struct HouseViews {
+  world::House house;
+  std::vector<world::SceneViewpoint> viewpoints;
+  std::vector<int32_t> ownRoomClass;  // from regions/vp2room_label.json, −1 when unlabelled
+};
+
+std::vector<std::string> splitScans(const io::DatasetPaths& paths, const std::string& split) {
+  std::vector<std::string> scans;
+  std::set<std::string> seen;
+  for (const io::EpisodeRecord& e : io::loadR2R(paths.episodes(io::Task::kR2R, split))) {
+    if (seen.insert(e.scan).second) scans.push_back(e.scan);
+  }
+  // Keep the scans.txt order so "the first N houses" is well defined.
+  const std::vector<std::string> all = io::loadScanList(paths.scanList());
+  std::vector<std::string> ordered;
+  for (const std::string& s : all) {
+    if (seen.count(s)) ordered.push_back(s);
+  }
+  return ordered;
+}
+
+HouseViews loadHouseViews(const io::DatasetPaths& paths, const io::RoomLabels* labels,
+                          const std::string& scan) {
+  HouseViews hv;
+  const fs::path houseFile = paths.root() / "houses" / (scan + ".json");
+  WINNAV_CHECK(fs::exists(houseFile), houseFile.string(),
+               ": missing (the rendered CNN needs a procedural world)");
+  hv.house = world::readHouse(houseFile);
+  const io::ScanConnectivity conn = io::loadConnectivity(paths.connectivity(scan));
+  for (const io::ViewpointRecord& r : conn.viewpoints) {
+    world::SceneViewpoint vp;
+    vp.id = r.id;
+    const auto p = r.position();
+    vp.x = p[0], vp.y = p[1], vp.z = p[2];
+    vp.floor = static_cast<int32_t>(
+        std::lround((vp.z - hv.house.cameraHeightM) / hv.house.floorHeightM));
+    vp.room = hv.house.roomAt(vp.x, vp.y, vp.floor);
+    int32_t own = -1;
+    if (labels != nullptr) {
+      if (const io::RoomLabel* l = labels->find(scan, r.id)) own = roomClassIndex(l->code);
+    }
+    hv.viewpoints.push_back(vp);
+    hv.ownRoomClass.push_back(own);
+  }
+  return hv;
+}
+
+// Rendered views in memory: pixels [N, H, W, 4] uint8 (R, G, B, depth/10·255) and labels.
+struct ViewSet {
+  int32_t width = 0, height = 0;
+  int64_t size = 0;
+  std::vector<uint8_t> pixels;
+  std::vector<int64_t> room;      // [N], −1 = no label
+  std::vector<float> objects;     // [N, 42]
+  std::vector<int64_t> panorama;  // [N] panorama index
+  std::vector<int64_t> panoramaRoom;  // [P] own room class, −1 = unlabelled
+  std::vector<float> centreDepthM;    // [N] median depth of the centre 5×5 (render size)
+};
+
+// Downsamples one rendered view into 4 uint8 channels of `w`×`h` at `dst`.
+void packView(const world::ViewImage& view, int32_t w, int32_t h, uint8_t* dst) {
+  cv::Mat rgb(view.heightPx, view.widthPx, CV_8UC3, const_cast<uint8_t*>(view.rgb.data()));
+  cv::Mat depth(view.heightPx, view.widthPx, CV_32FC1, const_cast<float*>(view.depthM.data()));
+  cv::Mat smallRgb, smallDepth;
+  cv::resize(rgb, smallRgb, cv::Size(w, h), 0, 0, cv::INTER_AREA);
+  cv::resize(depth, smallDepth, cv::Size(w, h), 0, 0, cv::INTER_AREA);
+  for (int32_t v = 0; v < h; ++v) {
+    const uint8_t* c = smallRgb.ptr<uint8_t>(v);
+    const float* d = smallDepth.ptr<float>(v);
+    for (int32_t u = 0; u < w; ++u) {
+      uint8_t* out = dst + (static_cast<size_t>(v) * w + u) * 4;
+      out[0] = c[3 * u], out[1] = c[3 * u + 1], out[2] = c[3 * u + 2];
+      const float scaled = std::clamp(d[u] / 10.0f, 0.0f, 1.0f);
+      out[3] = static_cast<uint8_t>(std::lround(scaled * 255.0f));
+    }
+  }
+}
+
+float centreMedianDepth(const world::ViewImage& view) {
+  std::array<float, 25> values{};
+  int n = 0;
+  const int32_t cu = view.widthPx / 2, cv0 = view.heightPx / 2;
+  for (int32_t dv = -2; dv <= 2; ++dv) {
+    for (int32_t du = -2; du <= 2; ++du) {
+      const int32_t u = std::clamp(cu + du, 0, view.widthPx - 1);
+      const int32_t v = std::clamp(cv0 + dv, 0, view.heightPx - 1);
+      values[n++] = view.depthM[static_cast<size_t>(v) * view.widthPx + u];
+    }
+  }
+  std::nth_element(values.begin(), values.begin() + 12, values.end());
+  return values[12];
+}
+
+// Renders the given views (indices into 0..35) of every viewpoint of `houses`.
+ViewSet renderViews(const std::vector<HouseViews>& houses, const std::vector<int32_t>& viewIndices,
+                    int32_t width, int32_t height, bool withLabels, int32_t threads,
+                    const ProgressFn& progress, const std::string& what) {
+  ViewSet set;
+  set.width = width, set.height = height;
+  int64_t numPanoramas = 0;
+  for (const HouseViews& h : houses) numPanoramas += static_cast<int64_t>(h.viewpoints.size());
+  const int64_t perPano = static_cast<int64_t>(viewIndices.size());
+  set.size = numPanoramas * perPano;
+  const size_t viewBytes = static_cast<size_t>(width) * height * 4;
+  set.pixels.assign(static_cast<size_t>(set.size) * viewBytes, 0);
+  set.room.assign(set.size, -1);
+  set.objects.assign(static_cast<size_t>(set.size) * kNumObjectClasses, 0.0f);
+  set.panorama.assign(set.size, 0);
+  set.panoramaRoom.assign(numPanoramas, -1);
+  set.centreDepthM.assign(set.size, 0.0f);
+  world::RenderConfig rc;
+  rc.widthPx = 2 * width, rc.heightPx = 2 * height, rc.threads = 1;
+  int64_t pano = 0;
+  for (size_t hi = 0; hi < houses.size(); ++hi) {
+    const HouseViews& h = houses[hi];
+    const world::Renderer renderer(h.house, rc);
+    const int64_t base = pano;
+    parallelFor(
+        static_cast<int64_t>(h.viewpoints.size()),
+        [&](int64_t i) {
+          const world::SceneViewpoint& vp = h.viewpoints[i];
+          const int64_t p = base + i;
+          ViewLabels labels;
+          if (withLabels) labels = labelViews(h.house, vp);
+          world::ViewImage image;
+          for (int64_t k = 0; k < perPano; ++k) {
+            const int64_t n = p * perPano + k;
+            const int32_t ix = viewIndices[k];
+            renderer.renderView(vp.x, vp.y, vp.z, ix, image);
+            packView(image, width, height, set.pixels.data() + static_cast<size_t>(n) * viewBytes);
+            set.centreDepthM[n] = centreMedianDepth(image);
+            set.panorama[n] = p;
+            if (withLabels) {
+              set.room[n] = labels.roomClass[ix];
+              for (int32_t c = 0; c < kNumObjectClasses; ++c) {
+                set.objects[static_cast<size_t>(n) * kNumObjectClasses + c] = labels.objects[ix][c];
+              }
+            }
+          }
+          set.panoramaRoom[p] = h.ownRoomClass[i];
+        },
+        threads);
+    pano += static_cast<int64_t>(h.viewpoints.size());
+    if (progress) {
+      progress("rendering " + what + ": house " + std::to_string(hi + 1) + "/" +
+               std::to_string(houses.size()));
+    }
+  }
+  return set;
+}
+
+std::vector<int32_t> horizonViews(int32_t count) {
+  std::vector<int32_t> views;
+  for (int32_t k = 0; k < count; ++k) views.push_back(12 + (k * 12) / count);
+  return views;
+}
+
+// [B, 4, H, W] float of the views `index` (int64 [B]) of `set`.
+torch::Tensor batchInput(const ViewSet& set, const torch::Tensor& index) {
+  const torch::Tensor all = torch::from_blob(const_cast<uint8_t*>(set.pixels.data()),
+                                             {set.size, set.height, set.width, 4}, torch::kUInt8);
+  return all.index_select(0, index).permute({0, 3, 1, 2}).to(torch::kFloat32).div_(255.0f);
+}
+
+// Average precision of one class: mean of the precision at each positive, by descending score.
+double averagePrecision(const std::vector<float>& scores, const std::vector<uint8_t>& positive) {
+  std::vector<size_t> order(scores.size());
+  std::iota(order.begin(), order.end(), 0);
+  std::stable_sort(order.begin(), order.end(), [&](size_t a, size_t b) { return scores[a] > scores[b]; });
+  double hits = 0, sum = 0;
+  for (size_t r = 0; r < order.size(); ++r) {
+    if (positive[order[r]]) {
+      hits += 1;
+      sum += hits / static_cast<double>(r + 1);
+    }
+  }
+  return hits > 0 ? sum / hits : 0.0;
+}
+
+CnnEvalReport evaluateSet(models::ViewCnn& net, const ViewSet& set, int64_t batch) {
+  CnnEvalReport report;
+  report.views = set.size;
+  report.panoramas = static_cast<int64_t>(set.panoramaRoom.size());
+  if (set.size == 0) return report;
+  net->eval();
+  torch::NoGradGuard noGrad;
+  std::vector<torch::Tensor> probs, objectScores;
+  for (int64_t b = 0; b < set.size; b += batch) {
+    const torch::Tensor index = torch::arange(b, std::min(set.size, b + batch), torch::kInt64);
+    const models::ViewCnnOutput out = net->forward(batchInput(set, index));
+    probs.push_back(torch::softmax(out.roomLogits, 1));
+    objectScores.push_back(torch::sigmoid(out.objectLogits));
+  }
+  const torch::Tensor prob = torch::cat(probs).contiguous();
+  const torch::Tensor score = torch::cat(objectScores).contiguous();
+  const torch::Tensor predicted = prob.argmax(1).contiguous();
+  const int64_t* pred = predicted.data_ptr<int64_t>();
+  int64_t labelled = 0, correct = 0;
+  std::array<int64_t, kNumRoomClasses> counts{};
+  for (int64_t n = 0; n < set.size; ++n) {
+    if (set.room[n] < 0) continue;
+    ++labelled;
+    ++counts[set.room[n]];
+    correct += pred[n] == set.room[n];
+  }
+  if (labelled > 0) {
+    report.viewRoomAccuracy = static_cast<double>(correct) / static_cast<double>(labelled);
+    report.viewRoomMajorityRate =
+        static_cast<double>(*std::max_element(counts.begin(), counts.end())) /
+                                  static_cast<double>(labelled);
+  }
+  // Panoramas: mean softmax over each panorama's views.
+  const int64_t numPanoramas = report.panoramas;
+  const torch::Tensor panoIndex =
+      torch::from_blob(const_cast<int64_t*>(set.panorama.data()), {set.size}, torch::kInt64);
+  const torch::Tensor panoSum =
+      torch::zeros({numPanoramas, prob.size(1)}).index_add_(0, panoIndex, prob);
+  const torch::Tensor panoPred = panoSum.argmax(1).contiguous();
+  int64_t panoLabelled = 0, panoCorrect = 0;
+  for (int64_t p = 0; p < numPanoramas; ++p) {
+    if (set.panoramaRoom[p] < 0) continue;
+    ++panoLabelled;
+    panoCorrect += panoPred.data_ptr<int64_t>()[p] == set.panoramaRoom[p];
+  }
+  if (panoLabelled > 0) {
+    report.panoramaRoomAccuracy =
+        static_cast<double>(panoCorrect) / static_cast<double>(panoLabelled);
+  }
+  // Object mAP over classes with at least one positive view.
+  const float* s = score.data_ptr<float>();
+  double apSum = 0;
+  int32_t present = 0;
+  std::vector<float> classScores(set.size);
+  std::vector<uint8_t> classPositive(set.size);
+  for (int32_t c = 0; c < kNumObjectClasses; ++c) {
+    bool any = false;
+    for (int64_t n = 0; n < set.size; ++n) {
+      classScores[n] = s[n * kNumObjectClasses + c];
+      classPositive[n] = set.objects[static_cast<size_t>(n) * kNumObjectClasses + c] > 0.5f;
+      any = any || classPositive[n];
+    }
+    if (!any) continue;
+    apSum += averagePrecision(classScores, classPositive);
+    ++present;
+  }
+  if (present > 0) report.objectMap = apSum / present;
+  return report;
+}
+
+void writeCurvePng(const std::vector<double>& loss, const std::vector<double>& accuracy,
+                   const fs::path& file) {
+  const int W = 640, H = 400, left = 70, right = 70, top = 40, bottom = 60;
+  cv::Mat img(H, W, CV_8UC3, cv::Scalar(255, 255, 255));
+  const int pw = W - left - right, ph = H - top - bottom;
+  const cv::Scalar black(0, 0, 0), blue(200, 80, 20), red(30, 30, 200), grey(220, 220, 220);
+  const double maxLoss = std::max(1e-9, *std::max_element(loss.begin(), loss.end())) * 1.1;
+  const size_t n = loss.size();
+  auto xAt = [&](size_t i) {
+    return left + (n <= 1 ? pw / 2 : static_cast<int>(std::lround(pw * static_cast<double>(i) / static_cast<double>(n - 1))));
+  };
+  auto yAt = [&](double v, double vmax) {
+    return top + ph - static_cast<int>(std::lround(ph * std::clamp(v / vmax, 0.0, 1.0)));
+  };
+  for (int k = 0; k <= 4; ++k) {
+    const int y = top + ph - ph * k / 4;
+    cv::line(img, {left, y}, {left + pw, y}, grey, 1);
+    char buf[32];
+    std::snprintf(buf, sizeof buf, "%.2f", maxLoss * k / 4);
+    cv::putText(img, buf, {5, y + 4}, cv::FONT_HERSHEY_SIMPLEX, 0.4, blue, 1, cv::LINE_AA);
+    std::snprintf(buf, sizeof buf, "%.2f", 1.0 * k / 4);
+    cv::putText(img, buf, {left + pw + 8, y + 4}, cv::FONT_HERSHEY_SIMPLEX, 0.4, red, 1, cv::LINE_AA);
+  }
+  cv::line(img, {left, top}, {left, top + ph}, black, 1);
+  cv::line(img, {left + pw, top}, {left + pw, top + ph}, black, 1);
+  cv::line(img, {left, top + ph}, {left + pw, top + ph}, black, 1);
+  for (size_t i = 0; i < n; ++i) {
+    cv::putText(img, std::to_string(i + 1), {xAt(i) - 4, top + ph + 18}, cv::FONT_HERSHEY_SIMPLEX,
+                0.4, black, 1, cv::LINE_AA);
+  }
+  for (size_t i = 0; i < n; ++i) {
+    const cv::Point pl(xAt(i), yAt(loss[i], maxLoss)), pa(xAt(i), yAt(accuracy[i], 1.0));
+    cv::circle(img, pl, 3, blue, -1, cv::LINE_AA);
+    cv::circle(img, pa, 3, red, -1, cv::LINE_AA);
+    if (i > 0) {
+      cv::line(img, {xAt(i - 1), yAt(loss[i - 1], maxLoss)}, pl, blue, 2, cv::LINE_AA);
+      cv::line(img, {xAt(i - 1), yAt(accuracy[i - 1], 1.0)}, pa, red, 2, cv::LINE_AA);
+    }
+  }
+  cv::putText(img, "epoch", {left + pw / 2 - 20, H - 20}, cv::FONT_HERSHEY_SIMPLEX, 0.5, black, 1,
+              cv::LINE_AA);
+  cv::putText(img, "train loss", {left, top - 15}, cv::FONT_HERSHEY_SIMPLEX, 0.5, blue, 1,
+              cv::LINE_AA);
+  cv::putText(img, "val_unseen view room accuracy", {left + pw - 260, top - 15},
+              cv::FONT_HERSHEY_SIMPLEX, 0.5, red, 1, cv::LINE_AA);
+  WINNAV_CHECK(cv::imwrite(file.string(), img), file.string(), ": cannot write the curve PNG");
+}
+
+std::string bar(double fraction) {
+  const int filled = static_cast<int>(std::lround(20 * fraction));
+  return "[" + std::string(filled, '#') + std::string(20 - filled, '-') + "] " +
+         std::to_string(static_cast<int>(std::lround(100 * fraction))) + "%";
+}
+
+std::vector<HouseViews> loadSplit(const io::DatasetPaths& paths, const io::RoomLabels& labels,
+                                  const std::string& split, int32_t maxHouses) {
+  std::vector<std::string> scans = splitScans(paths, split);
+  if (maxHouses > 0 && static_cast<int32_t>(scans.size()) > maxHouses) scans.resize(maxHouses);
+  std::vector<HouseViews> houses;
+  for (const std::string& s : scans) houses.push_back(loadHouseViews(paths, &labels, s));
+  return houses;
+}
+
+}  // namespace
+
+CnnEvalReport trainViewCnn(const fs::path& root, const CnnTrainConfig& config,
+                           const fs::path& modelOut, const ProgressFn& progress) {
+  config.validate();
+  const auto start = std::chrono::steady_clock::now();
+  auto seconds = [&] {
+    return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  };
+  torch::set_num_threads(config.threads);
+  const io::DatasetPaths paths = io::DatasetPaths::open(root);
+  const io::RoomLabels labels = io::loadRoomLabels(paths.roomLabels());
+  const std::vector<HouseViews> trainHouses = loadSplit(paths, labels, "train", config.maxTrainHouses);
+  const std::vector<HouseViews> valHouses = loadSplit(paths, labels, "val_unseen", 0);
+  const ViewSet train = renderViews(trainHouses, horizonViews(config.viewsPerViewpoint),
+                                    config.imageWidth, config.imageHeight, true, config.threads,
+                                    progress, "train");
+  const ViewSet val = renderViews(valHouses, horizonViews(12), config.imageWidth,
+                                  config.imageHeight, true, config.threads, progress, "val_unseen");
+  // Views looking at nothing labelled (camera outside every room) do not train the room head.
+  std::vector<int64_t> usable;
+  for (int64_t n = 0; n < train.size; ++n) {
+    if (train.room[n] >= 0) usable.push_back(n);
+  }
+  WINNAV_CHECK(!usable.empty(), root.string(), ": no labelled train views to learn from");
+  if (progress) {
+    char line[160];
+    std::snprintf(line, sizeof line, "rendered %lld train and %lld val_unseen views in %.1f s",
+                  static_cast<long long>(train.size), static_cast<long long>(val.size), seconds());
+    progress(line);
+  }
+
+  torch::manual_seed(config.seed);
+  models::ViewCnn net(optionsOf(config));
+  torch::optim::AdamW optimizer(
+      net->parameters(), torch::optim::AdamWOptions(config.lr).weight_decay(config.weightDecay));
+  const torch::Tensor usableIndex =
+      torch::from_blob(usable.data(), {static_cast<int64_t>(usable.size())}, torch::kInt64).clone();
+  const torch::Tensor roomAll = torch::from_blob(const_cast<int64_t*>(train.room.data()),
+                                                 {train.size}, torch::kInt64);
+  const torch::Tensor objectAll = torch::from_blob(const_cast<float*>(train.objects.data()),
+                                                   {train.size, kNumObjectClasses}, torch::kFloat32);
+  const int64_t numUsable = usableIndex.size(0);
+  const int64_t batchesPerEpoch = (numUsable + config.batchSize - 1) / config.batchSize;
+  const int64_t totalSteps = batchesPerEpoch * config.epochs;
+  int64_t step = 0;
+  std::vector<double> curveLoss, curveAccuracy;
+  CnnEvalReport report;
+  for (int32_t epoch = 1; epoch <= config.epochs; ++epoch) {
+    net->train();
+    const torch::Tensor order = usableIndex.index_select(0, torch::randperm(numUsable));
+    double lossSum = 0;
+    int64_t lastTenth = -1;
+    for (int64_t b = 0; b < batchesPerEpoch; ++b, ++step) {
+      // Cosine decay from lr to 5 % of it over the whole run.
+      const double lr = config.lr * (0.05 + 0.95 * 0.5 * (1 + std::cos(M_PI * static_cast<double>(step) /
+                                                                static_cast<double>(totalSteps))));
+      for (auto& group : optimizer.param_groups()) {
+        static_cast<torch::optim::AdamWOptions&>(group.options()).lr(lr);
+      }
+      const int64_t lo = b * config.batchSize, hi = std::min(numUsable, lo + config.batchSize);
+      const torch::Tensor index = order.slice(0, lo, hi);
+      torch::Tensor x = batchInput(train, index);
+      if (config.flipAugment) {
+        const torch::Tensor flip = torch::rand({x.size(0), 1, 1, 1}) < 0.5;
+        x = torch::where(flip, x.flip({3}), x);
+      }
+      const models::ViewCnnOutput out = net->forward(x);
+      const torch::Tensor loss =
+          torch::nn::functional::cross_entropy(out.roomLogits, roomAll.index_select(0, index)) +
+          torch::nn::functional::binary_cross_entropy_with_logits(
+              out.objectLogits, objectAll.index_select(0, index));
+      optimizer.zero_grad();
+      loss.backward();
+      optimizer.step();
+      lossSum += loss.item<double>();
+      const int64_t tenth = (20 * (b + 1)) / batchesPerEpoch;
+      if (progress && tenth != lastTenth) {
+        lastTenth = tenth;
+        progress("epoch " + std::to_string(epoch) + "/" + std::to_string(config.epochs) + " " +
+                 bar(static_cast<double>(b + 1) / static_cast<double>(batchesPerEpoch)));
+      }
+    }
+    const double meanLoss = lossSum / static_cast<double>(batchesPerEpoch);
+    report = evaluateSet(net, val, 256);
+    curveLoss.push_back(meanLoss);
+    curveAccuracy.push_back(report.viewRoomAccuracy);
+    if (progress) {
+      char line[200];
+      std::snprintf(line, sizeof line,
+                    "epoch %d/%d: train loss %.4f, val_unseen view accuracy %.4f, panorama "
+                    "accuracy %.4f (%.1f s)",
+                    epoch, config.epochs, meanLoss, report.viewRoomAccuracy,
+                    report.panoramaRoomAccuracy, seconds());
+      progress(line);
+    }
+  }
+
+  // Outputs: model, sidecar, learning curve.
+  if (modelOut.has_parent_path()) fs::create_directories(modelOut.parent_path());
+  net->eval();
+  torch::save(net, modelOut.string());
+  Json roomCodes = Json::array(), objectNames = Json::array();
+  for (const char* c : roomClassCodes()) roomCodes.push_back(c);
+  for (const char* c : objectClassNames()) objectNames.push_back(c);
+  const Json sidecar = {{"model", "winnav ViewCnn"},
+                        {"options", optionsJson(net->options())},
+                        {"config", configJson(config)},
+                        {"roomClasses", roomCodes},
+                        {"objectClasses", objectNames},
+                        {"trainViews", numUsable},
+                        {"valUnseen",
+                         {{"viewRoomAccuracy", report.viewRoomAccuracy},
+                          {"panoramaRoomAccuracy", report.panoramaRoomAccuracy},
+                          {"objectMap", report.objectMap},
+                          {"views", report.views},
+                          {"panoramas", report.panoramas}}},
+                        {"trainSeconds", seconds()}};
+  {
+    const fs::path file = modelOut.string() + ".json";
+    std::ofstream out(file);
+    out << sidecar.dump(2) << '\n';
+    WINNAV_CHECK(out.good(), file.string(), ": cannot write the model sidecar");
+  }
+  {
+    const fs::path file = modelOut.string() + ".curve.csv";
+    std::ofstream out(file);
+    out << "epoch,train_loss,val_unseen_view_accuracy\n";
+    for (size_t i = 0; i < curveLoss.size(); ++i) {
+      out << (i + 1) << ',' << curveLoss[i] << ',' << curveAccuracy[i] << '\n';
+    }
+    WINNAV_CHECK(out.good(), file.string(), ": cannot write the learning curve");
+  }
+  writeCurvePng(curveLoss, curveAccuracy, modelOut.string() + ".curve.png");
+  return report;
+}
+
+CnnEvalReport evaluateViewCnn(const fs::path& root, const fs::path& modelPath,
+                              const std::string& split, int32_t threads) {
+  WINNAV_CHECK(threads >= 1, "evaluateViewCnn: threads must be >= 1, got ", threads);
+  torch::set_num_threads(threads);
+  LoadedModel model = loadModel(modelPath);
+  const io::DatasetPaths paths = io::DatasetPaths::open(root);
+  const io::RoomLabels labels = io::loadRoomLabels(paths.roomLabels());
+  const std::vector<HouseViews> houses = loadSplit(paths, labels, split, 0);
+  const ViewSet set = renderViews(houses, horizonViews(12), model.imageWidth, model.imageHeight,
+                                  true, threads, {}, split);
+  return evaluateSet(model.net, set, 256);
+}
+
+std::unique_ptr<features::InMemoryStore> buildCnnFeatures(const fs::path& root,
+                                                          const fs::path& modelPath,
+                                                          const ProgressFn& progress,
+                                                          int32_t threads) {
+  WINNAV_CHECK(threads >= 1, "buildCnnFeatures: threads must be >= 1, got ", threads);
+  torch::set_num_threads(threads);
+  LoadedModel model = loadModel(modelPath);
+  const io::DatasetPaths paths = io::DatasetPaths::open(root);
+  const int64_t dim = model.net->options().featureDim();
+  auto store = std::make_unique<features::InMemoryStore>(static_cast<int32_t>(dim),
+                                                         "cnn:" + modelPath.string());
+  std::vector<int32_t> all(36);
+  std::iota(all.begin(), all.end(), 0);
+  const std::vector<std::string> scans = io::loadScanList(paths.scanList());
+  torch::NoGradGuard noGrad;
+  for (size_t si = 0; si < scans.size(); ++si) {
+    const HouseViews house = loadHouseViews(paths, nullptr, scans[si]);
+    const ViewSet set = renderViews({house}, all, model.imageWidth, model.imageHeight, false,
+                                    threads, {}, scans[si]);
+    std::vector<torch::Tensor> parts;
+    for (int64_t b = 0; b < set.size; b += 252) {
+      const torch::Tensor index = torch::arange(b, std::min(set.size, b + 252), torch::kInt64);
+      parts.push_back(model.net->encode(batchInput(set, index)));
+    }
+    const torch::Tensor feats = (parts.empty() ? torch::zeros({0, dim}) : torch::cat(parts)).contiguous();
+    const float* f = feats.data_ptr<float>();
+    for (size_t i = 0; i < house.viewpoints.size(); ++i) {
+      const size_t offset = i * 36;
+      std::vector<float> values(f + offset * dim, f + (offset + 36) * dim);
+      std::vector<float> depth(set.centreDepthM.begin() + offset, set.centreDepthM.begin() + offset + 36);
+      store->put(features::featureKey(scans[si], house.viewpoints[i].id), values, depth);
+    }
+    if (progress) {
+      progress("cnn features: scan " + std::to_string(si + 1) + "/" + std::to_string(scans.size()) +
+               " " + bar(static_cast<double>(si + 1) / static_cast<double>(scans.size())));
+    }
+  }
+  return store;
+}
+
+double benchCnnViewsPerSecond(const fs::path& root, const fs::path& modelPath, int32_t batch,
+                              int32_t threads) {
+  WINNAV_CHECK(batch >= 1 && batch <= 4096, "benchCnnViewsPerSecond: batch must be in 1..4096, got ",
+               batch);
+  WINNAV_CHECK(threads >= 1, "benchCnnViewsPerSecond: threads must be >= 1, got ", threads);
+  torch::set_num_threads(threads);
+  LoadedModel model = loadModel(modelPath);
+  const io::DatasetPaths paths = io::DatasetPaths::open(root);
+  const std::vector<std::string> scans = io::loadScanList(paths.scanList());
+  WINNAV_CHECK(!scans.empty(), paths.scanList().string(), ": no scans");
+  HouseViews house = loadHouseViews(paths, nullptr, scans.front());
+  // Enough panoramas for one batch (at least 2), rendered once.
+  const size_t panoramas = std::min(house.viewpoints.size(), static_cast<size_t>(batch / 36 + 2));
+  house.viewpoints.resize(panoramas);
+  house.ownRoomClass.resize(panoramas);
+  std::vector<int32_t> all(36);
+  std::iota(all.begin(), all.end(), 0);
+  const ViewSet set = renderViews({house}, all, model.imageWidth, model.imageHeight, false,
+                                  threads, {}, scans.front());
+  WINNAV_CHECK(set.size > 0, scans.front(), ": no viewpoints to benchmark on");
+  const torch::Tensor index = torch::arange(batch, torch::kInt64).remainder(set.size);
+  torch::NoGradGuard noGrad;
+  model.net->encode(batchInput(set, index));  // warm-up
+  int64_t views = 0;
+  const auto start = std::chrono::steady_clock::now();
+  double elapsed = 0;
+  while (elapsed < 1.0 || views < 3 * batch) {
+    model.net->encode(batchInput(set, index));
+    views += batch;
+    elapsed = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  }
+  return static_cast<double>(views) / elapsed;
+}
+
+}  // namespace winnav::train
