@@ -29,7 +29,8 @@ PY
 }
 
 for cmd in "" "sim" "sim inspect" "agent" "agent run" "eval" "baselines" "bench" "bench env" "bench eval" \
-           "bench world" "world" "world generate" "world render" "world plan" "world stats" "world calibrate"; do
+           "bench world" "bench features" "world" "world generate" "world render" "world plan" "world stats" \
+           "world calibrate" "features" "features build" "features train-cnn" "features info" "features convert"; do
   # shellcheck disable=SC2086
   check "--help for '$cmd'" "$W" $cmd --help >/dev/null
 done
@@ -77,6 +78,16 @@ check "baselines on the world" bash -c "'$W' baselines --data '$T/world' --json 
 check "sim inspect on the world" bash -c "'$W' sim inspect --data '$T/world' --scan $SCAN --viewpoint $VP --heading 0 --elevation 0 > /dev/null"
 check "world render unknown viewpoint" one_error_line "zzz" "$W" world render --data "$T/world" --scan "$SCAN" --viewpoint zzz --out "$T/x.png"
 check "world plan unknown path" one_error_line "no R2R path" "$W" world plan --data "$T/world" --scan "$SCAN" --path-id 987654 --out "$T/x.png"
+# Features: semantic sensor on the world, info, conversions, and bad files.
+check "features build semantic" bash -c "'$W' features build --data '$T/world' --kind semantic --noise 0.1 --seed 4 --out '$T/world/features/sem.hdf5' > /dev/null 2>&1"
+check "features info" bash -c "'$W' features info '$T/world/features/sem.hdf5' | grep -q 'shape     \[36, 74\]'"
+check "features convert to tsv and back" bash -c "'$W' features convert '$T/world/features/sem.hdf5' '$T/sem.tsv' >/dev/null && '$W' features convert '$T/sem.tsv' '$T/sem2.h5' >/dev/null && '$W' features info '$T/sem2.h5' | grep -q 'viewpoints'"
+check "bench features lookup" bash -c "'$W' bench features --features '$T/world/features/sem.hdf5' | grep -q 'lookup latency'"
+printf 'not hdf5' > "$T/bad.hdf5"
+check "features info on a broken file" one_error_line "not an HDF5 file" "$W" features info "$T/bad.hdf5"
+check "features build cnn without a model" one_error_line "--model" "$W" features build --data "$T/world" --kind cnn --out "$T/x.hdf5"
+check "features build noise out of range" one_error_line "noise" "$W" features build --data "$T/world" --noise 2 --out "$T/x.hdf5"
+
 mkdir -p "$T/mine" && echo keep > "$T/mine/notes.txt"
 check "world generate refuses a foreign folder" one_error_line "refusing" "$W" world generate --out "$T/mine" --houses 3
 check "foreign file kept" grep -q keep "$T/mine/notes.txt"
