@@ -29,6 +29,9 @@ void featuresTrainCnn(const FeaturesTrainOptions& o) {
   train::CnnTrainConfig config;
   if (o.epochs > 0) config.epochs = o.epochs;
   config.seed = o.seed;
+  const std::filesystem::path out(o.out);
+  std::error_code ec;
+  if (out.has_parent_path()) std::filesystem::create_directories(out.parent_path(), ec);
   const auto t0 = Clock::now();
   const auto report = train::trainViewCnn(o.data, config, o.out, [](const std::string& line) {
     std::fprintf(stderr, "%s\n", line.c_str());

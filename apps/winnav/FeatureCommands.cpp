@@ -44,8 +44,14 @@ void featuresBuild(const FeaturesBuildOptions& o) {
       progressLine("semantic features: scans", done, total);
     });
   } else {
-    WINNAV_CHECK(!o.model.empty(), "--kind cnn needs --model MODEL.pt (from winnav features train-cnn)");
-    store = buildCnnStore(o.data, o.model);
+    // The model defaults to where `features train-cnn` is told to put it in the README.
+    const std::filesystem::path model =
+        o.model.empty() ? std::filesystem::path(o.data) / "models" / "cnn.pt" : std::filesystem::path(o.model);
+    std::error_code ec;
+    WINNAV_CHECK(std::filesystem::is_regular_file(model, ec), "--model: ", model.string(),
+                 " does not exist; train one with: winnav features train-cnn --data ", o.data,
+                 " --out ", model.string());
+    store = buildCnnStore(o.data, model.string());
   }
   const double buildS = secondsSince(t0);
   std::error_code ec;

@@ -105,7 +105,7 @@ int main(int argc, char** argv) {
   auto* fbCmd = feat->add_subcommand("build", "Build view features for every viewpoint of a dataset root");
   fbCmd->add_option("--data", fb.data, "dataset root")->required();
   fbCmd->add_option("--kind", fb.kind, "semantic | cnn")->check(CLI::IsMember({"semantic", "cnn"}));
-  fbCmd->add_option("--model", fb.model, "CNN model (--kind cnn), from features train-cnn");
+  fbCmd->add_option("--model", fb.model, "CNN model for --kind cnn (default ROOT/models/cnn.pt, from features train-cnn)");
   fbCmd->add_option("--noise", fb.noise, "semantic sensor noise in [0, 1] (0 = oracle)")->check(CLI::Range(0.0, 1.0));
   fbCmd->add_option("--seed", fb.seed, "noise seed")->check(CLI::NonNegativeNumber);
   fbCmd->add_option("--out", fb.out, "output .hdf5 (or .tsv)")->required();

@@ -85,7 +85,7 @@ check "features convert to tsv and back" bash -c "'$W' features convert '$T/worl
 check "bench features lookup" bash -c "'$W' bench features --features '$T/world/features/sem.hdf5' | grep -q 'lookup latency'"
 printf 'not hdf5' > "$T/bad.hdf5"
 check "features info on a broken file" one_error_line "not an HDF5 file" "$W" features info "$T/bad.hdf5"
-check "features build cnn without a model" one_error_line "--model" "$W" features build --data "$T/world" --kind cnn --out "$T/x.hdf5"
+check "features build cnn without a model" one_error_line "train-cnn" "$W" features build --data "$T/world" --kind cnn --out "$T/x.hdf5"
 check "features build noise out of range" one_error_line "noise" "$W" features build --data "$T/world" --noise 2 --out "$T/x.hdf5"
 
 mkdir -p "$T/mine" && echo keep > "$T/mine/notes.txt"
