@@ -30,3 +30,5 @@ target_include_directories(winnav_world SYSTEM PRIVATE ${OpenCV_INCLUDE_DIRS})
 winnav_add_module(features SOURCES features/FeatureStore.cpp features/SemanticSensor.cpp
                   DEPS winnav_world ${HDF5_C_LIBRARIES})
 target_include_directories(winnav_features SYSTEM PUBLIC ${HDF5_C_INCLUDE_DIRS})
+
+winnav_add_module(knowledge SOURCES knowledge/LocalityMap.cpp DEPS winnav_world)

@@ -1,0 +1,86 @@
+#include "winnav/knowledge/LocalityMap.h"
+
+#include <cmath>
+#include <limits>
+
+#include "winnav/core/Error.h"
+
+namespace winnav::knowledge {
+
+void LocalityMapConfig::validate() const {
+  WINNAV_CHECK(grid >= 1 && grid <= 63 && grid % 2 == 1, "locality map: grid must be odd and 1..63, got ",
+               grid);
+  WINNAV_CHECK(std::isfinite(cellM) && cellM > 0 && cellM <= 10, "locality map: cell size must be in (0, 10] m, got ",
+               cellM);
+  WINNAV_CHECK(std::isfinite(labelRadiusM) && labelRadiusM > 0, "locality map: label radius must be positive, got ",
+               labelRadiusM);
+}
+
+void cellCentre(const LocalityMapConfig& config, double x, double y, double headingRad, int32_t row,
+                int32_t col, double& cx, double& cy) {
+  const int32_t c = config.grid / 2;
+  const double forward = (c - row) * config.cellM;  // row 0 is ahead
+  const double right = (col - c) * config.cellM;
+  const double sh = std::sin(headingRad), ch = std::cos(headingRad);
+  // forward = (sin h, cos h); right = (cos h, −sin h) in the Matterport3D frame.
+  cx = x + forward * sh + right * ch;
+  cy = y + forward * ch - right * sh;
+  // Snap to a nanometre grid: a cell centre that falls on a wall must land on the same side
+  // for every heading (sin/cos round differently), or rotated maps would disagree there.
+  cx = std::round(cx * 1e9) / 1e9;
+  cy = std::round(cy * 1e9) / 1e9;
+}
+
+int8_t roomTypeIndex(const std::string& code) {
+  static const char* kCodes = "abcdefghijklmnoprstuvwxyzBCDSZ";
+  if (code.size() != 1) return kCellUnknown;
+  for (int8_t i = 0; kCodes[i] != '\0'; ++i) {
+    if (kCodes[i] == code[0]) return i;
+  }
+  return kCellUnknown;
+}
+
+std::vector<int8_t> localityMapFromPlan(const world::House& house, int32_t floor, double x, double y,
+                                        double headingRad, const LocalityMapConfig& config) {
+  config.validate();
+  WINNAV_CHECK(std::isfinite(x) && std::isfinite(y) && std::isfinite(headingRad),
+               "locality map: position and heading must be finite");
+  std::vector<int8_t> cells(static_cast<size_t>(config.grid) * config.grid, kCellNone);
+  for (int32_t r = 0; r < config.grid; ++r) {
+    for (int32_t c = 0; c < config.grid; ++c) {
+      double cx = 0, cy = 0;
+      cellCentre(config, x, y, headingRad, r, c, cx, cy);
+      const int32_t room = house.roomAt(cx, cy, floor);
+      if (room >= 0) cells[static_cast<size_t>(r) * config.grid + c] = roomTypeIndex(house.rooms[room].type);
+    }
+  }
+  return cells;
+}
+
+std::vector<int8_t> localityMapFromLabels(const std::vector<LabelledPoint>& points, double x,
+                                          double y, double z, double headingRad,
+                                          const LocalityMapConfig& config) {
+  config.validate();
+  WINNAV_CHECK(std::isfinite(x) && std::isfinite(y) && std::isfinite(z) && std::isfinite(headingRad),
+               "locality map: position and heading must be finite");
+  std::vector<int8_t> cells(static_cast<size_t>(config.grid) * config.grid, kCellUnknown);
+  const double r2 = config.labelRadiusM * config.labelRadiusM;
+  for (int32_t r = 0; r < config.grid; ++r) {
+    for (int32_t c = 0; c < config.grid; ++c) {
+      double cx = 0, cy = 0;
+      cellCentre(config, x, y, headingRad, r, c, cx, cy);
+      double best = std::numeric_limits<double>::infinity();
+      for (const LabelledPoint& p : points) {
+        if (std::abs(p.z - z) >= 1.5) continue;  // another floor
+        const double d2 = (p.x - cx) * (p.x - cx) + (p.y - cy) * (p.y - cy);
+        if (d2 <= r2 && d2 < best) {
+          best = d2;
+          cells[static_cast<size_t>(r) * config.grid + c] = p.type;
+        }
+      }
+    }
+  }
+  return cells;
+}
+
+}  // namespace winnav::knowledge

@@ -1,0 +1,148 @@
+// Locality Map ground truth: cell geometry, agreement with the floor plan, rotation by 90°,
+// and the labelled-graph rule (nearest viewpoint on the same floor within a radius).
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "winnav/core/Angles.h"
+#include "winnav/core/Error.h"
+#include "winnav/knowledge/LocalityMap.h"
+#include "winnav/world/HouseGenerator.h"
+#include "winnav/world/SceneGraph.h"
+
+namespace winnav::knowledge {
+namespace {
+
+// Hallway (y 0..2) below a bedroom (y 2..6), both x 0..4.
+world::House twoRooms() {
+  world::House h;
+  h.scan = "two";
+  world::Room hall;
+  hall.id = 0;
+  hall.type = "h";
+  hall.rect = {0, 0, 4, 2};
+  world::Room bed = hall;
+  bed.id = 1;
+  bed.type = "b";
+  bed.rect = {0, 2, 4, 6};
+  h.rooms = {hall, bed};
+  return h;
+}
+
+std::vector<int8_t> rotateClockwise(const std::vector<int8_t>& m, int32_t g) {
+  // Turning the agent right by 90° turns the world left in its frame: the cell that was on
+  // the right (row r, col c) is now ahead.
+  std::vector<int8_t> out(m.size());
+  for (int32_t r = 0; r < g; ++r) {
+    for (int32_t c = 0; c < g; ++c) out[static_cast<size_t>(g - 1 - c) * g + r] = m[static_cast<size_t>(r) * g + c];
+  }
+  return out;
+}
+
+TEST(LocalityMap, CellCentresFollowTheHeading) {
+  LocalityMapConfig cfg;  // 5 × 0.5 m
+  double x = 0, y = 0;
+  cellCentre(cfg, 1, 1, 0.0, 0, 2, x, y);  // two cells straight ahead, facing +y
+  EXPECT_NEAR(x, 1.0, 1e-12);
+  EXPECT_NEAR(y, 2.0, 1e-12);
+  cellCentre(cfg, 1, 1, kPi / 2, 2, 4, x, y);  // two cells to the right, facing +x
+  EXPECT_NEAR(x, 1.0, 1e-12);
+  EXPECT_NEAR(y, 0.0, 1e-12);
+}
+
+TEST(LocalityMap, PlanMapShowsTheRoomAheadAndOutside) {
+  const world::House h = twoRooms();
+  LocalityMapConfig cfg;
+  // In the hallway at (2, 1.6), facing the bedroom (+y): rows 0-1 (y = 2.6 and 2.1) lie in
+  // the bedroom, the rest in the hallway.
+  const auto m = localityMapFromPlan(h, 0, 2.0, 1.6, 0.0, cfg);
+  const int8_t b = roomTypeIndex("b"), hh = roomTypeIndex("h");
+  for (int32_t c = 0; c < 5; ++c) {
+    EXPECT_EQ(m[0 * 5 + c], b);
+    EXPECT_EQ(m[1 * 5 + c], b);
+    EXPECT_EQ(m[2 * 5 + c], hh);
+  }
+  // Near the left outer wall facing +y, the leftmost column is outside the house.
+  const auto edge = localityMapFromPlan(h, 0, 0.3, 1.0, 0.0, cfg);
+  for (int32_t r = 0; r < 5; ++r) {
+    EXPECT_EQ(edge[static_cast<size_t>(r) * 5 + 0], kCellNone);
+    EXPECT_NE(edge[static_cast<size_t>(r) * 5 + 2], kCellNone);
+  }
+}
+
+TEST(LocalityMap, RotatingTheHeadingRotatesTheMap) {
+  for (int32_t i = 0; i < 6; ++i) {
+    const world::House h = world::generateHouse(21, i);
+    const world::Scene scene = world::buildScene(h);
+    for (int32_t grid : {3, 5, 7, 9}) {
+      LocalityMapConfig cfg;
+      cfg.grid = grid;
+      for (size_t v = 0; v < scene.viewpoints.size(); v += 3) {
+        const auto& vp = scene.viewpoints[v];
+        for (int step = 0; step < 12; ++step) {
+          const double heading = step * kPi / 6;
+          const auto m = localityMapFromPlan(h, vp.floor, vp.x, vp.y, heading, cfg);
+          const auto turned = localityMapFromPlan(h, vp.floor, vp.x, vp.y, heading + kPi / 2, cfg);
+          EXPECT_EQ(rotateClockwise(m, grid), turned) << h.scan << " vp " << v << " step " << step;
+        }
+      }
+    }
+  }
+}
+
+TEST(LocalityMap, EveryCellAgreesWithTheFloorPlan) {
+  const world::House h = world::generateHouse(4, 2);
+  const world::Scene scene = world::buildScene(h);
+  LocalityMapConfig cfg;
+  cfg.grid = 9;
+  for (const auto& vp : scene.viewpoints) {
+    const double heading = 0.7;
+    const auto m = localityMapFromPlan(h, vp.floor, vp.x, vp.y, heading, cfg);
+    // The centre cell is the viewpoint's own room.
+    EXPECT_EQ(m[4 * 9 + 4], roomTypeIndex(h.rooms[vp.room].type));
+    for (int32_t r = 0; r < 9; ++r) {
+      for (int32_t c = 0; c < 9; ++c) {
+        // Independent geometry: rotate the egocentric offset by the heading by hand.
+        const double fwd = (4 - r) * 0.5, right = (c - 4) * 0.5;
+        const double x = vp.x + fwd * std::sin(heading) + right * std::cos(heading);
+        const double y = vp.y + fwd * std::cos(heading) - right * std::sin(heading);
+        const int32_t room = h.roomAt(x, y, vp.floor);
+        EXPECT_EQ(m[static_cast<size_t>(r) * 9 + c], room < 0 ? kCellNone : roomTypeIndex(h.rooms[room].type));
+      }
+    }
+  }
+}
+
+TEST(LocalityMap, LabelledGraphsUseTheNearestViewpointOnTheSameFloor) {
+  LocalityMapConfig cfg;
+  cfg.grid = 3;
+  cfg.cellM = 1.0;
+  cfg.labelRadiusM = 0.8;
+  const std::vector<LabelledPoint> pts = {
+      {0, 1.2, 1.5, roomTypeIndex("k")},   // near the cell ahead
+      {0, 0.9, 1.5, roomTypeIndex("d")},   // nearer to that cell centre (0, 1)
+      {1, 0, 4.5, roomTypeIndex("b")},     // right cell, but another floor
+      {0, 0, 1.6, roomTypeIndex("h")}};    // the agent's own cell
+  const auto m = localityMapFromLabels(pts, 0, 0, 1.5, 0.0, cfg);
+  EXPECT_EQ(m[0 * 3 + 1], roomTypeIndex("d"));
+  EXPECT_EQ(m[1 * 3 + 1], roomTypeIndex("h"));
+  EXPECT_EQ(m[1 * 3 + 2], kCellUnknown);  // only a viewpoint upstairs is near
+  EXPECT_EQ(m[2 * 3 + 0], kCellUnknown);
+}
+
+TEST(LocalityMap, BadConfigAndCodes) {
+  LocalityMapConfig cfg;
+  cfg.grid = 4;
+  EXPECT_THROW(cfg.validate(), Error);
+  cfg.grid = 5;
+  cfg.cellM = 0;
+  EXPECT_THROW(cfg.validate(), Error);
+  EXPECT_EQ(roomTypeIndex("a"), 0);
+  EXPECT_EQ(roomTypeIndex("Z"), 29);
+  EXPECT_EQ(roomTypeIndex("?"), kCellUnknown);
+  EXPECT_THROW(localityMapFromPlan(twoRooms(), 0, NAN, 0, 0, LocalityMapConfig{}), Error);
+}
+
+}  // namespace
+}  // namespace winnav::knowledge
