@@ -31,4 +31,5 @@ winnav_add_module(features SOURCES features/FeatureStore.cpp features/SemanticSe
                   DEPS winnav_world ${HDF5_C_LIBRARIES})
 target_include_directories(winnav_features SYSTEM PUBLIC ${HDF5_C_INCLUDE_DIRS})
 
-winnav_add_module(knowledge SOURCES knowledge/LocalityMap.cpp DEPS winnav_world)
+winnav_add_module(knowledge SOURCES knowledge/LocalityMap.cpp knowledge/LocalityMapTable.cpp knowledge/Knowledge.cpp
+                  knowledge/LabelKnowledge.cpp knowledge/Adjacency.cpp knowledge/ImageKnowledge.cpp DEPS winnav_world)

@@ -34,6 +34,7 @@ void progressLine(const std::string& what, int32_t done, int32_t total) {
 }  // namespace
 
 void featuresBuild(const FeaturesBuildOptions& o) {
+  features::checkStoreExtension(o.out);  // before a build that may take minutes
   const auto t0 = Clock::now();
   std::unique_ptr<features::InMemoryStore> store;
   if (o.kind == "semantic") {
@@ -93,8 +94,14 @@ void featuresInfo(const FeaturesInfoOptions& o) {
 }
 
 void featuresConvert(const FeaturesConvertOptions& o) {
+  features::checkStoreExtension(o.out);
   const auto store = features::loadStore(o.in);
   features::writeStore(*store, o.out);
+  if (std::filesystem::path(o.out).extension() == ".tsv") {
+    if (const size_t dropped = features::tsvDropsDepth(*store)) {
+      std::cerr << "note: the TSV layout has no depth summaries; those of " << dropped << " keys were not written\n";
+    }
+  }
   std::cout << "converted " << store->size() << " keys [36, " << store->dim() << "] from " << o.in
             << " to " << o.out << '\n';
 }

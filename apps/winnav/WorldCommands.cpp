@@ -96,8 +96,8 @@ void worldRender(const WorldRenderOptions& o) {
   rc.widthPx = o.widthPx;
   rc.heightPx = o.heightPx;
   const world::Renderer renderer(s.house, rc);
+  WINNAV_CHECK(o.view >= -1 && o.view < 36, "--view must be 0..35 (or left out for the panorama), got ", o.view);
   if (o.view >= 0) {
-    WINNAV_CHECK(o.view < 36, "--view must be 0..35, got ", o.view);
     world::ViewImage image;
     renderer.renderView(vp.pose[3], vp.pose[7], vp.pose[11], o.view, image);
     world::writeViewPng(image, o.out);

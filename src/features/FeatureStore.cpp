@@ -6,6 +6,7 @@
 #include <cmath>
 #include <cstring>
 #include <fstream>
+#include <mutex>
 #include <sstream>
 
 #include "winnav/core/Error.h"
@@ -117,6 +118,10 @@ std::vector<hsize_t> readFloats(hid_t parent, const std::string& name, const std
   WINNAV_CHECK(rank >= 1 && rank <= 2, file, ": key '", name, "': rank ", rank, " (expected [36, D])");
   std::vector<hsize_t> dims(static_cast<size_t>(rank));
   H5Sget_simple_extent_dims(space.get(), dims.data(), nullptr);
+  // Check the declared size before allocating for it: a tiny file can declare [36, 1e12].
+  WINNAV_CHECK(dims.back() <= (hsize_t{1} << 20) && dims.front() <= 1024, file, ": key '", name,
+               "': shape [", dims.front(), rank == 2 ? ", " + std::to_string(dims.back()) : std::string(),
+               "] is too large (expected [36, D] with D <= 2^20)");
   size_t count = 1;
   for (hsize_t d : dims) count *= d;
   out.resize(count);
@@ -182,7 +187,14 @@ std::string extensionOf(const std::filesystem::path& file) {
 
 }  // namespace
 
+// Debian's HDF5 is built without thread safety: every HDF5 call of winnav goes through here.
+std::mutex& hdf5Mutex() {
+  static std::mutex mutex;
+  return mutex;
+}
+
 std::unique_ptr<InMemoryStore> loadHdf5(const std::filesystem::path& path) {
+  std::lock_guard<std::mutex> lock(hdf5Mutex());
   quietHdf5();
   const std::string file = path.string();
   std::error_code ec;
@@ -223,6 +235,7 @@ std::unique_ptr<InMemoryStore> loadHdf5(const std::filesystem::path& path) {
 }
 
 void writeHdf5(const FeatureStore& store, const std::filesystem::path& path) {
+  std::lock_guard<std::mutex> lock(hdf5Mutex());
   quietHdf5();
   const std::string file = path.string();
   const std::string tmp = file + ".tmp";
@@ -259,6 +272,7 @@ std::unique_ptr<InMemoryStore> loadTsv(const std::filesystem::path& path) {
   std::vector<float> values;
   while (std::getline(in, line)) {
     ++lineNo;
+    if (!line.empty() && line.back() == '\r') line.pop_back();  // files written on Windows
     if (line.empty()) continue;
     std::vector<std::string> cols;
     std::stringstream ss(line);
@@ -276,6 +290,8 @@ std::unique_ptr<InMemoryStore> loadTsv(const std::filesystem::path& path) {
                  " differs from the first line's ", store->dim());
     values.resize(bytes.size() / 4);
     std::memcpy(values.data(), bytes.data(), bytes.size());
+    WINNAV_CHECK(!store->contains(featureKey(cols[0], cols[1])), file, ": line ", lineNo, ": viewpoint '",
+                 cols[1], "' of scan '", cols[0], "' appears twice");
     try {
       store->put(featureKey(cols[0], cols[1]), values);
     } catch (const Error& e) {
@@ -287,6 +303,7 @@ std::unique_ptr<InMemoryStore> loadTsv(const std::filesystem::path& path) {
 }
 
 void writeTsv(const FeatureStore& store, const std::filesystem::path& path) {
+  // The R2R TSV layout has no place for depth summaries; callers are told (see the header).
   const std::string tmp = path.string() + ".tmp";
   {
     std::ofstream out(tmp);
@@ -307,6 +324,18 @@ void writeTsv(const FeatureStore& store, const std::filesystem::path& path) {
   std::error_code ec;
   std::filesystem::rename(tmp, path, ec);
   WINNAV_CHECK(!ec, path.string(), ": cannot move the finished file into place");
+}
+
+size_t tsvDropsDepth(const FeatureStore& store) {
+  size_t n = 0;
+  for (const auto& key : store.keys()) n += store.depthM(key) != nullptr;
+  return n;
+}
+
+void checkStoreExtension(const std::filesystem::path& file) {
+  const std::string ext = extensionOf(file);
+  WINNAV_CHECK(ext == ".hdf5" || ext == ".h5" || ext == ".tsv", file.string(), ": unknown feature file type '",
+               ext, "' (expected .hdf5, .h5 or .tsv)");
 }
 
 std::unique_ptr<InMemoryStore> loadStore(const std::filesystem::path& file) {

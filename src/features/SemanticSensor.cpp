@@ -422,6 +422,8 @@ std::unique_ptr<InMemoryStore> buildSemanticFeatures(
     } else {
       for (size_t i = 0; i < conn.viewpoints.size(); ++i) {
         const io::RoomLabel* label = labels->find(scan, conn.viewpoints[i].id);
+        WINNAV_CHECK(label != nullptr || !conn.viewpoints[i].included, "regions/vp2room_label.json: no label for viewpoint '",
+                     conn.viewpoints[i].id, "' of scan '", scan, "'");
         if (label != nullptr && label->labelIndex >= 0 &&
             label->labelIndex < static_cast<int32_t>(labelToRoom.size())) {
           roomOf[i] = labelToRoom[static_cast<size_t>(label->labelIndex)];

@@ -185,6 +185,9 @@ LoadedModel loadModel(const fs::path& modelPath) {
                                 .dropout(o.at("dropout").get<double>()));
     m.imageWidth = c.at("imageWidth").get<int32_t>();
     m.imageHeight = c.at("imageHeight").get<int32_t>();
+    WINNAV_CHECK(m.imageWidth >= 4 && m.imageWidth <= 1024 && m.imageHeight >= 4 && m.imageHeight <= 1024,
+                 sidecar.string(), ": config: imageWidth/imageHeight must be 4..1024, got ", m.imageWidth, "x",
+                 m.imageHeight);
     WINNAV_CHECK(m.net->options().inChannels() == 4 &&
                      m.net->options().numRoomTypes() == kNumRoomClasses &&
                      m.net->options().numObjectClasses() == kNumObjectClasses,
@@ -199,6 +202,8 @@ LoadedModel loadModel(const fs::path& modelPath) {
     return m;
   } catch (const Json::exception& e) {
     fail(sidecar.string(), ": ", e.what());
+  } catch (const c10::Error& e) {
+    fail(sidecar.string(), ": options: ", e.what_without_backtrace());
   }
 }
 

@@ -1,5 +1,6 @@
 #include "winnav/world/House.h"
 
+#include <cmath>
 #include <fstream>
 #include <map>
 
@@ -55,6 +56,21 @@ std::array<uint8_t, 3> readRgb(const Json& v, const io::JsonWhere& at) {
   return c;
 }
 
+// An integer in [lo, hi], checked before narrowing (4294967297 must not become 1).
+int32_t readInt(const Json& v, const io::JsonWhere& at, int64_t lo, int64_t hi) {
+  const int64_t x = io::asInt(v, at);
+  WINNAV_CHECK(x >= lo && x <= hi, at.str(), ": must be ", lo, "..", hi, ", got ", x);
+  return static_cast<int32_t>(x);
+}
+
+bool onEdge(const Door& d, const Rect& r) {
+  constexpr double kTol = 1e-6;
+  if (d.vertical()) {
+    return (std::abs(d.x0 - r.x0) < kTol || std::abs(d.x0 - r.x1) < kTol) && d.y0 >= r.y0 - kTol && d.y1 <= r.y1 + kTol;
+  }
+  return (std::abs(d.y0 - r.y0) < kTol || std::abs(d.y0 - r.y1) < kTol) && d.x0 >= r.x0 - kTol && d.x1 <= r.x1 + kTol;
+}
+
 Material readMaterial(const Json& v, const io::JsonWhere& at) {
   const int64_t m = io::asInt(v, at);
   WINNAV_CHECK(m >= 0 && m < static_cast<int64_t>(Material::kCount), at.str(),
@@ -104,9 +120,7 @@ House readHouse(const std::filesystem::path& file) {
   const io::JsonWhere where(file.string());
   House h;
   h.scan = io::asString(io::requireField(doc, "scan", where), where.field("scan"));
-  h.numFloors = static_cast<int32_t>(io::asInt(io::requireField(doc, "numFloors", where), where.field("numFloors")));
-  WINNAV_CHECK(h.numFloors >= 1 && h.numFloors <= 8, where.field("numFloors").str(),
-               ": must be 1..8, got ", h.numFloors);
+  h.numFloors = readInt(io::requireField(doc, "numFloors", where), where.field("numFloors"), 1, 8);
   h.floorHeightM = io::asFiniteNumber(io::requireField(doc, "floorHeight", where), where.field("floorHeight"));
   h.ceilingHeightM = io::asFiniteNumber(io::requireField(doc, "ceilingHeight", where), where.field("ceilingHeight"));
   h.cameraHeightM = io::asFiniteNumber(io::requireField(doc, "cameraHeight", where), where.field("cameraHeight"));
@@ -117,12 +131,16 @@ House readHouse(const std::filesystem::path& file) {
   for (size_t i = 0; i < rooms.size(); ++i) {
     const io::JsonWhere at = roomsAt.element(i);
     Room r;
-    r.id = static_cast<int32_t>(io::asInt(io::requireField(rooms[i], "id", at), at.field("id")));
+    r.id = readInt(io::requireField(rooms[i], "id", at), at.field("id"), 0, 100000);
     WINNAV_CHECK(r.id == static_cast<int32_t>(i), at.field("id").str(), ": must equal its index ", i);
     r.type = io::asString(io::requireField(rooms[i], "type", at), at.field("type"));
-    r.floor = static_cast<int32_t>(io::asInt(io::requireField(rooms[i], "floor", at), at.field("floor")));
-    WINNAV_CHECK(r.floor >= 0 && r.floor < h.numFloors, at.field("floor").str(), ": no floor ", r.floor);
+    r.floor = readInt(io::requireField(rooms[i], "floor", at), at.field("floor"), 0, h.numFloors - 1);
+    WINNAV_CHECK(roomTypeName(r.type) != r.type, at.field("type").str(), ": unknown room code '", r.type,
+                 "' (expected a Matterport3D region code such as b, k, h)");
     r.rect = readRect(io::requireField(rooms[i], "rect", at), at.field("rect"));
+    WINNAV_CHECK(std::abs(r.rect.x0) <= 1000 && std::abs(r.rect.x1) <= 1000 && std::abs(r.rect.y0) <= 1000 &&
+                     std::abs(r.rect.y1) <= 1000,
+                 at.field("rect").str(), ": coordinates must lie within ±1000 m");
     r.floorMaterial = readMaterial(io::requireField(rooms[i], "floorMaterial", at), at.field("floorMaterial"));
     r.wallMaterial = readMaterial(io::requireField(rooms[i], "wallMaterial", at), at.field("wallMaterial"));
     r.wallColour = readRgb(io::requireField(rooms[i], "wallColour", at), at.field("wallColour"));
@@ -144,7 +162,7 @@ House readHouse(const std::filesystem::path& file) {
     const Json& rr = io::asArray(io::requireField(doors[i], "rooms", at), at.field("rooms"), 2);
     d.roomA = roomRef(rr[0], at.field("rooms").element(0), false);
     d.roomB = roomRef(rr[1], at.field("rooms").element(1), true);
-    d.floor = static_cast<int32_t>(io::asInt(io::requireField(doors[i], "floor", at), at.field("floor")));
+    d.floor = readInt(io::requireField(doors[i], "floor", at), at.field("floor"), 0, h.numFloors - 1);
     const Json& seg = io::asArray(io::requireField(doors[i], "segment", at), at.field("segment"), 4);
     d.x0 = io::asFiniteNumber(seg[0], at.field("segment").element(0));
     d.y0 = io::asFiniteNumber(seg[1], at.field("segment").element(1));
@@ -153,6 +171,15 @@ House readHouse(const std::filesystem::path& file) {
     WINNAV_CHECK((d.x0 == d.x1 && d.y0 < d.y1) || (d.y0 == d.y1 && d.x0 < d.x1), at.field("segment").str(),
                  ": a door must be an axis-aligned segment with increasing coordinates");
     d.heightM = io::asFiniteNumber(io::requireField(doors[i], "height", at), at.field("height"));
+    WINNAV_CHECK(d.heightM > 0 && d.heightM <= h.ceilingHeightM, at.field("height").str(),
+                 ": must be in (0, ceilingHeight], got ", d.heightM);
+    WINNAV_CHECK(d.roomA != d.roomB, at.field("rooms").str(), ": a door joins two different rooms");
+    for (const int32_t r : {d.roomA, d.roomB}) {
+      if (r < 0) continue;
+      WINNAV_CHECK(h.rooms[r].floor == d.floor, at.str(), ": room ", r, " is on floor ", h.rooms[r].floor,
+                   ", the door on floor ", d.floor);
+      WINNAV_CHECK(onEdge(d, h.rooms[r].rect), at.field("segment").str(), ": does not lie on a wall of room ", r);
+    }
     h.doors.push_back(d);
   }
   const io::JsonWhere objAt = where.field("objects");
@@ -161,6 +188,9 @@ House readHouse(const std::filesystem::path& file) {
     const io::JsonWhere at = objAt.element(i);
     Object o;
     o.objId = io::asInt(io::requireField(objects[i], "objId", at), at.field("objId"));
+    for (const Object& other : h.objects) {
+      WINNAV_CHECK(other.objId != o.objId, at.field("objId").str(), ": objId ", o.objId, " is used twice");
+    }
     o.category = io::asString(io::requireField(objects[i], "category", at), at.field("category"));
     o.name = io::asString(io::requireField(objects[i], "name", at), at.field("name"));
     o.room = roomRef(io::requireField(objects[i], "room", at), at.field("room"), false);
@@ -185,6 +215,8 @@ House readHouse(const std::filesystem::path& file) {
     s.upperRoom = roomRef(rr[1], at.field("rooms").element(1), false);
     s.rect = readRect(io::requireField(stairs[i], "rect", at), at.field("rect"));
     s.ascendsAlongX = io::asBool(io::requireField(stairs[i], "ascendsAlongX", at), at.field("ascendsAlongX"));
+    WINNAV_CHECK(h.rooms[s.upperRoom].floor == h.rooms[s.lowerRoom].floor + 1, at.field("rooms").str(),
+                 ": the upper room must be one floor above the lower room");
     h.stairs.push_back(s);
   }
   return h;

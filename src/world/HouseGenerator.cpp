@@ -391,6 +391,17 @@ class Builder {
         if (r.floor == d.floor && r.id != d.roomA && r.rect.contains(x, y)) other = r.id;
       }
       d.roomB = other;
+      if (other < 0) continue;
+      // Keep the opening on the wall the two rooms share (a door can straddle the point where
+      // a split hallway changes room): slide it inside their overlap, shrinking if needed.
+      const Rect& b = house_.rooms[other].rect;
+      const double lo = (d.vertical() ? std::max(a.y0, b.y0) : std::max(a.x0, b.x0)) + 0.1;
+      const double hi = (d.vertical() ? std::min(a.y1, b.y1) : std::min(a.x1, b.x1)) - 0.1;
+      double& s0 = d.vertical() ? d.y0 : d.x0;
+      double& s1 = d.vertical() ? d.y1 : d.x1;
+      const double w = std::min(s1 - s0, hi - lo);
+      if (s0 < lo) s0 = lo, s1 = lo + w;
+      if (s1 > hi) s1 = hi, s0 = hi - w;
     }
   }
 

@@ -33,9 +33,11 @@ void WorldConfig::validate() const {
   WINNAV_CHECK(numTrain >= 1 && numValUnseen >= 1 && numTest >= 1,
                "world: every split needs at least one house");
   WINNAV_CHECK(numTrain + numValUnseen + numTest <= 999, "world: at most 999 houses");
-  WINNAV_CHECK(r2rPathsPerHouse >= 1 && valSeenPathsPerHouse >= 1 && reveriePerHouse >= 1 &&
-                   reverieValSeenPerHouse >= 1 && r2rPathsPerHouse <= 400 && reveriePerHouse <= 400,
-               "world: episodes per house must be 1..400");
+  // Path ids are house·1000 + {0, 400, 500, 900} + k: the ranges must not overlap.
+  WINNAV_CHECK(r2rPathsPerHouse >= 1 && r2rPathsPerHouse <= 400 && valSeenPathsPerHouse >= 1 &&
+                   valSeenPathsPerHouse <= 100 && reveriePerHouse >= 1 && reveriePerHouse <= 400 &&
+                   reverieValSeenPerHouse >= 1 && reverieValSeenPerHouse <= 100,
+               "world: episodes per house: R2R and REVERIE 1..400, val_seen 1..100");
   generator.validate();
   renderConfig.validate();
 }

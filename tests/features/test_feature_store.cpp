@@ -149,3 +149,30 @@ TEST(FeatureStoreBadFiles, CheckedInBrokenFiles) {
 
 }  // namespace
 }  // namespace winnav::features
+
+namespace winnav::features {
+namespace {
+
+TEST(FeatureStoreBadFiles, TsvDuplicatesAndWindowsLineEnds) {
+  test::TempDir dir;
+  InMemoryStore s(2);
+  s.put("scan_vp", std::vector<float>(72, 0.25f));
+  writeTsv(s, dir.path() / "one.tsv");
+  std::ifstream in(dir.path() / "one.tsv");
+  std::string line;
+  std::getline(in, line);
+  std::ofstream(dir.path() / "crlf.tsv") << line << "\r\n";
+  EXPECT_EQ(loadTsv(dir.path() / "crlf.tsv")->size(), 1u);
+  std::ofstream(dir.path() / "twice.tsv") << line << "\n" << line << "\n";
+  EXPECT_THAT(test::errorMessage([&] { loadTsv(dir.path() / "twice.tsv"); }),
+              AllOf(HasSubstr("line 2"), HasSubstr("appears twice")));
+  // What a TSV cannot hold is counted, so callers can say so.
+  InMemoryStore withDepth(2);
+  withDepth.put("scan_vp", std::vector<float>(72, 0.25f), std::vector<float>(36, 1.f));
+  EXPECT_EQ(tsvDropsDepth(withDepth), 1u);
+  EXPECT_EQ(tsvDropsDepth(s), 0u);
+  EXPECT_THROW(checkStoreExtension("x.npy"), Error);
+}
+
+}  // namespace
+}  // namespace winnav::features

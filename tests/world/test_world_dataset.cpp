@@ -18,6 +18,7 @@
 #include "winnav/io/RoomLabels.h"
 #include "winnav/world/Calibration.h"
 #include "winnav/world/Renderer.h"
+#include "winnav/world/HouseGenerator.h"
 #include "winnav/world/WorldDataset.h"
 
 namespace winnav::world {
@@ -226,6 +227,21 @@ TEST(HouseFilesBad, RejectedWithNamedField) {
               AllOf(HasSubstr("field 'rooms'[1]"), HasSubstr("x0 < x1")));
   EXPECT_THAT(test::errorMessage([&] { readHouse(bad / "truncated.json"); }),
               HasSubstr("not valid JSON"));
+  const std::vector<std::pair<std::string, std::string>> cases = {
+      {"unknown_room_type.json", "unknown room code 'bogus'"},
+      {"floors_overflow.json", "field 'numFloors': must be 1..8"},
+      {"door_height.json", "field 'height': must be in (0, ceilingHeight]"},
+      {"door_same_room.json", "two different rooms"},
+      {"door_off_wall.json", "does not lie on a wall of room"},
+      {"duplicate_objid.json", "objId 0 is used twice"},
+      {"huge_room.json", "within ±1000 m"}};
+  for (const auto& [file, message] : cases) {
+    EXPECT_THAT(test::errorMessage([&] { readHouse(bad / file); }), AllOf(HasSubstr(file), HasSubstr(message)));
+  }
+  // A house the generator wrote passes every check.
+  test::TempDir dir;
+  writeHouse(generateHouse(9, 3), dir.path() / "h.json");
+  EXPECT_NO_THROW(readHouse(dir.path() / "h.json"));
 }
 
 }  // namespace

@@ -6,7 +6,8 @@
 /// Back ends: InMemoryStore (what builders fill), Hdf5Store (the HAMT/DUET layout: one dataset
 /// per key, shape [36, D], float32 or float64; depth summaries, when present, in the group
 /// "/depth" under the same keys, shape [36]), TsvStore (the R2R ResNet TSV, read-only).
-/// Lookups are O(1); a loaded store is immutable and safe to share across threads.
+/// Lookups are O(1); a loaded store is immutable and safe to share across threads (HDF5 reads
+/// and writes are serialised internally: Debian's HDF5 is not thread-safe).
 #include <array>
 #include <cstdint>
 #include <filesystem>
@@ -83,8 +84,13 @@ void writeHdf5(const FeatureStore& store, const std::filesystem::path& file);
 /// base64 float32 of 36·D values; D from the first row). Throws Error naming the file, the
 /// line and the column.
 std::unique_ptr<InMemoryStore> loadTsv(const std::filesystem::path& file);
-/// Writes the TSV layout (for tests and conversions; image 640×480, vfov 60).
+/// Writes the TSV layout (for tests and conversions; image 640×480, vfov 60). The layout has no
+/// depth summaries: they are not written (tsvDropsDepth tells whether a store would lose any).
 void writeTsv(const FeatureStore& store, const std::filesystem::path& file);
+/// Number of keys of `store` whose depth summary a TSV file cannot hold.
+size_t tsvDropsDepth(const FeatureStore& store);
+/// Throws Error naming the file unless its extension is .hdf5, .h5 or .tsv.
+void checkStoreExtension(const std::filesystem::path& file);
 /// By extension: .hdf5/.h5 or .tsv.
 std::unique_ptr<InMemoryStore> loadStore(const std::filesystem::path& file);
 void writeStore(const FeatureStore& store, const std::filesystem::path& file);

@@ -1,0 +1,169 @@
+#pragma once
+/// Locality Knowledge from images (paper III-C, the HM3D procedure), run on rendered procedural
+/// houses as if their room labels were unknown:
+///  1. candidates: the graph's viewpoints thinned greedily (file order) so that no two on the
+///     same floor (|dz| < 1.5 m) are closer than minSeparationM;
+///  2. each candidate's 12 horizon views are rendered, converted to grey and described with
+///     OpenCV ORB; two candidates' panoramas are matched with a brute-force Hamming k = 2
+///     search over the pooled descriptors of all 12 views, Lowe's ratio test, and a geometric
+///     check per view pair (a homography found by RANSAC on the pair's matches; a view pair
+///     counts when it has at least minInliers inliers). The verified match count of a
+///     candidate pair is the sum of the inliers of its counting view pairs;
+///  3. candidates are processed by decreasing number of verified matches with all others (the
+///     most central panorama of a room first; ties by file order): a candidate that shares at
+///     least minMatchesSameRoom verified matches with an already kept summary viewpoint is the
+///     same room and is dropped (it and the viewpoints thinned out in step 1, which go to
+///     their nearest candidate, become members of that room);
+///  4. relations between kept summaries a, b on the same floor: close ones (geodesic ≤ closeM)
+///     with at most maxMatchesOccluded matches are neighbouring but occluded (connected, not
+///     visible), close ones with more are connected and visible; far ones with at least
+///     minMatchesNavigable matches are mutually navigable (navigable, visible); with
+///     memberEdges, two rooms whose members share a navigable edge of the graph are connected
+///     too (visible when the two members see each other by ORB). Geodesic distance from the
+///     graph (NavGraph), bearing from a's position towards b's (radians from +y towards +x);
+///  5. room type of each summary viewpoint from the classifier on its 36 rendered views.
+/// Everything is deterministic: the same house, graph, config and classifier give the same
+/// knowledge whatever the thread count.
+#include <cstdint>
+#include <filesystem>
+#include <functional>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "winnav/io/Connectivity.h"
+#include "winnav/knowledge/Knowledge.h"
+#include "winnav/world/House.h"
+#include "winnav/world/Renderer.h"
+
+namespace winnav::io {
+struct RoomLabels;
+}
+
+namespace winnav::knowledge {
+
+/// Thresholds and sizes of the image-based builder; recorded in KnowledgeSet::parameters.
+struct ImageBuilderConfig {
+  double sampleSpacingM = 1.0;        ///< equidistant sampling of the graph's viewpoints
+  double minSeparationM = 2.0;        ///< candidates at least this far apart (same floor)
+  int32_t minMatchesSameRoom = 40;    ///< verified matches that make two candidates one room
+  double ratio = 0.75;                ///< Lowe ratio test, best / second best distance
+  int32_t minInliers = 15;            ///< homography inliers for a view pair to count
+  double ransacThresholdPx = 3.0;     ///< reprojection error of a homography inlier, pixels
+  int32_t ransacIterations = 200;     ///< RANSAC hypotheses per view pair (seeded, deterministic)
+  double closeM = 4.0;                ///< geodesic distance below which two rooms are neighbours
+  int32_t maxMatchesOccluded = 10;    ///< close pairs with at most this many: occluded
+  int32_t minMatchesNavigable = 15;   ///< far pairs with at least this many: navigable
+  double maxPairM = 12.0;             ///< pairs further apart (Euclidean) are never matched
+  bool memberEdges = true;            ///< rooms whose members share a graph edge are connected
+  int32_t orbFeatures = 500;          ///< cv::ORB nfeatures per view
+  int32_t renderWidthPx = 160, renderHeightPx = 120;  ///< render size (the CNN's 2× size)
+  int32_t threads = 2;                ///< rendering and matching threads
+  /// Throws Error naming the field for a value out of range.
+  void validate() const;
+  /// All fields as JSON (KnowledgeSet::parameters).
+  io::Json toJson() const;
+};
+
+/// Room type of a panorama from its 36 rendered views (view index order): (region code,
+/// confidence in [0, 1]).
+using PanoramaClassifier =
+    std::function<std::pair<std::string, double>(const std::vector<world::ViewImage>& views36)>;
+/// Batched form: one result per panorama, in order. Preferred by buildFromImages when given.
+using PanoramaBatchClassifier = std::function<std::vector<std::pair<std::string, double>>(
+    const std::vector<std::vector<world::ViewImage>>& panoramas)>;
+using KnowledgeProgressFn = std::function<void(const std::string&)>;
+
+/// Verified ORB match counts between viewpoints of one scan, for one or more ratio-test
+/// thresholds, computed once and reused by the builder and the threshold sweep.
+struct MatchTable {
+  std::vector<double> ratios;          ///< the ratio thresholds, one table each
+  std::vector<int32_t> candidates;     ///< viewpoint indices (file order) that were described
+  /// counts[r][i * n + j] (n = candidates.size(), i < j, symmetric copy filled): verified
+  /// matches of candidates i, j under ratios[r]; −1 where the pair was not matched (other
+  /// floor or further than maxPairM).
+  std::vector<std::vector<int32_t>> counts;
+};
+
+/// Candidate viewpoints (indices into graph.viewpoints, file order) of step 1.
+std::vector<int32_t> sampleCandidates(const io::ScanConnectivity& graph, double sampleSpacingM,
+                                      double minSeparationM);
+
+/// Renders and matches `candidates` of the house (steps 2), for every ratio of `ratios`.
+MatchTable matchCandidates(const world::House& house, const io::ScanConnectivity& graph,
+                           const std::vector<int32_t>& candidates,
+                           const std::vector<double>& ratios, const ImageBuilderConfig& config);
+
+/// Steps 3-5 from a precomputed table (its candidates must include those of config's
+/// minSeparationM, its ratios config.ratio). `roomTypes` (may be empty: type "-") gives the
+/// room type of a kept summary viewpoint index. Throws Error for a table that does not fit.
+SceneKnowledge assembleKnowledge(
+    const io::ScanConnectivity& graph, const MatchTable& table, const ImageBuilderConfig& config,
+    const std::function<std::pair<std::string, double>(int32_t viewpoint)>& roomTypes);
+
+/// The whole procedure on one house. `house` is used for rendering only (never its rooms'
+/// types or extents as labels). Throws Error for a bad config or an empty graph.
+SceneKnowledge buildSceneFromImages(const world::House& house, const io::ScanConnectivity& graph,
+                                    const ImageBuilderConfig& config,
+                                    const PanoramaClassifier& classifier);
+
+/// Every scan of the root (connectivity/scans.txt, or `scans` when not empty) of a procedural
+/// world (houses/<scan>.json for rendering). KnowledgeSet::source is "images" and parameters
+/// the config. `batch` (may be empty) is used instead of `classifier` when given.
+KnowledgeSet buildFromImages(const std::filesystem::path& root, const ImageBuilderConfig& config,
+                             const PanoramaClassifier& classifier,
+                             const std::vector<std::string>& scans = {},
+                             const KnowledgeProgressFn& progress = {},
+                             const PanoramaBatchClassifier& batch = {});
+
+/// Quality of built knowledge against the generator's ground truth. Rooms = region instances
+/// (region_index of regions/vp2room_label.json) with at least one viewpoint; two rooms are
+/// connected when a navigable (unobstructed) edge joins viewpoints of both.
+struct KnowledgeScore {
+  double roomRecall = 0;           ///< true rooms holding at least one summary viewpoint
+  double onePerRoomPrecision = 0;  ///< summaries that are the only summary of their true room
+  double typeAccuracy = 0;         ///< summaries whose type equals their true room's type
+  /// Related predicted pairs mapped to true room pairs (deduplicated; pairs of summaries in the
+  /// same true room are not adjacency claims and are left out) against connected true pairs.
+  double adjacencyPrecision = 0, adjacencyRecall = 0, adjacencyF1 = 0;
+  int64_t rooms = 0, summaries = 0;
+  // Counts, so that scores of several scans add up (micro average, see addScore).
+  int64_t roomsFound = 0, summariesAlone = 0, summariesTypeCorrect = 0;
+  int64_t predictedPairs = 0, truePairs = 0, correctPairs = 0;
+};
+
+/// Scores one scan: `graph` its connectivity, `labels` the root's room labels. Summary
+/// viewpoints without a label count as wrong. Throws Error when the scan has no labels.
+KnowledgeScore scoreKnowledge(const SceneKnowledge& built, const io::ScanConnectivity& graph,
+                              const io::RoomLabels& labels);
+/// Adds the counts of `part` to `total` and recomputes total's ratios.
+void addScore(KnowledgeScore& total, const KnowledgeScore& part);
+/// Micro-averaged score of every scan of `set` present in the root.
+KnowledgeScore scoreKnowledgeSet(const KnowledgeSet& set, const std::filesystem::path& root);
+
+/// One grid point of the sweep and its score on the sweep's houses.
+struct SweepPoint {
+  ImageBuilderConfig config;
+  KnowledgeScore score;
+  double objective = 0;  ///< F1 of roomRecall and onePerRoomPrecision (+ 0.25 adjacency F1)
+};
+
+/// Grid of the sweep.
+struct SweepGrid {
+  std::vector<int32_t> minMatchesSameRoom{10, 15, 20, 30, 40, 60, 80};
+  std::vector<double> ratio{0.7, 0.75, 0.8};
+  std::vector<double> minSeparationM{1.5, 2.0, 2.5};
+};
+
+/// Chooses thresholds for the best coverage on `trainScans` of the root: for every grid point,
+/// builds the knowledge of every scan (room types are not needed and not computed) and scores
+/// it against the labels; returns the config with the best objective (ties: the earlier grid
+/// point). `all` (may be null) receives every grid point. Throws Error for an empty grid or
+/// scan list.
+ImageBuilderConfig sweepThresholds(const std::filesystem::path& root,
+                                   const std::vector<std::string>& trainScans,
+                                   const ImageBuilderConfig& base, const SweepGrid& grid = {},
+                                   std::vector<SweepPoint>* all = nullptr,
+                                   const KnowledgeProgressFn& progress = {});
+
+}  // namespace winnav::knowledge

@@ -1,0 +1,56 @@
+#pragma once
+/// Locality Map ground truth of every viewpoint of a dataset root for the 12 discretized
+/// headings, stored compactly (one int8 per cell) and loaded in O(1) per lookup.
+/// File layout (little endian): "WNLM" magic, uint32 version 1, int32 grid, float64 cellM,
+/// float64 labelRadiusM, uint32 numKeys; per key: uint16 length + bytes; then
+/// int8 cells [numKeys, 12, grid, grid].
+#include <cstdint>
+#include <filesystem>
+#include <functional>
+#include <string>
+#include <unordered_map>
+#include <vector>
+
+#include "winnav/core/FastHash.h"
+#include "winnav/knowledge/LocalityMap.h"
+
+namespace winnav::knowledge {
+
+constexpr int32_t kNumHeadings = 12;
+
+class LocalityMapTable {
+ public:
+  /// Every included viewpoint of every scan: from houses/<scan>.json where it exists
+  /// (procedural), else from regions/vp2room_label.json (labelled viewpoints; region −1 counts
+  /// as no label). Parallel over scans, deterministic.
+  static LocalityMapTable build(const std::filesystem::path& root, const LocalityMapConfig& config,
+                                const std::function<void(int32_t, int32_t)>& progress = {});
+  /// Reads a saved table; throws Error naming the file for a wrong magic, version, sizes or a
+  /// truncated file.
+  static LocalityMapTable load(const std::filesystem::path& file);
+  void save(const std::filesystem::path& file) const;
+
+  const LocalityMapConfig& config() const { return config_; }
+  size_t size() const { return keys_.size(); }
+  bool contains(const std::string& key) const { return index_.count(key) > 0; }
+  /// Cells [grid·grid] of key "<scan>_<viewpoint>" at heading index 0..11 (heading = index·30°).
+  /// Throws Error for an unknown key or heading index.
+  const int8_t* map(const std::string& key, int32_t headingIndex) const;
+  const std::vector<std::string>& keys() const { return keys_; }
+
+ private:
+  void add(const std::string& key, const std::vector<int8_t>& cells12);
+  LocalityMapConfig config_;
+  std::vector<std::string> keys_;
+  std::vector<int8_t> cells_;
+  std::unordered_map<std::string, size_t, FastStringHash> index_;
+};
+
+/// Draws a locality map as coloured cells (agent at the centre, an arrow for "ahead"), with a
+/// legend of the room types present, into an RGB PNG; when `planPng` is given it is placed to
+/// the left. Throws Error naming the file on failure.
+void drawLocalityMap(const std::vector<int8_t>& cells, const LocalityMapConfig& config,
+                     const std::string& title, const std::filesystem::path& png,
+                     const std::filesystem::path& planPng = {});
+
+}  // namespace winnav::knowledge
