@@ -146,3 +146,68 @@ TEST(LocalityMap, BadConfigAndCodes) {
 
 }  // namespace
 }  // namespace winnav::knowledge
+
+#include <fstream>
+
+#include "TestUtil.h"
+#include "winnav/io/Connectivity.h"
+#include "winnav/knowledge/LocalityMapTable.h"
+#include "winnav/world/WorldDataset.h"
+
+namespace winnav::knowledge {
+namespace {
+
+TEST(LocalityMapTableFiles, BuildSaveLoadAndLookups) {
+  test::TempDir dir;
+  world::WorldConfig wc = world::WorldConfig::forHouses(3, 8);
+  wc.r2rPathsPerHouse = 2;
+  wc.reveriePerHouse = 1;
+  world::generateWorld(dir.path() / "w", wc);
+  LocalityMapConfig cfg;
+  cfg.grid = 7;
+  const LocalityMapTable table = LocalityMapTable::build(dir.path() / "w", cfg);
+  ASSERT_GT(table.size(), 10u);
+  table.save(dir.path() / "maps.bin");
+  const LocalityMapTable back = LocalityMapTable::load(dir.path() / "maps.bin");
+  ASSERT_EQ(back.keys(), table.keys());
+  EXPECT_EQ(back.config().grid, 7);
+  // Every stored map equals a direct computation from the floor plan.
+  const std::string key = table.keys()[table.size() / 2];
+  const std::string scan = key.substr(0, key.rfind('_'));
+  const world::House house = world::readHouse(dir.path() / "w" / "houses" / (scan + ".json"));
+  const auto conn = io::loadConnectivity(dir.path() / "w" / "connectivity" / (scan + "_connectivity.json"));
+  for (const auto& vp : conn.viewpoints) {
+    if (scan + "_" + vp.id != key) continue;
+    const int32_t floor = static_cast<int32_t>(std::floor(vp.pose[11] / house.floorHeightM));
+    for (int32_t h = 0; h < kNumHeadings; ++h) {
+      const auto direct = localityMapFromPlan(house, floor, vp.pose[3], vp.pose[7], h * kPi / 6, cfg);
+      EXPECT_EQ(std::vector<int8_t>(back.map(key, h), back.map(key, h) + 49), direct) << h;
+    }
+  }
+  EXPECT_THAT(test::errorMessage([&] { back.map("nope_x", 0); }), ::testing::HasSubstr("no viewpoint 'nope_x'"));
+  EXPECT_THROW(back.map(key, 12), Error);
+  // A truncated file is named.
+  std::ifstream in(dir.path() / "maps.bin", std::ios::binary);
+  std::string bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  std::ofstream(dir.path() / "half.bin", std::ios::binary) << bytes.substr(0, bytes.size() / 2);
+  EXPECT_THAT(test::errorMessage([&] { LocalityMapTable::load(dir.path() / "half.bin"); }),
+              ::testing::AllOf(::testing::HasSubstr("half.bin"), ::testing::HasSubstr("truncated")));
+  std::ofstream(dir.path() / "junk.bin") << "junk";
+  EXPECT_THAT(test::errorMessage([&] { LocalityMapTable::load(dir.path() / "junk.bin"); }),
+              ::testing::HasSubstr("not a winnav locality map file"));
+}
+
+TEST(LocalityMapTableRealData, LabelledMapsOfASmallScan) {
+  WINNAV_REQUIRE_REAL_DATA(root);
+  LocalityMapConfig cfg;
+  const LocalityMapTable table = LocalityMapTable::build(root, cfg);
+  EXPECT_EQ(table.size(), 10567u);
+  // The centre cell of every viewpoint is its own room's label (the viewpoint itself is the
+  // nearest labelled point), unless the label is region −1.
+  size_t known = 0;
+  for (const auto& key : table.keys()) known += table.map(key, 0)[12] >= 0;
+  EXPECT_GT(known, 10400u);
+}
+
+}  // namespace
+}  // namespace winnav::knowledge
