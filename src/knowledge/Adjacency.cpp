@@ -40,23 +40,30 @@ void addPair(std::vector<int64_t>& mat, int32_t i, int32_t j) {
 
 const char* adjacencyKindName(AdjacencyKind kind) {
   switch (kind) {
-    case AdjacencyKind::kConnected: return "connected";
-    case AdjacencyKind::kNavigable: return "navigable";
-    case AdjacencyKind::kVisible: return "visible";
+    case AdjacencyKind::kConnected:
+      return "connected";
+    case AdjacencyKind::kNavigable:
+      return "navigable";
+    case AdjacencyKind::kVisible:
+      return "visible";
   }
   return "?";
 }
 
 const std::vector<int64_t>& AdjacencyMatrices::matrix(AdjacencyKind kind) const {
   switch (kind) {
-    case AdjacencyKind::kConnected: return connected;
-    case AdjacencyKind::kNavigable: return navigable;
-    case AdjacencyKind::kVisible: return visible;
+    case AdjacencyKind::kConnected:
+      return connected;
+    case AdjacencyKind::kNavigable:
+      return navigable;
+    case AdjacencyKind::kVisible:
+      return visible;
   }
   return connected;
 }
 
-AdjacencyMatrices adjacencyFromKnowledge(const KnowledgeSet& knowledge, const std::set<std::string>& scans) {
+AdjacencyMatrices adjacencyFromKnowledge(const KnowledgeSet& knowledge,
+                                         const std::set<std::string>& scans) {
   AdjacencyMatrices m;
   m.codes = regionCodes();
   m.connected.assign(kCells, 0);
@@ -69,13 +76,15 @@ AdjacencyMatrices adjacencyFromKnowledge(const KnowledgeSet& knowledge, const st
     std::vector<int32_t> type(s.rooms.size());
     for (size_t r = 0; r < s.rooms.size(); ++r) {
       type[r] = roomTypeIndex(s.rooms[r].type);
-      WINNAV_CHECK(type[r] >= 0, "knowledge of scan '", s.scan, "': room ", r, " has unknown type '",
-                   s.rooms[r].type, "'");
+      WINNAV_CHECK(type[r] >= 0, "knowledge of scan '", s.scan, "': room ", r,
+                   " has unknown type '", s.rooms[r].type, "'");
       ++m.rooms[type[r]];
     }
     for (const KnowledgeRelation& rel : s.relations) {
-      WINNAV_CHECK(rel.a >= 0 && rel.b >= 0 && static_cast<size_t>(std::max(rel.a, rel.b)) < s.rooms.size(),
-                   "knowledge of scan '", s.scan, "': relation (", rel.a, ", ", rel.b, ") names a missing room");
+      WINNAV_CHECK(
+          rel.a >= 0 && rel.b >= 0 && static_cast<size_t>(std::max(rel.a, rel.b)) < s.rooms.size(),
+          "knowledge of scan '", s.scan, "': relation (", rel.a, ", ", rel.b,
+          ") names a missing room");
       const int32_t i = type[rel.a], j = type[rel.b];
       if (rel.connected) addPair(m.connected, i, j);
       if (rel.navigable) addPair(m.navigable, i, j);
@@ -88,22 +97,26 @@ AdjacencyMatrices adjacencyFromKnowledge(const KnowledgeSet& knowledge, const st
 std::set<std::string> trainScans(const std::filesystem::path& root) {
   const io::DatasetPaths paths = io::DatasetPaths::open(root);
   std::set<std::string> scans;
-  for (const io::EpisodeRecord& ep : io::loadR2R(paths.episodes(io::Task::kR2R, "train"))) scans.insert(ep.scan);
+  for (const io::EpisodeRecord& ep : io::loadR2R(paths.episodes(io::Task::kR2R, "train")))
+    scans.insert(ep.scan);
   return scans;
 }
 
 void writeAdjacency(const AdjacencyMatrices& m, const std::filesystem::path& file) {
-  WINNAV_CHECK(m.codes.size() == static_cast<size_t>(kNumRoomTypes) && m.rooms.size() == m.codes.size() &&
-                   m.connected.size() == kCells && m.navigable.size() == kCells && m.visible.size() == kCells,
+  WINNAV_CHECK(m.codes.size() == static_cast<size_t>(kNumRoomTypes) &&
+                   m.rooms.size() == m.codes.size() && m.connected.size() == kCells &&
+                   m.navigable.size() == kCells && m.visible.size() == kCells,
                file.string(), ": adjacency matrices have the wrong size");
   io::Json names = io::Json::array();
   for (const std::string& c : m.codes) names.push_back(world::roomTypeName(c));
-  io::Json doc = {{"codes", m.codes}, {"names", names}, {"numScans", m.numScans}, {"rooms", m.rooms}};
+  io::Json doc = {
+      {"codes", m.codes}, {"names", names}, {"numScans", m.numScans}, {"rooms", m.rooms}};
   for (AdjacencyKind kind : allAdjacencyKinds()) {
     io::Json rows = io::Json::array();
     const std::vector<int64_t>& mat = m.matrix(kind);
     for (int32_t i = 0; i < kNumRoomTypes; ++i) {
-      rows.push_back(std::vector<int64_t>(mat.begin() + i * kNumRoomTypes, mat.begin() + (i + 1) * kNumRoomTypes));
+      rows.push_back(std::vector<int64_t>(mat.begin() + i * kNumRoomTypes,
+                                          mat.begin() + (i + 1) * kNumRoomTypes));
     }
     doc[adjacencyKindName(kind)] = rows;
   }
@@ -120,17 +133,20 @@ AdjacencyMatrices readAdjacency(const std::filesystem::path& file) {
   io::asObject(doc, where);
   AdjacencyMatrices m;
   const io::JsonWhere codesAt = where.field("codes");
-  const io::Json& codes = io::asArray(io::requireField(doc, "codes", where), codesAt, kNumRoomTypes);
+  const io::Json& codes =
+      io::asArray(io::requireField(doc, "codes", where), codesAt, kNumRoomTypes);
   const std::vector<std::string> expected = regionCodes();
   for (size_t i = 0; i < codes.size(); ++i) {
     m.codes.push_back(io::asString(codes[i], codesAt.element(i)));
-    WINNAV_CHECK(m.codes.back() == expected[i], codesAt.element(i).str(), ": expected '", expected[i], "', got '",
-                 m.codes.back(), "'");
+    WINNAV_CHECK(m.codes.back() == expected[i], codesAt.element(i).str(), ": expected '",
+                 expected[i], "', got '", m.codes.back(), "'");
   }
-  m.numScans = static_cast<int32_t>(io::asInt(io::requireField(doc, "numScans", where), where.field("numScans")));
+  m.numScans = static_cast<int32_t>(
+      io::asInt(io::requireField(doc, "numScans", where), where.field("numScans")));
   WINNAV_CHECK(m.numScans >= 0, where.field("numScans").str(), ": negative");
   const io::JsonWhere roomsAt = where.field("rooms");
-  const io::Json& rooms = io::asArray(io::requireField(doc, "rooms", where), roomsAt, kNumRoomTypes);
+  const io::Json& rooms =
+      io::asArray(io::requireField(doc, "rooms", where), roomsAt, kNumRoomTypes);
   for (size_t i = 0; i < rooms.size(); ++i) {
     m.rooms.push_back(io::asInt(rooms[i], roomsAt.element(i)));
     WINNAV_CHECK(m.rooms.back() >= 0, roomsAt.element(i).str(), ": negative count");
@@ -149,9 +165,9 @@ AdjacencyMatrices readAdjacency(const std::filesystem::path& file) {
     }
     for (int32_t i = 0; i < kNumRoomTypes; ++i) {
       for (int32_t j = 0; j < i; ++j) {
-        WINNAV_CHECK(mat[i * kNumRoomTypes + j] == mat[j * kNumRoomTypes + i], at.element(i).element(j).str(),
-                     ": matrix is not symmetric (", mat[i * kNumRoomTypes + j], " vs ", mat[j * kNumRoomTypes + i],
-                     ")");
+        WINNAV_CHECK(mat[i * kNumRoomTypes + j] == mat[j * kNumRoomTypes + i],
+                     at.element(i).element(j).str(), ": matrix is not symmetric (",
+                     mat[i * kNumRoomTypes + j], " vs ", mat[j * kNumRoomTypes + i], ")");
       }
     }
   }
@@ -160,7 +176,8 @@ AdjacencyMatrices readAdjacency(const std::filesystem::path& file) {
 
 std::vector<double> conditionalMatrix(const AdjacencyMatrices& m, AdjacencyKind kind) {
   const std::vector<int64_t>& mat = m.matrix(kind);
-  WINNAV_CHECK(mat.size() == kCells, "adjacency matrix '", adjacencyKindName(kind), "' has the wrong size");
+  WINNAV_CHECK(mat.size() == kCells, "adjacency matrix '", adjacencyKindName(kind),
+               "' has the wrong size");
   std::vector<double> p(kCells, 0.0);
   for (int32_t i = 0; i < kNumRoomTypes; ++i) {
     double sum = 0;
@@ -169,7 +186,8 @@ std::vector<double> conditionalMatrix(const AdjacencyMatrices& m, AdjacencyKind 
     }
     if (sum <= 0) continue;
     for (int32_t j = 0; j < kNumRoomTypes; ++j) {
-      p[i * kNumRoomTypes + j] = static_cast<double>(mat[i * kNumRoomTypes + j]) * (i == j ? 2.0 : 1.0) / sum;
+      p[i * kNumRoomTypes + j] =
+          static_cast<double>(mat[i * kNumRoomTypes + j]) * (i == j ? 2.0 : 1.0) / sum;
     }
   }
   return p;
@@ -243,8 +261,9 @@ std::string rowLabel(const AdjacencyMatrices& m, int32_t t) {
 
 /// Draws one panel with its top-left corner at (x, y): heading, rotated column labels,
 /// row labels ("name (rooms)") and the cells.
-void drawPanel(cv::Mat& img, int x, int y, const Layout& lay, const AdjacencyMatrices& m, const PanelData& d,
-               const std::string& heading, double vmax, const std::vector<cv::Vec3b>& lut) {
+void drawPanel(cv::Mat& img, int x, int y, const Layout& lay, const AdjacencyMatrices& m,
+               const PanelData& d, const std::string& heading, double vmax,
+               const std::vector<cv::Vec3b>& lut) {
   const int gx = x + lay.labelW + 6, gy = y + 24 + lay.colLabelH + 6;
   cv::putText(img, heading, {gx, y + 17}, kFont, kHeadScale, kInk, 1, cv::LINE_AA);
   // Column labels: written horizontally into a strip, then rotated a quarter turn
@@ -252,8 +271,8 @@ void drawPanel(cv::Mat& img, int x, int y, const Layout& lay, const AdjacencyMat
   const int n = static_cast<int>(lay.order.size());
   cv::Mat strip(n * kCellPx, lay.colLabelH, CV_8UC3, cv::Scalar(255, 255, 255));
   for (int k = 0; k < n; ++k) {
-    cv::putText(strip, world::roomTypeName(m.codes[lay.order[k]]), {2, k * kCellPx + kCellPx - 5}, kFont, kLabelScale,
-                kInk, 1, cv::LINE_AA);
+    cv::putText(strip, world::roomTypeName(m.codes[lay.order[k]]), {2, k * kCellPx + kCellPx - 5},
+                kFont, kLabelScale, kInk, 1, cv::LINE_AA);
   }
   cv::Mat rotated;
   cv::rotate(strip, rotated, cv::ROTATE_90_COUNTERCLOCKWISE);
@@ -261,13 +280,15 @@ void drawPanel(cv::Mat& img, int x, int y, const Layout& lay, const AdjacencyMat
   for (int r = 0; r < n; ++r) {
     const int32_t ti = lay.order[r];
     const std::string label = rowLabel(m, ti);
-    cv::putText(img, label, {gx - 6 - textWidth(label, kLabelScale), gy + r * kCellPx + kCellPx - 5}, kFont,
+    cv::putText(img, label,
+                {gx - 6 - textWidth(label, kLabelScale), gy + r * kCellPx + kCellPx - 5}, kFont,
                 kLabelScale, kInk, 1, cv::LINE_AA);
     for (int c = 0; c < n; ++c) {
       const int32_t tj = lay.order[c];
       const size_t at = static_cast<size_t>(ti) * kNumRoomTypes + tj;
       const cv::Scalar colour = d.count[at] == 0 ? kEmpty : colourOf(lut, d.p[at], vmax);
-      cv::rectangle(img, cv::Rect(gx + c * kCellPx, gy + r * kCellPx, kCellPx - 1, kCellPx - 1), colour, cv::FILLED);
+      cv::rectangle(img, cv::Rect(gx + c * kCellPx, gy + r * kCellPx, kCellPx - 1, kCellPx - 1),
+                    colour, cv::FILLED);
     }
   }
 }
@@ -290,7 +311,8 @@ void drawColourBar(cv::Mat& img, int x, int y, int h, double vmax, bool saturate
     cv::putText(img, buf, {x + kBarPx + 7, ty + 5}, kFont, kLabelScale, kInk, 1, cv::LINE_AA);
   }
   cv::rectangle(img, cv::Rect(x, y + h + 14, kBarPx, kCellPx - 1), kEmpty, cv::FILLED);
-  cv::putText(img, "no pairs", {x + kBarPx + 7, y + h + 14 + kCellPx - 5}, kFont, kLabelScale, kInk, 1, cv::LINE_AA);
+  cv::putText(img, "no pairs", {x + kBarPx + 7, y + h + 14 + kCellPx - 5}, kFont, kLabelScale, kInk,
+              1, cv::LINE_AA);
 }
 
 constexpr int kBarBlockW = 130;  // colour bar, ticks and their labels
@@ -298,8 +320,8 @@ constexpr int kBarBlockW = 130;  // colour bar, ticks and their labels
 /// Top of the colour scale: the 98th percentile of the non-zero cells drawn (a few rare
 /// types with a single neighbour would otherwise hold P = 1 and wash out the rest), rounded
 /// up to 0.05. `saturated` says whether some cell lies above it.
-double colourScaleMax(const std::vector<const PanelData*>& panels, const std::vector<int32_t>& order,
-                      bool& saturated) {
+double colourScaleMax(const std::vector<const PanelData*>& panels,
+                      const std::vector<int32_t>& order, bool& saturated) {
   std::vector<double> values;
   for (const PanelData* d : panels) {
     for (int32_t i : order) {
@@ -314,25 +336,30 @@ double colourScaleMax(const std::vector<const PanelData*>& panels, const std::ve
     return 1.0;
   }
   std::sort(values.begin(), values.end());
-  const double q = values[static_cast<size_t>(std::floor(0.98 * static_cast<double>(values.size() - 1)))];
+  const double q =
+      values[static_cast<size_t>(std::floor(0.98 * static_cast<double>(values.size() - 1)))];
   const double vmax = std::min(1.0, std::max(0.05, std::ceil(q / 0.05 - 1e-9) * 0.05));
   saturated = values.back() > vmax + 1e-12;
   return vmax;
 }
 
-Layout makeLayout(const std::vector<int32_t>& order, const std::vector<const AdjacencyMatrices*>& sets) {
+Layout makeLayout(const std::vector<int32_t>& order,
+                  const std::vector<const AdjacencyMatrices*>& sets) {
   Layout lay;
   lay.order = order;
   for (int32_t t : order) {
-    for (const AdjacencyMatrices* m : sets) lay.labelW = std::max(lay.labelW, textWidth(rowLabel(*m, t), kLabelScale));
-    lay.colLabelH = std::max(lay.colLabelH, textWidth(world::roomTypeName(sets.front()->codes[t]), kLabelScale) + 6);
+    for (const AdjacencyMatrices* m : sets)
+      lay.labelW = std::max(lay.labelW, textWidth(rowLabel(*m, t), kLabelScale));
+    lay.colLabelH = std::max(
+        lay.colLabelH, textWidth(world::roomTypeName(sets.front()->codes[t]), kLabelScale) + 6);
   }
   return lay;
 }
 
 void checkMatrices(const AdjacencyMatrices& m, const std::string& what) {
-  WINNAV_CHECK(m.codes.size() == static_cast<size_t>(kNumRoomTypes) && m.rooms.size() == m.codes.size() &&
-                   m.connected.size() == kCells && m.navigable.size() == kCells && m.visible.size() == kCells,
+  WINNAV_CHECK(m.codes.size() == static_cast<size_t>(kNumRoomTypes) &&
+                   m.rooms.size() == m.codes.size() && m.connected.size() == kCells &&
+                   m.navigable.size() == kCells && m.visible.size() == kCells,
                what, ": adjacency matrices have the wrong size");
 }
 
@@ -355,13 +382,15 @@ std::vector<int32_t> presentTypesByFrequency(const std::vector<double>& weight) 
   for (int32_t t = 0; t < kNumRoomTypes; ++t) {
     if (weight[t] > 0) order.push_back(t);
   }
-  std::stable_sort(order.begin(), order.end(), [&](int32_t a, int32_t b) { return weight[a] > weight[b]; });
+  std::stable_sort(order.begin(), order.end(),
+                   [&](int32_t a, int32_t b) { return weight[a] > weight[b]; });
   return order;
 }
 
 }  // namespace
 
-void drawAdjacencyHeatmap(const AdjacencyMatrices& m, const std::string& title, const std::filesystem::path& png,
+void drawAdjacencyHeatmap(const AdjacencyMatrices& m, const std::string& title,
+                          const std::filesystem::path& png,
                           const std::vector<AdjacencyKind>& kinds) {
   checkMatrices(m, png.string());
   WINNAV_CHECK(!kinds.empty(), png.string(), ": no matrix chosen");
@@ -381,23 +410,27 @@ void drawAdjacencyHeatmap(const AdjacencyMatrices& m, const std::string& title, 
   cv::Mat img(height, width, CV_8UC3, cv::Scalar(255, 255, 255));
   cv::putText(img, title, {20, 28}, kFont, kTitleScale, kInk, 2, cv::LINE_AA);
   cv::putText(img,
-              "rows: room type (rooms); columns: neighbour type; colour: P(neighbour type | room type), each row "
-              "normalised; " + std::to_string(m.numScans) + " scans",
+              "rows: room type (rooms); columns: neighbour type; colour: P(neighbour type | room "
+              "type), each row "
+              "normalised; " +
+                  std::to_string(m.numScans) + " scans",
               {20, 50}, kFont, kLabelScale + 0.03, kInk, 1, cv::LINE_AA);
   const std::vector<cv::Vec3b> lut = viridis();
   int x = 20;
   for (size_t k = 0; k < kinds.size(); ++k) {
-    const std::string heading =
-        std::string(adjacencyKindName(kinds[k])) + "  (" + std::to_string(data[k].pairs) + " room pairs)";
+    const std::string heading = std::string(adjacencyKindName(kinds[k])) + "  (" +
+                                std::to_string(data[k].pairs) + " room pairs)";
     drawPanel(img, x, top, lay, m, data[k], heading, vmax, lut);
     x += lay.panelW() + kGapPx;
   }
-  drawColourBar(img, x, top + 24 + lay.colLabelH + 6, std::max(lay.grid(), 120), vmax, saturated, lut);
+  drawColourBar(img, x, top + 24 + lay.colLabelH + 6, std::max(lay.grid(), 120), vmax, saturated,
+                lut);
   writePng(img, png);
 }
 
-void drawAdjacencyComparison(const AdjacencyMatrices& a, const std::string& nameA, const AdjacencyMatrices& b,
-                             const std::string& nameB, const std::filesystem::path& png,
+void drawAdjacencyComparison(const AdjacencyMatrices& a, const std::string& nameA,
+                             const AdjacencyMatrices& b, const std::string& nameB,
+                             const std::filesystem::path& png,
                              const std::vector<AdjacencyKind>& kinds) {
   checkMatrices(a, png.string() + ": " + nameA);
   checkMatrices(b, png.string() + ": " + nameB);
@@ -425,9 +458,11 @@ void drawAdjacencyComparison(const AdjacencyMatrices& a, const std::string& name
   const int width = 20 + 2 * (lay.panelW() + kGapPx) + kBarBlockW;
   const int height = top + static_cast<int>(kinds.size()) * (lay.panelH() + 24) + 40;
   cv::Mat img(height, width, CV_8UC3, cv::Scalar(255, 255, 255));
-  cv::putText(img, "Room adjacency: " + nameA + " vs " + nameB, {20, 28}, kFont, kTitleScale, kInk, 2, cv::LINE_AA);
+  cv::putText(img, "Room adjacency: " + nameA + " vs " + nameB, {20, 28}, kFont, kTitleScale, kInk,
+              2, cv::LINE_AA);
   cv::putText(img,
-              "same type order and colour scale; rows: room type (rooms); colour: P(neighbour type | room type), "
+              "same type order and colour scale; rows: room type (rooms); colour: P(neighbour type "
+              "| room type), "
               "each row normalised",
               {20, 50}, kFont, kLabelScale + 0.03, kInk, 1, cv::LINE_AA);
   const std::vector<cv::Vec3b> lut = viridis();
@@ -435,17 +470,17 @@ void drawAdjacencyComparison(const AdjacencyMatrices& a, const std::string& name
   for (size_t k = 0; k < kinds.size(); ++k) {
     const std::string kind = adjacencyKindName(kinds[k]);
     drawPanel(img, 20, y, lay, a, da[k],
-              nameA + ": " + kind + " (" + std::to_string(da[k].pairs) + " pairs, " + std::to_string(a.numScans) +
-                  " scans)",
+              nameA + ": " + kind + " (" + std::to_string(da[k].pairs) + " pairs, " +
+                  std::to_string(a.numScans) + " scans)",
               vmax, lut);
     drawPanel(img, 20 + lay.panelW() + kGapPx, y, lay, b, db[k],
-              nameB + ": " + kind + " (" + std::to_string(db[k].pairs) + " pairs, " + std::to_string(b.numScans) +
-                  " scans)",
+              nameB + ": " + kind + " (" + std::to_string(db[k].pairs) + " pairs, " +
+                  std::to_string(b.numScans) + " scans)",
               vmax, lut);
     y += lay.panelH() + 24;
   }
-  drawColourBar(img, 20 + 2 * (lay.panelW() + kGapPx), top + 24 + lay.colLabelH + 6, std::max(lay.grid(), 120), vmax,
-                saturated, lut);
+  drawColourBar(img, 20 + 2 * (lay.panelW() + kGapPx), top + 24 + lay.colLabelH + 6,
+                std::max(lay.grid(), 120), vmax, saturated, lut);
   writePng(img, png);
 }
 

@@ -70,7 +70,25 @@ SceneKnowledge buildScene(const graph::NavGraph& g, const std::string& scan,
     if (a < 0 || b < 0 || a == b) return nullptr;
     return &pairs[{std::min(a, b), std::max(a, b)}];
   };
-  const auto sees = [&](graph::NodeId u, graph::NodeId v) { return g.visible(u, v) || g.visible(v, u); };
+  const auto sees = [&](graph::NodeId u, graph::NodeId v) {
+    return g.visible(u, v) || g.visible(v, u);
+  };
+  // An edge whose straight line runs past a viewpoint of a third room crosses that room (two
+  // doorways in line): it shows access, not a doorway between its end rooms.
+  const auto crossesThirdRoom = [&](graph::NodeId u, graph::NodeId v) {
+    const graph::Vec3 &pu = g.position(u), &pv = g.position(v);
+    const double dx = pv.x - pu.x, dy = pv.y - pu.y, len2 = dx * dx + dy * dy;
+    if (len2 <= 0) return false;
+    for (graph::NodeId k = 0; k < n; ++k) {
+      if (roomOf[k] < 0 || roomOf[k] == roomOf[u] || roomOf[k] == roomOf[v]) continue;
+      const graph::Vec3& pk = g.position(k);
+      if (std::abs(pk.z - pu.z) >= kSameFloorDzM) continue;
+      const double t = ((pk.x - pu.x) * dx + (pk.y - pu.y) * dy) / len2;
+      if (t <= kThroughEndFraction || t >= 1.0 - kThroughEndFraction) continue;
+      if (std::hypot(pk.x - (pu.x + t * dx), pk.y - (pu.y + t * dy)) < kThroughRadiusM) return true;
+    }
+    return false;
+  };
   std::vector<int32_t> mark(static_cast<size_t>(n), -1);
   for (graph::NodeId u = 0; u < n; ++u) {
     if (roomOf[u] < 0) continue;
@@ -83,7 +101,10 @@ SceneKnowledge buildScene(const graph::NavGraph& g, const std::string& scan,
     std::vector<graph::NodeId> reach;
     mark[u] = u;
     for (graph::NodeId v : g.neighbours(u)) {
-      if (PairFlags* f = flags(u, v)) f->connected = true;
+      if (v > u) {
+        PairFlags* f = flags(u, v);
+        if (f != nullptr && !f->connected && !crossesThirdRoom(u, v)) f->connected = true;
+      }
       if (mark[v] != u) mark[v] = u, reach.push_back(v);
     }
     const size_t firstRing = reach.size();
@@ -118,7 +139,10 @@ io::Json rulesJson() {
       {"room", "region instance (region_index >= 0) with >= 1 included viewpoint"},
       {"summaryViewpoint", "included viewpoint of the room nearest its viewpoints' centroid"},
       {"type", "region code (majority label of the room's viewpoints)"},
-      {"connected", "a navigable (unobstructed, both included) edge joins the two rooms"},
+      {"connected",
+       "a navigable (unobstructed, both included) edge joins the two rooms and passes no viewpoint "
+       "of a third "
+       "room on its floor closer than throughRadiusM (projection inside the middle of the edge)"},
       {"visible", "a 'visible' flag holds between some viewpoints of the two rooms"},
       {"navigable", "some u, v of the two rooms see each other and are <= maxHops edges apart"},
       {"geodesic", "graph distance between summary viewpoints, metres; -1 unreachable"},
@@ -127,23 +151,29 @@ io::Json rulesJson() {
 
 }  // namespace
 
-KnowledgeSet buildFromLabels(const std::filesystem::path& root, const std::vector<std::string>& scans,
-                             int32_t threads) {
+KnowledgeSet buildFromLabels(const std::filesystem::path& root,
+                             const std::vector<std::string>& scans, int32_t threads) {
   const io::DatasetPaths paths = io::DatasetPaths::open(root);
   const std::vector<std::string> list = scans.empty() ? io::loadScanList(paths.scanList()) : scans;
   const io::RoomLabels labels = io::loadRoomLabels(paths.roomLabels());
   KnowledgeSet set;
   set.source = "labels";
-  set.parameters = {{"builder", "labels"}, {"navigableMaxHops", kNavigableMaxHops}, {"rules", rulesJson()}};
+  set.parameters = {{"builder", "labels"},
+                    {"navigableMaxHops", kNavigableMaxHops},
+                    {"throughRadiusM", kThroughRadiusM},
+                    {"throughEndFraction", kThroughEndFraction},
+                    {"sameFloorDzM", kSameFloorDzM},
+                    {"rules", rulesJson()}};
   set.scans.resize(list.size());
   parallelFor(
       static_cast<int64_t>(list.size()),
       [&](int64_t i) {
         const std::string& scan = list[static_cast<size_t>(i)];
         const auto found = labels.scans.find(scan);
-        WINNAV_CHECK(found != labels.scans.end(), paths.roomLabels().string(), ": no labels for scan '", scan,
-                     "'");
-        const graph::NavGraph g = graph::NavGraph::build(io::loadConnectivity(paths.connectivity(scan)));
+        WINNAV_CHECK(found != labels.scans.end(), paths.roomLabels().string(),
+                     ": no labels for scan '", scan, "'");
+        const graph::NavGraph g =
+            graph::NavGraph::build(io::loadConnectivity(paths.connectivity(scan)));
         set.scans[static_cast<size_t>(i)] = buildScene(g, scan, found->second);
       },
       threads);

@@ -20,8 +20,8 @@ enum class AdjacencyKind { kConnected, kNavigable, kVisible };
 /// "connected", "navigable", "visible".
 const char* adjacencyKindName(AdjacencyKind kind);
 inline const std::vector<AdjacencyKind>& allAdjacencyKinds() {
-  static const std::vector<AdjacencyKind> kinds = {AdjacencyKind::kConnected, AdjacencyKind::kNavigable,
-                                                   AdjacencyKind::kVisible};
+  static const std::vector<AdjacencyKind> kinds = {
+      AdjacencyKind::kConnected, AdjacencyKind::kNavigable, AdjacencyKind::kVisible};
   return kinds;
 }
 
@@ -41,7 +41,8 @@ struct AdjacencyMatrices {
 
 /// Counts the relations of the knowledge's scans that are in `scans` (all scans when `scans`
 /// is empty). Throws Error on a room type that is not a region code.
-AdjacencyMatrices adjacencyFromKnowledge(const KnowledgeSet& knowledge, const std::set<std::string>& scans);
+AdjacencyMatrices adjacencyFromKnowledge(const KnowledgeSet& knowledge,
+                                         const std::set<std::string>& scans);
 
 /// Scans of `root`/R2R/R2R_train.json. Throws Error when the file is missing or malformed.
 std::set<std::string> trainScans(const std::filesystem::path& root);
@@ -61,14 +62,16 @@ std::vector<double> conditionalMatrix(const AdjacencyMatrices& m, AdjacencyKind 
 /// room type, columns = neighbour type, both labelled with English names, only types with
 /// rooms, ordered by room count; cells coloured (viridis) by P(neighbour | room), a colour bar
 /// with values; empty cells grey. Throws Error when the file cannot be written.
-void drawAdjacencyHeatmap(const AdjacencyMatrices& m, const std::string& title, const std::filesystem::path& png,
+void drawAdjacencyHeatmap(const AdjacencyMatrices& m, const std::string& title,
+                          const std::filesystem::path& png,
                           const std::vector<AdjacencyKind>& kinds = allAdjacencyKinds());
 
 /// Two data sets side by side (columns a, b; one row per kind), the same type order (types of
 /// either, by their mean share of rooms) and one colour scale. Throws Error when the file
 /// cannot be written.
-void drawAdjacencyComparison(const AdjacencyMatrices& a, const std::string& nameA, const AdjacencyMatrices& b,
-                             const std::string& nameB, const std::filesystem::path& png,
+void drawAdjacencyComparison(const AdjacencyMatrices& a, const std::string& nameA,
+                             const AdjacencyMatrices& b, const std::string& nameB,
+                             const std::filesystem::path& png,
                              const std::vector<AdjacencyKind>& kinds = allAdjacencyKinds());
 
 }  // namespace winnav::knowledge

@@ -12,7 +12,12 @@
 ///  - type: the rooms' region code (the most common label of its viewpoints, smallest code on
 ///    ties; in both data sets all viewpoints of a region carry the same code).
 ///  - connected: a navigable graph edge (`unobstructed`, both ends included) joins a viewpoint
-///    of one room to a viewpoint of the other (a doorway or an open passage).
+///    of one room to a viewpoint of the other (a doorway or an open passage), and the edge does
+///    not cross a third room: no viewpoint of another room on the same floor (|dz| <
+///    kSameFloorDzM) lies within kThroughRadiusM of the edge's middle part (projection between
+///    kThroughEndFraction and 1 − kThroughEndFraction of its length). Without that check a
+///    quarter of the procedural "connections" are long edges through two doorways in line;
+///    with it they equal the generator's door pairs (840 of 841 on the default world).
 ///  - visible: the `visible` flag holds between some viewpoint of one room and some of the other.
 ///  - navigable: "direct access with line of sight": some viewpoint u of one room and some v of
 ///    the other see each other (`visible`) and v is at most kNavigableMaxHops = 2 graph edges
@@ -34,6 +39,12 @@ namespace winnav::knowledge {
 
 /// Most graph edges between the two mutually visible viewpoints of a navigable pair.
 constexpr int32_t kNavigableMaxHops = 2;
+/// An edge passing this close (horizontally, metres) to a viewpoint of a third room crosses it.
+constexpr double kThroughRadiusM = 1.0;
+/// Ends of an edge (fraction of its length) where a third room's viewpoint does not count.
+constexpr double kThroughEndFraction = 0.05;
+/// Viewpoints closer than this in height are on the same floor, metres.
+constexpr double kSameFloorDzM = 1.5;
 
 /// Builds the knowledge of dataset `root` (connectivity/ and regions/vp2room_label.json) for
 /// `scans` (all of scans.txt when empty), one scan per task on `threads` threads (<= 0:
