@@ -112,6 +112,29 @@ void benchFeatures(const BenchFeaturesOptions& o);
 std::unique_ptr<features::InMemoryStore> buildCnnStore(const std::string& data, const std::string& model);
 void benchCnnExtraction(const std::string& data, const std::string& model, int32_t batchSize);
 
+struct KnowledgeBuildOptions {
+  std::string data, from = "labels", model, out;
+  bool sweep = false;
+  int32_t grid = 5;
+  double cellM = 0.5;
+};
+void knowledgeBuild(const KnowledgeBuildOptions& o);
+struct KnowledgeAdjacencyOptions {
+  std::string data, out, compare;
+};
+void knowledgeAdjacency(const KnowledgeAdjacencyOptions& o);
+struct KnowledgeMapOptions {
+  std::string data, scan, viewpoint, out;
+  double headingRad = 0;
+  int32_t grid = 5;
+  double cellM = 0.5;
+};
+void knowledgeMap(const KnowledgeMapOptions& o);
+struct KnowledgeScoreOptions {
+  std::string data, model, split = "val_unseen";
+};
+void knowledgeScore(const KnowledgeScoreOptions& o);
+
 /// --data if given, else the shared Matterport3D data (../shared/data/mp3d); throws if neither.
 std::string resolveDataRoot(const std::string& given);
 

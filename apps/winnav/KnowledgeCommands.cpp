@@ -1,0 +1,171 @@
+// `winnav knowledge ...`: Locality Knowledge from labels or images, adjacency heat maps,
+// locality maps and the image builder's scores.
+#include <unistd.h>
+
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <iostream>
+
+#include "Commands.h"
+#include "winnav/core/Error.h"
+#include "winnav/io/Connectivity.h"
+#include "winnav/io/DatasetPaths.h"
+#include "winnav/io/Episodes.h"
+#include "winnav/io/RoomLabels.h"
+#include "winnav/knowledge/Adjacency.h"
+#include "winnav/knowledge/ImageKnowledge.h"
+#include "winnav/knowledge/LabelKnowledge.h"
+#include "winnav/knowledge/LocalityMapTable.h"
+#include "winnav/train/RoomClassifier.h"
+#include "winnav/world/PlanDrawing.h"
+
+namespace winnav::cli {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+double secondsSince(Clock::time_point t0) {
+  return std::chrono::duration<double>(Clock::now() - t0).count();
+}
+
+knowledge::LocalityMapConfig mapConfig(int32_t grid, double cellM) {
+  knowledge::LocalityMapConfig c;
+  c.grid = grid;
+  c.cellM = cellM;
+  c.validate();
+  return c;
+}
+
+std::vector<std::string> splitScans(const std::string& root, const std::string& split) {
+  const io::DatasetPaths paths = io::DatasetPaths::open(root);
+  std::vector<std::string> scans;
+  for (const auto& e : io::loadR2R(paths.episodes(io::Task::kR2R, split))) {
+    if (std::find(scans.begin(), scans.end(), e.scan) == scans.end()) scans.push_back(e.scan);
+  }
+  return scans;
+}
+
+knowledge::KnowledgeSet imageKnowledge(const std::string& root, const std::string& modelFile, bool sweep,
+                                       const std::vector<std::string>& scans) {
+  const std::filesystem::path model =
+      modelFile.empty() ? std::filesystem::path(root) / "models" / "cnn.pt" : std::filesystem::path(modelFile);
+  std::error_code ec;
+  WINNAV_CHECK(std::filesystem::is_regular_file(model, ec), "--model: ", model.string(),
+               " does not exist; train one with: winnav features train-cnn --data ", root, " --out ",
+               model.string());
+  const auto classifier = train::RoomClassifier::load(model);
+  knowledge::ImageBuilderConfig config;
+  const auto log = [](const std::string& line) { std::fprintf(stderr, "%s\n", line.c_str()); };
+  if (sweep) {
+    std::vector<knowledge::SweepPoint> points;
+    config = knowledge::sweepThresholds(root, splitScans(root, "train"), config, {}, &points, log);
+    std::fprintf(stderr, "sweep over %zu threshold sets on the train houses: chose minMatchesSameRoom %d, "
+                 "ratio %.2f, minSeparation %.1f m\n", points.size(), config.minMatchesSameRoom, config.ratio,
+                 config.minSeparationM);
+  }
+  return knowledge::buildFromImages(
+      root, config, [&](const std::vector<world::ViewImage>& v) { return classifier.classify(v); }, scans, log,
+      [&](const std::vector<std::vector<world::ViewImage>>& p) { return classifier.classifyBatch(p); });
+}
+
+void printScore(const std::string& what, const knowledge::KnowledgeScore& s) {
+  std::printf("%s: %lld rooms, %lld summary viewpoints\n", what.c_str(), static_cast<long long>(s.rooms),
+              static_cast<long long>(s.summaries));
+  std::printf("  rooms found (recall)          %6.1f %%   (target >= 80)\n", 100 * s.roomRecall);
+  std::printf("  one summary per room          %6.1f %%   (target >= 80)\n", 100 * s.onePerRoomPrecision);
+  std::printf("  room type of summaries        %6.1f %%\n", 100 * s.typeAccuracy);
+  std::printf("  adjacency precision / recall  %6.1f / %.1f %%   F1 %.3f (target >= 0.7)\n",
+              100 * s.adjacencyPrecision, 100 * s.adjacencyRecall, s.adjacencyF1);
+}
+
+}  // namespace
+
+void knowledgeBuild(const KnowledgeBuildOptions& o) {
+  const auto t0 = Clock::now();
+  const std::filesystem::path out =
+      o.out.empty() ? std::filesystem::path(o.data) / "knowledge" : std::filesystem::path(o.out);
+  knowledge::KnowledgeSet set = o.from == "labels" ? knowledge::buildFromLabels(o.data)
+                                                   : imageKnowledge(o.data, o.model, o.sweep, {});
+  knowledge::writeKnowledge(set, out);
+  size_t rooms = 0, relations = 0;
+  for (const auto& s : set.scans) rooms += s.rooms.size(), relations += s.relations.size();
+  std::cout << "knowledge from " << o.from << ": " << set.scans.size() << " scans, " << rooms << " rooms, "
+            << relations << " relations -> " << (out / "knowledge.json").string() << '\n';
+  const auto adjacency = knowledge::adjacencyFromKnowledge(set, knowledge::trainScans(o.data));
+  knowledge::writeAdjacency(adjacency, out / "adjacency.json");
+  knowledge::drawAdjacencyHeatmap(adjacency, "Room adjacency (" + o.from + "), train scans of " + o.data,
+                                  out / "adjacency.png");
+  std::cout << "adjacency over " << adjacency.numScans << " train scans -> " << (out / "adjacency.json").string()
+            << ", " << (out / "adjacency.png").string() << '\n';
+  const auto cfg = mapConfig(o.grid, o.cellM);
+  const auto maps = knowledge::LocalityMapTable::build(o.data, cfg);
+  maps.save(out / "locality_maps.bin");
+  std::cout << "locality maps " << cfg.grid << "x" << cfg.grid << " at " << cfg.cellM << " m for " << maps.size()
+            << " viewpoints x 12 headings -> " << (out / "locality_maps.bin").string() << " (" << secondsSince(t0)
+            << " s in all)\n";
+}
+
+void knowledgeAdjacency(const KnowledgeAdjacencyOptions& o) {
+  const auto a = knowledge::adjacencyFromKnowledge(knowledge::buildFromLabels(o.data), knowledge::trainScans(o.data));
+  if (o.compare.empty()) {
+    knowledge::drawAdjacencyHeatmap(a, "Room adjacency, train scans of " + o.data, o.out);
+  } else {
+    const auto b =
+        knowledge::adjacencyFromKnowledge(knowledge::buildFromLabels(o.compare), knowledge::trainScans(o.compare));
+    knowledge::drawAdjacencyComparison(a, o.data, b, o.compare, o.out);
+  }
+  std::cout << "wrote " << o.out << '\n';
+}
+
+void knowledgeMap(const KnowledgeMapOptions& o) {
+  const auto cfg = mapConfig(o.grid, o.cellM);
+  const io::DatasetPaths paths = io::DatasetPaths::open(o.data);
+  const io::ScanConnectivity conn = io::loadConnectivity(paths.connectivity(o.scan));
+  int32_t index = -1;
+  for (size_t i = 0; i < conn.viewpoints.size(); ++i) {
+    if (conn.viewpoints[i].id == o.viewpoint) index = static_cast<int32_t>(i);
+  }
+  WINNAV_CHECK(index >= 0, "--viewpoint: '", o.viewpoint, "' is not a viewpoint of scan '", o.scan, "'");
+  WINNAV_CHECK(std::isfinite(o.headingRad), "--heading must be a finite number");
+  const auto& vp = conn.viewpoints[static_cast<size_t>(index)];
+  const std::filesystem::path houseFile = paths.root() / "houses" / (o.scan + ".json");
+  std::error_code ec;
+  std::vector<int8_t> cells;
+  std::filesystem::path planPng;
+  if (std::filesystem::exists(houseFile, ec)) {
+    const world::House house = world::readHouse(houseFile);
+    const int32_t floor = static_cast<int32_t>(std::floor(vp.pose[11] / house.floorHeightM));
+    cells = knowledge::localityMapFromPlan(house, floor, vp.pose[3], vp.pose[7], o.headingRad, cfg);
+    world::PlanOverlay overlay;
+    for (const auto& v : conn.viewpoints) overlay.viewpoints.push_back({v.pose[3], v.pose[7], v.pose[11]});
+    overlay.path = {index};
+    planPng = std::filesystem::temp_directory_path() / ("winnav_plan_" + std::to_string(getpid()) + ".png");
+    world::drawPlan(house, overlay, planPng, 30);
+  } else {
+    const io::RoomLabels labels = io::loadRoomLabels(paths.roomLabels());
+    std::vector<knowledge::LabelledPoint> points;
+    for (const auto& v : conn.viewpoints) {
+      if (!v.included) continue;
+      const io::RoomLabel* l = labels.find(o.scan, v.id);
+      points.push_back({v.pose[3], v.pose[7], v.pose[11],
+                        l != nullptr && l->regionIndex >= 0 ? knowledge::roomTypeIndex(l->code) : knowledge::kCellUnknown});
+    }
+    cells = knowledge::localityMapFromLabels(points, vp.pose[3], vp.pose[7], vp.pose[11], o.headingRad, cfg);
+  }
+  knowledge::drawLocalityMap(cells, cfg, o.scan + " / " + o.viewpoint.substr(0, 8) + "  heading " +
+                                             std::to_string(o.headingRad).substr(0, 5) + " rad",
+                             o.out, planPng);
+  if (!planPng.empty()) std::filesystem::remove(planPng, ec);
+  std::cout << "wrote " << o.out << '\n';
+}
+
+void knowledgeScore(const KnowledgeScoreOptions& o) {
+  const auto t0 = Clock::now();
+  const auto scans = splitScans(o.data, o.split);
+  const auto set = imageKnowledge(o.data, o.model, false, scans);
+  printScore("image-based builder on " + o.split + " (" + std::to_string(scans.size()) + " houses, " +
+                 std::to_string(static_cast<int>(secondsSince(t0))) + " s)",
+             knowledge::scoreKnowledgeSet(set, o.data));
+}
+
+}  // namespace winnav::cli
