@@ -30,7 +30,8 @@ PY
 
 for cmd in "" "sim" "sim inspect" "agent" "agent run" "eval" "baselines" "bench" "bench env" "bench eval" \
            "bench world" "bench features" "world" "world generate" "world render" "world plan" "world stats" \
-           "world calibrate" "features" "features build" "features train-cnn" "features info" "features convert"; do
+           "world calibrate" "features" "features build" "features train-cnn" "features info" "features convert" \
+           "knowledge" "knowledge build" "knowledge adjacency" "knowledge map" "knowledge score"; do
   # shellcheck disable=SC2086
   check "--help for '$cmd'" "$W" $cmd --help >/dev/null
 done
@@ -87,6 +88,13 @@ printf 'not hdf5' > "$T/bad.hdf5"
 check "features info on a broken file" one_error_line "not an HDF5 file" "$W" features info "$T/bad.hdf5"
 check "features build cnn without a model" one_error_line "train-cnn" "$W" features build --data "$T/world" --kind cnn --out "$T/x.hdf5"
 check "features build noise out of range" one_error_line "noise" "$W" features build --data "$T/world" --noise 2 --out "$T/x.hdf5"
+
+# Locality Knowledge from labels, the heat map and a locality map.
+check "knowledge build from labels" bash -c "'$W' knowledge build --data '$T/world' --grid 7 > '$T/kb.txt' 2>&1 && test -s '$T/world/knowledge/knowledge.json' -a -s '$T/world/knowledge/adjacency.png' -a -s '$T/world/knowledge/locality_maps.bin'"
+check "knowledge adjacency" bash -c "'$W' knowledge adjacency --data '$T/world' --out '$T/adj.png' > /dev/null && test -s '$T/adj.png'"
+check "knowledge map" bash -c "'$W' knowledge map --data '$T/world' --scan $SCAN --viewpoint $VP --heading 0.5 --out '$T/map.png' > /dev/null && test -s '$T/map.png'"
+check "knowledge map even grid" one_error_line "odd" "$W" knowledge map --data "$T/world" --scan "$SCAN" --viewpoint "$VP" --heading 0 --grid 4 --out "$T/x.png"
+check "knowledge score without a model" one_error_line "train-cnn" "$W" knowledge score --data "$T/world"
 
 mkdir -p "$T/mine" && echo keep > "$T/mine/notes.txt"
 check "world generate refuses a foreign folder" one_error_line "refusing" "$W" world generate --out "$T/mine" --houses 3
