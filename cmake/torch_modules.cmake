@@ -8,6 +8,7 @@ find_package(OpenCV REQUIRED COMPONENTS core imgproc imgcodecs)
 winnav_add_module(models SOURCES ${CMAKE_SOURCE_DIR}/src/models/ViewCnn.cpp
                   DEPS winnav_core ${TORCH_LIBRARIES})
 winnav_add_module(train SOURCES ${CMAKE_SOURCE_DIR}/src/train/CnnTrainer.cpp
+                  ${CMAKE_SOURCE_DIR}/src/train/RoomClassifier.cpp
                   DEPS winnav_models winnav_features winnav_world)
 target_include_directories(winnav_train SYSTEM PRIVATE ${OpenCV_INCLUDE_DIRS})
 target_link_libraries(winnav_train PRIVATE ${OpenCV_LIBS})

@@ -73,7 +73,10 @@ int32_t homographyInliers(const std::vector<cv::Point2f>& a, const std::vector<c
   const double thr2 = thresholdPx * thresholdPx;
   int32_t best = 0;
   std::array<cv::Point2f, 4> sa, sb;
-  for (int32_t it = 0; it < iterations && best < n; ++it) {
+  // Adaptive stop (99 % confidence of having drawn one all-inlier sample), capped by
+  // `iterations`: most view pairs are settled after a few dozen hypotheses.
+  int64_t needed = iterations;
+  for (int64_t it = 0; it < std::min<int64_t>(iterations, needed) && best < n; ++it) {
     std::array<int32_t, 4> idx{};
     for (int32_t k = 0; k < 4; ++k) {
       bool fresh = false;
@@ -103,7 +106,12 @@ int32_t homographyInliers(const std::vector<cv::Point2f>& a, const std::vector<c
       const double dx = x - b[i].x, dy = y - b[i].y;
       inliers += dx * dx + dy * dy <= thr2;
     }
-    best = std::max(best, inliers);
+    if (inliers > best) {
+      best = inliers;
+      const double w = static_cast<double>(best) / n;
+      const double miss = 1.0 - w * w * w * w;
+      needed = miss <= 1e-12 ? 0 : static_cast<int64_t>(std::ceil(std::log(0.01) / std::log(miss)));
+    }
   }
   return best;
 }
@@ -184,6 +192,7 @@ io::Json ImageBuilderConfig::toJson() const {
                   {"minMatchesNavigable", minMatchesNavigable},
                   {"maxPairM", maxPairM},
                   {"memberEdges", memberEdges},
+                  {"matchMembers", matchMembers},
                   {"orbFeatures", orbFeatures},
                   {"renderWidthPx", renderWidthPx},
                   {"renderHeightPx", renderHeightPx}};
@@ -313,6 +322,7 @@ SceneKnowledge assembleKnowledge(
                    [&](int32_t a, int32_t b) { return centrality[a] > centrality[b]; });
   std::vector<int32_t> keptCandidates;  // candidate indices of summaries, in keep order
   std::vector<int32_t> roomOfCandidate(n, -1);
+  std::vector<int32_t> processed;  // candidates already given a room, in processing order
   for (int32_t c : order) {
     int32_t best = -1, bestMatches = 0;
     for (size_t k = 0; k < keptCandidates.size(); ++k) {
@@ -322,6 +332,16 @@ SceneKnowledge assembleKnowledge(
         bestMatches = m;
       }
     }
+    if (config.matchMembers) {
+      for (int32_t q : processed) {
+        const int32_t m = matches(c, q);
+        if (m >= config.minMatchesSameRoom && m > bestMatches) {
+          best = roomOfCandidate[q];
+          bestMatches = m;
+        }
+      }
+    }
+    processed.push_back(c);
     if (best < 0) {
       roomOfCandidate[c] = static_cast<int32_t>(keptCandidates.size());
       keptCandidates.push_back(c);
@@ -591,7 +611,7 @@ ImageBuilderConfig sweepThresholds(const fs::path& root, const std::vector<std::
   base.validate();
   WINNAV_CHECK(!trainScans.empty(), "sweepThresholds: no scans");
   WINNAV_CHECK(!grid.minMatchesSameRoom.empty() && !grid.ratio.empty() &&
-                   !grid.minSeparationM.empty(),
+                   !grid.minSeparationM.empty() && !grid.matchMembers.empty(),
                "sweepThresholds: empty grid");
   const io::DatasetPaths paths = io::DatasetPaths::open(root);
   const io::RoomLabels labels = io::loadRoomLabels(paths.roomLabels());
@@ -599,13 +619,16 @@ ImageBuilderConfig sweepThresholds(const fs::path& root, const std::vector<std::
   for (double sep : grid.minSeparationM) {
     for (double ratio : grid.ratio) {
       for (int32_t minMatches : grid.minMatchesSameRoom) {
-        SweepPoint p;
-        p.config = base;
-        p.config.minSeparationM = sep;
-        p.config.ratio = ratio;
-        p.config.minMatchesSameRoom = minMatches;
-        p.config.validate();
-        points.push_back(p);
+        for (bool members : grid.matchMembers) {
+          SweepPoint p;
+          p.config = base;
+          p.config.minSeparationM = sep;
+          p.config.ratio = ratio;
+          p.config.minMatchesSameRoom = minMatches;
+          p.config.matchMembers = members;
+          p.config.validate();
+          points.push_back(p);
+        }
       }
     }
   }

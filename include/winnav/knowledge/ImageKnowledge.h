@@ -11,9 +11,10 @@
 ///     candidate pair is the sum of the inliers of its counting view pairs;
 ///  3. candidates are processed by decreasing number of verified matches with all others (the
 ///     most central panorama of a room first; ties by file order): a candidate that shares at
-///     least minMatchesSameRoom verified matches with an already kept summary viewpoint is the
-///     same room and is dropped (it and the viewpoints thinned out in step 1, which go to
-///     their nearest candidate, become members of that room);
+///     least minMatchesSameRoom verified matches with an already kept summary viewpoint (with
+///     matchMembers: with any candidate already given a room) is the same room and is dropped
+///     (it and the viewpoints thinned out in step 1, which go to their nearest candidate,
+///     become members of that room);
 ///  4. relations between kept summaries a, b on the same floor: close ones (geodesic ≤ closeM)
 ///     with at most maxMatchesOccluded matches are neighbouring but occluded (connected, not
 ///     visible), close ones with more are connected and visible; far ones with at least
@@ -43,19 +44,25 @@ struct RoomLabels;
 namespace winnav::knowledge {
 
 /// Thresholds and sizes of the image-based builder; recorded in KnowledgeSet::parameters.
+/// Defaults of minSeparationM, ratio, minMatchesSameRoom, minInliers are the sweep's choice on
+/// the default world (first 6 train houses, 2 x 5 x 3 x 2 grid with minInliers 8): room recall
+/// 0.80, one-per-room precision 0.65, adjacency F1 0.57 there.
 struct ImageBuilderConfig {
   double sampleSpacingM = 1.0;        ///< equidistant sampling of the graph's viewpoints
-  double minSeparationM = 2.0;        ///< candidates at least this far apart (same floor)
-  int32_t minMatchesSameRoom = 40;    ///< verified matches that make two candidates one room
-  double ratio = 0.75;                ///< Lowe ratio test, best / second best distance
-  int32_t minInliers = 15;            ///< homography inliers for a view pair to count
+  double minSeparationM = 3.0;        ///< candidates at least this far apart (same floor)
+  int32_t minMatchesSameRoom = 20;    ///< verified matches that make two candidates one room
+  double ratio = 0.85;                ///< Lowe ratio test, best / second best distance
+  int32_t minInliers = 8;             ///< homography inliers for a view pair to count
   double ransacThresholdPx = 3.0;     ///< reprojection error of a homography inlier, pixels
   int32_t ransacIterations = 200;     ///< RANSAC hypotheses per view pair (seeded, deterministic)
   double closeM = 4.0;                ///< geodesic distance below which two rooms are neighbours
   int32_t maxMatchesOccluded = 10;    ///< close pairs with at most this many: occluded
   int32_t minMatchesNavigable = 15;   ///< far pairs with at least this many: navigable
-  double maxPairM = 12.0;             ///< pairs further apart (Euclidean) are never matched
+  double maxPairM = 8.0;              ///< pairs further apart (Euclidean) are never matched
   bool memberEdges = true;            ///< rooms whose members share a graph edge are connected
+  /// Compare a candidate with every member (kept or dropped) of the rooms found so far, not
+  /// only with their summaries: same-room evidence chains through the room.
+  bool matchMembers = false;
   int32_t orbFeatures = 500;          ///< cv::ORB nfeatures per view
   int32_t renderWidthPx = 160, renderHeightPx = 120;  ///< render size (the CNN's 2× size)
   int32_t threads = 2;                ///< rendering and matching threads
@@ -78,14 +85,15 @@ using KnowledgeProgressFn = std::function<void(const std::string&)>;
 /// thresholds, computed once and reused by the builder and the threshold sweep.
 struct MatchTable {
   std::vector<double> ratios;          ///< the ratio thresholds, one table each
-  std::vector<int32_t> candidates;     ///< viewpoint indices (file order) that were described
+  std::vector<int32_t> candidates;     ///< NavGraph node ids (included viewpoints, file order)
   /// counts[r][i * n + j] (n = candidates.size(), i < j, symmetric copy filled): verified
   /// matches of candidates i, j under ratios[r]; −1 where the pair was not matched (other
   /// floor or further than maxPairM).
   std::vector<std::vector<int32_t>> counts;
 };
 
-/// Candidate viewpoints (indices into graph.viewpoints, file order) of step 1.
+/// Candidate viewpoints of step 1, as NavGraph node ids (indices of the included viewpoints in
+/// file order).
 std::vector<int32_t> sampleCandidates(const io::ScanConnectivity& graph, double sampleSpacingM,
                                       double minSeparationM);
 
@@ -148,11 +156,12 @@ struct SweepPoint {
   double objective = 0;  ///< F1 of roomRecall and onePerRoomPrecision (+ 0.25 adjacency F1)
 };
 
-/// Grid of the sweep.
+/// Grid of the sweep (every combination).
 struct SweepGrid {
-  std::vector<int32_t> minMatchesSameRoom{10, 15, 20, 30, 40, 60, 80};
-  std::vector<double> ratio{0.7, 0.75, 0.8};
-  std::vector<double> minSeparationM{1.5, 2.0, 2.5};
+  std::vector<int32_t> minMatchesSameRoom{8, 10, 15, 20, 30};
+  std::vector<double> ratio{0.8, 0.85};
+  std::vector<double> minSeparationM{2.5, 3.0, 3.5};
+  std::vector<bool> matchMembers{false, true};
 };
 
 /// Chooses thresholds for the best coverage on `trainScans` of the root: for every grid point,
