@@ -1,5 +1,7 @@
 #include "winnav/train/CnnTrainer.h"
 
+#include "ModelIo.h"
+
 #include <torch/nn/functional/loss.h>
 #include <torch/optim/adamw.h>
 #include <torch/serialize.h>
@@ -743,5 +745,18 @@ double benchCnnViewsPerSecond(const fs::path& root, const fs::path& modelPath, i
   }
   return static_cast<double>(views) / elapsed;
 }
+
+namespace detail {
+
+SavedModel loadSavedModel(const std::filesystem::path& modelPath) {
+  LoadedModel m = loadModel(modelPath);
+  return {m.net, m.imageWidth, m.imageHeight};
+}
+
+void packViewForModel(const world::ViewImage& view, int32_t w, int32_t h, uint8_t* dst) {
+  packView(view, w, h, dst);
+}
+
+}  // namespace detail
 
 }  // namespace winnav::train

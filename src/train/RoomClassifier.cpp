@@ -1,13 +1,12 @@
 #include "winnav/train/RoomClassifier.h"
 
+#include "ModelIo.h"
+
 #include <torch/serialize.h>
 #include <torch/torch.h>
 
 #include <algorithm>
 #include <cmath>
-#include <fstream>
-#include <nlohmann/json.hpp>
-#include <opencv2/imgproc.hpp>
 
 #include "winnav/core/Error.h"
 #include "winnav/models/ViewCnn.h"
@@ -15,7 +14,6 @@
 
 namespace winnav::train {
 namespace fs = std::filesystem;
-using Json = nlohmann::json;
 
 struct RoomClassifier::Impl {
   models::ViewCnn net{nullptr};
@@ -27,62 +25,16 @@ namespace {
 constexpr int32_t kHorizonFirst = 12, kHorizonViews = 12;
 constexpr int64_t kPanoramasPerForward = 21;
 
-// The CnnTrainer image pipeline: area downsampling, 4 uint8 channels (R, G, B, depth/10 m).
-void packView(const world::ViewImage& view, int32_t w, int32_t h, uint8_t* dst) {
-  cv::Mat rgb(view.heightPx, view.widthPx, CV_8UC3, const_cast<uint8_t*>(view.rgb.data()));
-  cv::Mat depth(view.heightPx, view.widthPx, CV_32FC1, const_cast<float*>(view.depthM.data()));
-  cv::Mat smallRgb, smallDepth;
-  cv::resize(rgb, smallRgb, cv::Size(w, h), 0, 0, cv::INTER_AREA);
-  cv::resize(depth, smallDepth, cv::Size(w, h), 0, 0, cv::INTER_AREA);
-  for (int32_t v = 0; v < h; ++v) {
-    const uint8_t* c = smallRgb.ptr<uint8_t>(v);
-    const float* d = smallDepth.ptr<float>(v);
-    for (int32_t u = 0; u < w; ++u) {
-      uint8_t* out = dst + (static_cast<size_t>(v) * w + u) * 4;
-      out[0] = c[3 * u], out[1] = c[3 * u + 1], out[2] = c[3 * u + 2];
-      const float scaled = std::clamp(d[u] / 10.0f, 0.0f, 1.0f);
-      out[3] = static_cast<uint8_t>(std::lround(scaled * 255.0f));
-    }
-  }
-}
-
 }  // namespace
 
 RoomClassifier RoomClassifier::load(const fs::path& modelPath, int32_t threads) {
   WINNAV_CHECK(threads >= 1, "RoomClassifier: threads must be >= 1, got ", threads);
   torch::set_num_threads(threads);
-  const fs::path sidecar = modelPath.string() + ".json";
-  std::ifstream in(sidecar);
-  WINNAV_CHECK(in.good(), sidecar.string(), ": cannot open the model's sidecar");
   auto impl = std::make_shared<Impl>();
-  try {
-    const Json doc = Json::parse(in);
-    const Json& o = doc.at("options");
-    const Json& c = doc.at("config");
-    impl->net = models::ViewCnn(models::ViewCnnOptions{}
-                                    .inChannels(o.at("inChannels").get<int64_t>())
-                                    .featureDim(o.at("featureDim").get<int64_t>())
-                                    .numRoomTypes(o.at("numRoomTypes").get<int64_t>())
-                                    .numObjectClasses(o.at("numObjectClasses").get<int64_t>())
-                                    .width(o.at("width").get<int64_t>())
-                                    .numBlocks(o.at("numBlocks").get<int64_t>())
-                                    .stemStride(o.at("stemStride").get<int64_t>())
-                                    .dropout(o.at("dropout").get<double>()));
-    impl->imageWidth = c.at("imageWidth").get<int32_t>();
-    impl->imageHeight = c.at("imageHeight").get<int32_t>();
-  } catch (const Json::exception& e) {
-    fail(sidecar.string(), ": ", e.what());
-  }
-  WINNAV_CHECK(impl->net->options().inChannels() == 4 &&
-                   impl->net->options().numRoomTypes() == kNumRoomClasses,
-               sidecar.string(), ": options: not a 4-channel, 30-room ViewCnn");
-  WINNAV_CHECK(fs::exists(modelPath), modelPath.string(), ": model file is missing");
-  try {
-    torch::load(impl->net, modelPath.string());
-  } catch (const c10::Error& e) {
-    fail(modelPath.string(), ": cannot load the model: ", e.what_without_backtrace());
-  }
-  impl->net->eval();
+  detail::SavedModel saved = detail::loadSavedModel(modelPath);
+  impl->net = saved.net;
+  impl->imageWidth = saved.imageWidth;
+  impl->imageHeight = saved.imageHeight;
   return RoomClassifier(std::move(impl));
 }
 
@@ -120,7 +72,7 @@ std::vector<std::pair<std::string, double>> RoomClassifier::classifyBatch(
     pixels.assign(static_cast<size_t>(count) * kHorizonViews * viewBytes, 0);
     for (int64_t p = 0; p < count; ++p) {
       for (int32_t k = 0; k < kHorizonViews; ++k) {
-        packView(panoramas[b + p][kHorizonFirst + k], w, h,
+        detail::packViewForModel(panoramas[b + p][kHorizonFirst + k], w, h,
                  pixels.data() + (static_cast<size_t>(p) * kHorizonViews + k) * viewBytes);
       }
     }
