@@ -45,4 +45,14 @@ void featuresTrainCnn(const FeaturesTrainOptions& o) {
               100 * report.objectMap);
 }
 
+void featuresEvalCnn(const FeaturesEvalOptions& o) {
+  const auto t0 = Clock::now();
+  const auto report = train::evaluateViewCnn(o.data, o.model, o.split);
+  std::printf("%s (%.0f s): room-type accuracy %.1f %% per view (%lld views, most frequent class %.1f %%), "
+              "%.1f %% per panorama (%lld panoramas); object-presence mAP %.1f %%\n",
+              o.split.c_str(), secondsSince(t0), 100 * report.viewRoomAccuracy, static_cast<long long>(report.views),
+              100 * report.viewRoomMajorityRate, 100 * report.panoramaRoomAccuracy,
+              static_cast<long long>(report.panoramas), 100 * report.objectMap);
+}
+
 }  // namespace winnav::cli

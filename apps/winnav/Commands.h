@@ -103,6 +103,10 @@ struct FeaturesTrainOptions {
   uint64_t seed = 0;
 };
 void featuresTrainCnn(const FeaturesTrainOptions& o);
+struct FeaturesEvalOptions {
+  std::string data, model, split = "val_unseen";
+};
+void featuresEvalCnn(const FeaturesEvalOptions& o);
 struct BenchFeaturesOptions {
   std::string file, data, model;
   int32_t batchSize = 64;

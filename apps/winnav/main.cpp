@@ -117,6 +117,12 @@ int main(int argc, char** argv) {
   ftCmd->add_option("--epochs", ft.epochs, "epochs (default: the trainer's)")->check(CLI::Range(1, 1000));
   ftCmd->add_option("--seed", ft.seed, "seed")->check(CLI::NonNegativeNumber);
   ftCmd->callback([&] { featuresTrainCnn(ft); });
+  FeaturesEvalOptions fe;
+  auto* feCmd = feat->add_subcommand("eval-cnn", "Room-type accuracy (views, panoramas) and object mAP of a CNN");
+  feCmd->add_option("--data", fe.data, "procedural dataset root")->required();
+  feCmd->add_option("--model", fe.model, "model file (MODEL.pt)")->required();
+  feCmd->add_option("--split", fe.split, "split whose houses are evaluated");
+  feCmd->callback([&] { featuresEvalCnn(fe); });
   FeaturesInfoOptions fi;
   auto* fiCmd = feat->add_subcommand("info", "Keys, shape, dtype and value statistics of a feature file");
   fiCmd->add_option("file", fi.file, "feature file (.hdf5/.h5/.tsv)")->required();

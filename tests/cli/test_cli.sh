@@ -30,7 +30,7 @@ PY
 
 for cmd in "" "sim" "sim inspect" "agent" "agent run" "eval" "baselines" "bench" "bench env" "bench eval" \
            "bench world" "bench features" "world" "world generate" "world render" "world plan" "world stats" \
-           "world calibrate" "features" "features build" "features train-cnn" "features info" "features convert" \
+           "world calibrate" "features" "features build" "features train-cnn" "features eval-cnn" "features info" "features convert" \
            "knowledge" "knowledge build" "knowledge adjacency" "knowledge map" "knowledge score"; do
   # shellcheck disable=SC2086
   check "--help for '$cmd'" "$W" $cmd --help >/dev/null
