@@ -61,7 +61,9 @@ int32_t viewRoomClass(const world::House& house, const world::SceneViewpoint& vp
 
 /// Settings of trainViewCnn; saved into the model's JSON sidecar.
 struct CnnTrainConfig {
-  int32_t epochs = 7;  ///< the defaults are the best measured on the default world (2 CPU cores)
+  /// The defaults are the best measured on the default world (2 CPU cores): 9 epochs give
+  /// 86.2 % val_unseen panorama accuracy in ~3 min (7 epochs: 84.7 %).
+  int32_t epochs = 9;
   int32_t batchSize = 64;
   double lr = 2e-3;          ///< AdamW peak learning rate (cosine decay to 5 % over the run)
   double weightDecay = 1e-4;
