@@ -3,8 +3,10 @@
 // against labels gives hand-computed numbers; bad configs throw.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <set>
 
+#include "../world/HouseFixtures.h"
 #include "winnav/core/Error.h"
 #include "winnav/io/RoomLabels.h"
 #include "winnav/knowledge/ImageKnowledge.h"
@@ -15,62 +17,13 @@ namespace {
 
 using world::Material;
 
-world::Object box(int64_t id, const std::string& category, int32_t room, world::Rect footprint,
-                  double z0, double z1, Material material, std::array<uint8_t, 3> colour,
-                  bool blocks = true) {
-  world::Object o;
-  o.objId = id;
-  o.category = category;
-  o.name = category;
-  o.room = room;
-  o.footprint = footprint;
-  o.z0 = z0;
-  o.z1 = z1;
-  o.material = material;
-  o.colour = colour;
-  o.blocksWalking = blocks;
-  return o;
-}
-
-// Bedroom [0,5]×[0,6] and living room [5,9]×[0,6], a door on x = 5 for y in [2.5, 3.5].
+// The shared two-room house without its outside door, its plant and its chest of drawers.
 world::House twoRooms() {
-  world::House h;
-  h.scan = "image_two_rooms";
-  world::Room a;
-  a.id = 0;
-  a.type = "b";
-  a.rect = {0, 0, 5, 6};
-  a.floorMaterial = Material::kWood;
-  a.wallMaterial = Material::kPaint;
-  a.wallColour = {214, 196, 168};
-  a.floorColour = {160, 118, 80};
-  world::Room b;
-  b.id = 1;
-  b.type = "l";
-  b.rect = {5, 0, 9, 6};
-  b.floorMaterial = Material::kTile;
-  b.wallMaterial = Material::kStone;
-  b.wallColour = {176, 190, 205};
-  b.floorColour = {200, 196, 186};
-  h.rooms = {a, b};
-  world::Door inner;
-  inner.id = 0;
-  inner.roomA = 0;
-  inner.roomB = 1;
-  inner.x0 = inner.x1 = 5;
-  inner.y0 = 2.5;
-  inner.y1 = 3.5;
-  h.doors = {inner};
-  h.objects = {
-      box(1, "bed", 0, {0.3, 4.0, 2.3, 5.9}, 0, 0.6, Material::kFabric, {190, 60, 60}),
-      box(2, "table", 0, {3.5, 0.5, 4.5, 1.5}, 0, 0.75, Material::kWood, {140, 100, 60}),
-      box(3, "cabinet", 0, {4.3, 4.2, 4.95, 5.9}, 0, 2.0, Material::kWood, {110, 80, 50}),
-      box(5, "picture", 0, {0.0, 1.0, 0.04, 2.2}, 1.2, 1.8, Material::kScreen, {120, 90, 60},
-          false),
-      box(7, "sofa", 1, {8.0, 1.5, 8.95, 4.5}, 0, 0.8, Material::kFabric, {60, 90, 160}),
-      box(8, "tv", 1, {6.5, 5.95, 7.7, 6.0}, 1.0, 1.7, Material::kScreen, {30, 30, 30}, false),
-      box(9, "table", 1, {6.2, 2.2, 7.2, 3.0}, 0, 0.45, Material::kCeramic, {230, 230, 225}),
-  };
+  world::House h = test::twoRoomHouse("image_two_rooms");
+  h.doors.resize(1);
+  h.objects.erase(std::remove_if(h.objects.begin(), h.objects.end(),
+                                 [](const world::Object& o) { return o.objId == 4 || o.objId == 6; }),
+                  h.objects.end());
   return h;
 }
 
