@@ -117,7 +117,7 @@ std::unique_ptr<features::InMemoryStore> buildCnnStore(const std::string& data, 
 void benchCnnExtraction(const std::string& data, const std::string& model, int32_t batchSize);
 
 struct KnowledgeBuildOptions {
-  std::string data, from = "labels", model, out;
+  std::string data, from = "labels", model, out, check = "depth";
   bool sweep = false;
   int32_t grid = 5;
   double cellM = 0.5;
@@ -135,7 +135,7 @@ struct KnowledgeMapOptions {
 };
 void knowledgeMap(const KnowledgeMapOptions& o);
 struct KnowledgeScoreOptions {
-  std::string data, model, split = "val_unseen";
+  std::string data, model, split = "val_unseen", check = "depth";
 };
 void knowledgeScore(const KnowledgeScoreOptions& o);
 

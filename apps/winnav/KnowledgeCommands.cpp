@@ -5,6 +5,7 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <fstream>
 #include <iostream>
 
 #include "Commands.h"
@@ -46,7 +47,8 @@ std::vector<std::string> splitScans(const std::string& root, const std::string& 
 }
 
 knowledge::KnowledgeSet imageKnowledge(const std::string& root, const std::string& modelFile, bool sweep,
-                                       const std::vector<std::string>& scans) {
+                                       const std::vector<std::string>& scans, const std::string& check,
+                                       const std::filesystem::path& sweepCsv = {}) {
   const std::filesystem::path model =
       modelFile.empty() ? std::filesystem::path(root) / "models" / "cnn.pt" : std::filesystem::path(modelFile);
   std::error_code ec;
@@ -55,13 +57,49 @@ knowledge::KnowledgeSet imageKnowledge(const std::string& root, const std::strin
                model.string());
   const auto classifier = train::RoomClassifier::load(model);
   knowledge::ImageBuilderConfig config;
+  config.geometricCheck = knowledge::parseGeometricCheck(check);
   const auto log = [](const std::string& line) { std::fprintf(stderr, "%s\n", line.c_str()); };
   if (sweep) {
     std::vector<knowledge::SweepPoint> points;
     config = knowledge::sweepThresholds(root, splitScans(root, "train"), config, {}, &points, log);
-    std::fprintf(stderr, "sweep over %zu threshold sets on the train houses: chose minMatchesSameRoom %d, "
-                 "ratio %.2f, minSeparation %.1f m\n", points.size(), config.minMatchesSameRoom, config.ratio,
-                 config.minSeparationM);
+    const auto best = std::max_element(points.begin(), points.end(), [](const auto& a, const auto& b) {
+      return a.objective < b.objective;
+    });
+    if (!sweepCsv.empty()) {
+      std::filesystem::create_directories(sweepCsv.parent_path());
+      std::ofstream csv(sweepCsv);
+      csv << "minMatchesSameRoom,ratio,minSeparationM,matchMembers,closeM,memberEdges,roomRecall,"
+             "onePerRoomPrecision,adjacencyPrecision,adjacencyRecall,adjacencyF1,objective\n";
+      for (const auto& p : points) {
+        const auto& c = p.config;
+        csv << c.minMatchesSameRoom << ',' << c.ratio << ',' << c.minSeparationM << ',' << c.matchMembers << ','
+            << c.closeM << ',' << c.memberEdges << ',' << p.score.roomRecall << ',' << p.score.onePerRoomPrecision
+            << ',' << p.score.adjacencyPrecision << ',' << p.score.adjacencyRecall << ',' << p.score.adjacencyF1
+            << ',' << p.objective << '\n';
+      }
+      WINNAV_CHECK(csv.good(), sweepCsv.string(), ": cannot write");
+      std::fprintf(stderr, "every threshold set -> %s\n", sweepCsv.string().c_str());
+    }
+    std::vector<const knowledge::SweepPoint*> ranked;
+    for (const auto& p : points) ranked.push_back(&p);
+    std::stable_sort(ranked.begin(), ranked.end(), [](auto* a, auto* b) { return a->objective > b->objective; });
+    std::fprintf(stderr, "best threshold sets (train houses):\n  sameRoom ratio  sep  members closeM edges | "
+                         "recall one/room adjF1 objective\n");
+    for (size_t i = 0; i < std::min<size_t>(8, ranked.size()); ++i) {
+      const auto& c = ranked[i]->config;
+      const auto& sc = ranked[i]->score;
+      std::fprintf(stderr, "  %8d %5.2f %4.1f %7s %6.1f %5s | %6.3f %8.3f %5.3f %9.3f\n", c.minMatchesSameRoom,
+                   c.ratio, c.minSeparationM, c.matchMembers ? "on" : "off", c.closeM, c.memberEdges ? "on" : "off",
+                   sc.roomRecall, sc.onePerRoomPrecision, sc.adjacencyF1, ranked[i]->objective);
+    }
+    std::fprintf(stderr,
+                 "sweep over %zu threshold sets on the train houses: chose minMatchesSameRoom %d, ratio %.2f, "
+                 "minSeparation %.1f m, matchMembers %s, closeM %.1f m, memberEdges %s (room recall %.1f %%, one "
+                 "per room %.1f %%, adjacency F1 %.3f)\n",
+                 points.size(), config.minMatchesSameRoom, config.ratio, config.minSeparationM,
+                 config.matchMembers ? "on" : "off", config.closeM, config.memberEdges ? "on" : "off",
+                 100 * best->score.roomRecall,
+                 100 * best->score.onePerRoomPrecision, best->score.adjacencyF1);
   }
   return knowledge::buildFromImages(
       root, config, [&](const std::vector<world::ViewImage>& v) { return classifier.classify(v); }, scans, log,
@@ -85,7 +123,7 @@ void knowledgeBuild(const KnowledgeBuildOptions& o) {
   const std::filesystem::path out =
       o.out.empty() ? std::filesystem::path(o.data) / "knowledge" : std::filesystem::path(o.out);
   knowledge::KnowledgeSet set = o.from == "labels" ? knowledge::buildFromLabels(o.data)
-                                                   : imageKnowledge(o.data, o.model, o.sweep, {});
+                                                   : imageKnowledge(o.data, o.model, o.sweep, {}, o.check, out / "sweep.csv");
   knowledge::writeKnowledge(set, out);
   size_t rooms = 0, relations = 0;
   for (const auto& s : set.scans) rooms += s.rooms.size(), relations += s.relations.size();
@@ -162,10 +200,24 @@ void knowledgeMap(const KnowledgeMapOptions& o) {
 void knowledgeScore(const KnowledgeScoreOptions& o) {
   const auto t0 = Clock::now();
   const auto scans = splitScans(o.data, o.split);
-  const auto set = imageKnowledge(o.data, o.model, false, scans);
+  const auto set = imageKnowledge(o.data, o.model, false, scans, o.check);
   printScore("image-based builder on " + o.split + " (" + std::to_string(scans.size()) + " houses, " +
                  std::to_string(static_cast<int>(secondsSince(t0))) + " s)",
              knowledge::scoreKnowledgeSet(set, o.data));
+  // What limits the room scores: how far apart the verified match counts of candidate pairs in
+  // one room and in different rooms are.
+  knowledge::ImageBuilderConfig config;
+  config.geometricCheck = knowledge::parseGeometricCheck(o.check);
+  auto evidence = knowledge::collectMatchEvidence(o.data, scans, config);
+  auto quantiles = [](std::vector<int32_t>& v) {
+    std::sort(v.begin(), v.end());
+    auto at = [&](double q) { return v.empty() ? 0 : v[static_cast<size_t>(q * static_cast<double>(v.size() - 1))]; };
+    return std::to_string(at(0.1)) + " / " + std::to_string(at(0.5)) + " / " + std::to_string(at(0.9));
+  };
+  std::printf("  verified matches of candidate pairs (10th / 50th / 90th percentile, %s check):\n",
+              o.check.c_str());
+  std::printf("    same room   %6zu pairs   %s\n", evidence.sameRoom.size(), quantiles(evidence.sameRoom).c_str());
+  std::printf("    other rooms %6zu pairs   %s\n", evidence.otherRoom.size(), quantiles(evidence.otherRoom).c_str());
 }
 
 }  // namespace winnav::cli

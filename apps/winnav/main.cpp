@@ -140,6 +140,8 @@ int main(int argc, char** argv) {
   kbCmd->add_option("--data", kb.data, "dataset root")->required();
   kbCmd->add_option("--from", kb.from, "labels | images")->check(CLI::IsMember({"labels", "images"}));
   kbCmd->add_option("--model", kb.model, "room classifier for --from images (default ROOT/models/cnn.pt)");
+  kbCmd->add_option("--check", kb.check, "image builder's match verification: depth | homography")
+      ->check(CLI::IsMember({"depth", "homography"}));
   kbCmd->add_flag("--sweep", kb.sweep, "choose the image builder's thresholds by a sweep on the train houses");
   kbCmd->add_option("--grid", kb.grid, "locality map cells per side (odd)")->check(CLI::Range(1, 63));
   kbCmd->add_option("--cell", kb.cellM, "locality map cell side, metres")->check(CLI::Range(0.05, 10.0));
@@ -166,6 +168,8 @@ int main(int argc, char** argv) {
   ksCmd->add_option("--data", ks.data, "procedural dataset root")->required();
   ksCmd->add_option("--model", ks.model, "room classifier (default ROOT/models/cnn.pt)");
   ksCmd->add_option("--split", ks.split, "split whose houses are scored");
+  ksCmd->add_option("--check", ks.check, "match verification: depth | homography")
+      ->check(CLI::IsMember({"depth", "homography"}));
   ksCmd->callback([&] { knowledgeScore(ks); });
 
   auto* bench = app.add_subcommand("bench", "Benchmarks against reference implementations");

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstring>
 #include <limits>
 #include <map>
 #include <numeric>
@@ -16,6 +17,7 @@
 #include "winnav/graph/NavGraph.h"
 #include "winnav/io/DatasetPaths.h"
 #include "winnav/io/RoomLabels.h"
+#include "winnav/world/Camera.h"
 
 namespace winnav::knowledge {
 namespace fs = std::filesystem;
@@ -29,19 +31,45 @@ bool sameFloor(const graph::Vec3& a, const graph::Vec3& b) { return std::abs(a.z
 
 double planarM(const graph::Vec3& a, const graph::Vec3& b) { return std::hypot(a.x - b.x, a.y - b.y); }
 
+constexpr double kViewStepRad = 2.0 * M_PI / kHorizonViews;
+constexpr int32_t kBucketPx = 8;  // side of the keypoint lookup cells of the guided matcher
+
 // ORB keypoints of a panorama's horizon views, pooled: row k of `desc` is keypoint k.
 struct PanoramaFeatures {
   cv::Mat desc;
   std::vector<cv::Point2f> points;
   std::vector<int8_t> view;  // horizon view 0..11 of each keypoint
+  // Depth-guided matching only: the camera position, each keypoint's world point (NaN where
+  // the pixel saw nothing), the views' depth images and keypoints bucketed per view and cell.
+  graph::Vec3 camera{};
+  std::vector<std::array<float, 3>> world;
+  std::vector<std::vector<float>> depth;           // [view][v * W + u]
+  std::vector<std::vector<std::vector<int32_t>>> buckets;  // [view][cell] -> keypoints
+  int32_t widthPx = 0, heightPx = 0;
 };
+
+int32_t bucketColumns(int32_t widthPx) { return (widthPx + kBucketPx - 1) / kBucketPx; }
+int32_t bucketRows(int32_t heightPx) { return (heightPx + kBucketPx - 1) / kBucketPx; }
 
 PanoramaFeatures describe(const world::Renderer& renderer, const graph::Vec3& p,
                           const ImageBuilderConfig& config) {
   // Parameters of Renderer.h, which checks that its textures give ORB enough keypoints.
   cv::Ptr<cv::ORB> orb = cv::ORB::create(config.orbFeatures, 1.2f, 8, 15, 0, 2,
                                          cv::ORB::HARRIS_SCORE, 15, 10);
+  const bool guided = config.geometricCheck == GeometricCheck::kDepth;
   PanoramaFeatures f;
+  f.camera = p;
+  f.widthPx = config.renderWidthPx;
+  f.heightPx = config.renderHeightPx;
+  world::ViewCamera camera;
+  camera.widthPx = f.widthPx;
+  camera.heightPx = f.heightPx;
+  const int32_t columns = bucketColumns(f.widthPx);
+  if (guided) {
+    f.depth.resize(kHorizonViews);
+    f.buckets.assign(kHorizonViews, std::vector<std::vector<int32_t>>(
+                                        static_cast<size_t>(columns) * bucketRows(f.heightPx)));
+  }
   std::vector<cv::Mat> parts;
   world::ViewImage image;
   for (int32_t k = 0; k < kHorizonViews; ++k) {
@@ -52,15 +80,100 @@ PanoramaFeatures describe(const world::Renderer& renderer, const graph::Vec3& p,
     std::vector<cv::KeyPoint> keypoints;
     cv::Mat desc;
     orb->detectAndCompute(grey, cv::noArray(), keypoints, desc);
+    if (guided) f.depth[k] = image.depthM;
     if (desc.empty()) continue;
     for (const cv::KeyPoint& kp : keypoints) {
+      const int32_t index = static_cast<int32_t>(f.points.size());
       f.points.push_back(kp.pt);
       f.view.push_back(static_cast<int8_t>(k));
+      if (!guided) continue;
+      // OpenCV puts pixel centres at integers, the camera model at +0.5.
+      const int32_t u = std::clamp(static_cast<int32_t>(kp.pt.x + 0.5f), 0, f.widthPx - 1);
+      const int32_t v = std::clamp(static_cast<int32_t>(kp.pt.y + 0.5f), 0, f.heightPx - 1);
+      f.buckets[k][static_cast<size_t>(v / kBucketPx) * columns + u / kBucketPx].push_back(index);
+      const float d = image.depthM[static_cast<size_t>(v) * f.widthPx + u];
+      const double heading = k * kViewStepRad;
+      std::array<float, 3> w{NAN, NAN, NAN};
+      if (d > 0) {
+        const std::array<double, 3> ray = camera.rayDirection(heading, 0.0, kp.pt.x + 0.5, kp.pt.y + 0.5);
+        // depthM is along the optical axis (sin h, cos h, 0); scale the unit ray to it.
+        const double along = d / (ray[0] * std::sin(heading) + ray[1] * std::cos(heading));
+        w = {static_cast<float>(p.x + along * ray[0]), static_cast<float>(p.y + along * ray[1]),
+             static_cast<float>(p.z + along * ray[2])};
+      }
+      f.world.push_back(w);
     }
     parts.push_back(desc);
   }
   if (!parts.empty()) cv::vconcat(parts, f.desc);
   return f;
+}
+
+int32_t hamming(const uint8_t* a, const uint8_t* b, int32_t bytes) {
+  int32_t d = 0;
+  for (int32_t i = 0; i + 8 <= bytes; i += 8) {
+    uint64_t x, y;
+    std::memcpy(&x, a + i, 8);
+    std::memcpy(&y, b + i, 8);
+    d += __builtin_popcountll(x ^ y);
+  }
+  return d;
+}
+
+// Depth-guided matches of A's keypoints in B, one count per ratio: each keypoint of A with a
+// world point is projected into the horizon view of B facing it; it is skipped when B's depth
+// there says the point is hidden (or is not there), else its best and second-best Hamming
+// distances among B's keypoints within guideRadiusPx of the projection decide (best within
+// maxHammingDistance and, with a second one, below ratio × second).
+std::vector<int32_t> guidedMatches(const PanoramaFeatures& a, const PanoramaFeatures& b,
+                                   const std::vector<double>& ratios, const ImageBuilderConfig& config) {
+  std::vector<int32_t> out(ratios.size(), 0);
+  if (a.desc.empty() || b.desc.empty()) return out;
+  world::ViewCamera camera;
+  camera.widthPx = b.widthPx;
+  camera.heightPx = b.heightPx;
+  const int32_t columns = bucketColumns(b.widthPx), rows = bucketRows(b.heightPx);
+  const double radius = config.guideRadiusPx, radius2 = radius * radius;
+  const int32_t bytes = a.desc.cols;
+  for (int32_t i = 0; i < static_cast<int32_t>(a.world.size()); ++i) {
+    const std::array<float, 3>& w = a.world[i];
+    if (std::isnan(w[0])) continue;
+    const std::array<double, 3> offset{w[0] - b.camera.x, w[1] - b.camera.y, w[2] - b.camera.z};
+    double heading = std::atan2(offset[0], offset[1]);
+    if (heading < 0) heading += 2 * M_PI;
+    const int32_t k = static_cast<int32_t>(std::lround(heading / kViewStepRad)) % kHorizonViews;
+    double u = 0, v = 0, d = 0;
+    if (!camera.project(k * kViewStepRad, 0.0, offset, u, v, d)) continue;
+    if (u < 0 || v < 0 || u >= b.widthPx || v >= b.heightPx) continue;
+    const float seen = b.depth[k][static_cast<size_t>(v) * b.widthPx + static_cast<size_t>(u)];
+    if (!(seen > 0) || std::abs(seen - d) > config.depthTolerance * d + 0.05) continue;
+    const double x = u - 0.5, y = v - 0.5;
+    int32_t best = std::numeric_limits<int32_t>::max(), second = best;
+    const int32_t c0 = std::max(0, static_cast<int32_t>((x - radius) / kBucketPx));
+    const int32_t c1 = std::min(columns - 1, static_cast<int32_t>((x + radius) / kBucketPx));
+    const int32_t r0 = std::max(0, static_cast<int32_t>((y - radius) / kBucketPx));
+    const int32_t r1 = std::min(rows - 1, static_cast<int32_t>((y + radius) / kBucketPx));
+    for (int32_t r = r0; r <= r1; ++r) {
+      for (int32_t c = c0; c <= c1; ++c) {
+        for (int32_t j : b.buckets[k][static_cast<size_t>(r) * columns + c]) {
+          const double dx = b.points[j].x - x, dy = b.points[j].y - y;
+          if (dx * dx + dy * dy > radius2) continue;
+          const int32_t h = hamming(a.desc.ptr<uint8_t>(i), b.desc.ptr<uint8_t>(j), bytes);
+          if (h < best) {
+            second = best;
+            best = h;
+          } else if (h < second) {
+            second = h;
+          }
+        }
+      }
+    }
+    if (best > config.maxHammingDistance) continue;
+    for (size_t q = 0; q < ratios.size(); ++q) {
+      out[q] += second == std::numeric_limits<int32_t>::max() || best < ratios[q] * second;
+    }
+  }
+  return out;
 }
 
 // Largest inlier set of a homography between the two point lists (RANSAC on minimal samples
@@ -120,6 +233,13 @@ int32_t homographyInliers(const std::vector<cv::Point2f>& a, const std::vector<c
 std::vector<int32_t> matchPair(const PanoramaFeatures& fa, const PanoramaFeatures& fb,
                                const std::vector<double>& ratios, const ImageBuilderConfig& config,
                                uint64_t seed) {
+  if (config.geometricCheck == GeometricCheck::kDepth) {
+    // Both directions must agree: the count is the smaller of A in B and B in A.
+    std::vector<int32_t> ab = guidedMatches(fa, fb, ratios, config);
+    const std::vector<int32_t> ba = guidedMatches(fb, fa, ratios, config);
+    for (size_t r = 0; r < ab.size(); ++r) ab[r] = std::min(ab[r], ba[r]);
+    return ab;
+  }
   std::vector<int32_t> out(ratios.size(), 0);
   if (fa.desc.rows < 2 || fb.desc.rows < 2) return out;
   cv::BFMatcher matcher(cv::NORM_HAMMING, false);
@@ -177,6 +297,22 @@ void ImageBuilderConfig::validate() const {
                "ImageBuilderConfig: render size must be in 32..4096, got ", renderWidthPx, "x",
                renderHeightPx);
   WINNAV_CHECK(threads >= 1, "ImageBuilderConfig: threads must be >= 1, got ", threads);
+  WINNAV_CHECK(std::isfinite(guideRadiusPx) && guideRadiusPx > 0 && guideRadiusPx <= 64,
+               "ImageBuilderConfig: guideRadiusPx must be in (0, 64], got ", guideRadiusPx);
+  WINNAV_CHECK(maxHammingDistance >= 0 && maxHammingDistance <= 256,
+               "ImageBuilderConfig: maxHammingDistance must be in 0..256, got ", maxHammingDistance);
+  WINNAV_CHECK(std::isfinite(depthTolerance) && depthTolerance >= 0,
+               "ImageBuilderConfig: depthTolerance must be >= 0, got ", depthTolerance);
+}
+
+std::string geometricCheckName(GeometricCheck c) {
+  return c == GeometricCheck::kDepth ? "depth" : "homography";
+}
+
+GeometricCheck parseGeometricCheck(const std::string& name) {
+  if (name == "depth") return GeometricCheck::kDepth;
+  if (name == "homography") return GeometricCheck::kHomography;
+  throw Error("geometric check must be depth or homography, got '" + name + "'");
 }
 
 io::Json ImageBuilderConfig::toJson() const {
@@ -195,31 +331,28 @@ io::Json ImageBuilderConfig::toJson() const {
                   {"matchMembers", matchMembers},
                   {"orbFeatures", orbFeatures},
                   {"renderWidthPx", renderWidthPx},
-                  {"renderHeightPx", renderHeightPx}};
+                  {"renderHeightPx", renderHeightPx},
+                  {"geometricCheck", geometricCheckName(geometricCheck)},
+                  {"guideRadiusPx", guideRadiusPx},
+                  {"maxHammingDistance", maxHammingDistance},
+                  {"depthTolerance", depthTolerance}};
 }
 
 std::vector<int32_t> sampleCandidates(const io::ScanConnectivity& graph, double sampleSpacingM,
                                       double minSeparationM) {
   const double spacing = std::max(sampleSpacingM, minSeparationM);
-  std::vector<graph::Vec3> kept;
+  const graph::NavGraph nav = graph::NavGraph::build(graph);
   std::vector<int32_t> out;
-  int32_t node = 0;
-  for (const io::ViewpointRecord& r : graph.viewpoints) {
-    if (!r.included) continue;
-    const auto p = r.position();
-    const graph::Vec3 v{p[0], p[1], p[2]};
+  for (int32_t v = 0; v < nav.numNodes(); ++v) {
     bool far = true;
-    for (const graph::Vec3& k : kept) {
-      if (sameFloor(k, v) && planarM(k, v) < spacing) {
+    for (int32_t k : out) {
+      // Geodesic: a small room behind a wall keeps its own candidate.
+      if (sameFloor(nav.position(k), nav.position(v)) && nav.distanceM(k, v) < spacing) {
         far = false;
         break;
       }
     }
-    if (far) {
-      kept.push_back(v);
-      out.push_back(node);
-    }
-    ++node;
+    if (far) out.push_back(v);
   }
   return out;
 }
@@ -349,6 +482,21 @@ SceneKnowledge assembleKnowledge(
       roomOfCandidate[c] = best;
     }
   }
+  // Second pass: a dropped candidate joins the summary it matches best, now that every summary
+  // is known (the first pass only saw those kept before it).
+  for (int32_t c = 0; c < n; ++c) {
+    int32_t best = roomOfCandidate[c];
+    if (keptCandidates[best] == c) continue;
+    int32_t bestMatches = matches(c, keptCandidates[best]);
+    for (size_t k = 0; k < keptCandidates.size(); ++k) {
+      const int32_t m = matches(c, keptCandidates[k]);
+      if (m > bestMatches) {
+        best = static_cast<int32_t>(k);
+        bestMatches = m;
+      }
+    }
+    roomOfCandidate[c] = best;
+  }
   // Rooms in file order of their summary viewpoints, so ids do not depend on centrality ties.
   std::vector<int32_t> byNode(keptCandidates.size());
   std::iota(byNode.begin(), byNode.end(), 0);
@@ -358,16 +506,31 @@ SceneKnowledge assembleKnowledge(
   std::vector<int32_t> roomId(keptCandidates.size());
   for (size_t r = 0; r < byNode.size(); ++r) roomId[byNode[r]] = static_cast<int32_t>(r);
 
-  // Every viewpoint belongs to the room of its nearest candidate (geodesic, same floor).
+  // Every other viewpoint belongs to the room of the candidate it shares most verified matches
+  // with when the table has it (a door viewpoint goes to the room it looks into, not to the
+  // nearest candidate, which may be across the door), else of its nearest candidate
+  // (geodesic, same floor).
   std::vector<int32_t> roomOfNode(numNodes, -1);
   std::vector<int32_t> candidateOfNode(numNodes, -1);
+  std::vector<int32_t> candidateIndex(numNodes, -1);
+  for (int32_t c = 0; c < n; ++c) candidateIndex[candidates[c]] = c;
   for (int32_t v = 0; v < numNodes; ++v) {
-    double best = std::numeric_limits<double>::infinity();
-    for (int32_t c = 0; c < n; ++c) {
-      const double d = nav.distanceM(v, candidates[c]);
-      if (d < best && sameFloor(nav.position(v), nav.position(candidates[c]))) {
-        best = d;
-        candidateOfNode[v] = c;
+    if (candidateIndex[v] >= 0) {
+      candidateOfNode[v] = candidateIndex[v];
+    } else {
+      double best = std::numeric_limits<double>::infinity();
+      int32_t bestMatches = 0;
+      for (int32_t c = 0; c < n; ++c) {
+        if (!sameFloor(nav.position(v), nav.position(candidates[c]))) continue;
+        const int32_t m = slotOf[v] < 0 ? 0
+                                        : std::max(0, counts[static_cast<size_t>(slotOf[v]) * tableSize +
+                                                             slotOf[candidates[c]]]);
+        const double d = nav.distanceM(v, candidates[c]);
+        if (m > bestMatches || (m == bestMatches && d < best)) {
+          best = d;
+          bestMatches = m;
+          candidateOfNode[v] = c;
+        }
       }
     }
     if (candidateOfNode[v] >= 0) roomOfNode[v] = roomId[roomOfCandidate[candidateOfNode[v]]];
@@ -448,10 +611,10 @@ SceneKnowledge buildSceneFromImages(const world::House& house, const io::ScanCon
                                     const ImageBuilderConfig& config,
                                     const PanoramaClassifier& classifier) {
   config.validate();
-  const std::vector<int32_t> candidates =
-      sampleCandidates(graph, config.sampleSpacingM, config.minSeparationM);
-  WINNAV_CHECK(!candidates.empty(), graph.scan, ": no included viewpoints");
-  const MatchTable table = matchCandidates(house, graph, candidates, {config.ratio}, config);
+  // Every viewpoint is described: the candidates decide the rooms, the others join them.
+  const std::vector<int32_t> everyone = sampleCandidates(graph, 0.0, 0.0);
+  WINNAV_CHECK(!everyone.empty(), graph.scan, ": no included viewpoints");
+  const MatchTable table = matchCandidates(house, graph, everyone, {config.ratio}, config);
   world::RenderConfig rc;
   rc.widthPx = config.renderWidthPx;
   rc.heightPx = config.renderHeightPx;
@@ -604,6 +767,36 @@ KnowledgeScore scoreKnowledgeSet(const KnowledgeSet& set, const fs::path& root) 
   return total;
 }
 
+MatchEvidence collectMatchEvidence(const fs::path& root, const std::vector<std::string>& scans,
+                                   const ImageBuilderConfig& config) {
+  config.validate();
+  const io::DatasetPaths paths = io::DatasetPaths::open(root);
+  const io::RoomLabels labels = io::loadRoomLabels(paths.roomLabels());
+  MatchEvidence out;
+  for (const std::string& scan : scans) {
+    const world::House house = world::readHouse(root / "houses" / (scan + ".json"));
+    const io::ScanConnectivity graph = io::loadConnectivity(paths.connectivity(scan));
+    const graph::NavGraph nav = graph::NavGraph::build(graph);
+    const std::vector<int32_t> candidates =
+        sampleCandidates(graph, config.sampleSpacingM, config.minSeparationM);
+    const MatchTable table = matchCandidates(house, graph, candidates, {config.ratio}, config);
+    std::vector<int32_t> region(candidates.size(), -1);
+    for (size_t i = 0; i < candidates.size(); ++i) {
+      const io::RoomLabel* l = labels.find(scan, nav.viewpointId(candidates[i]));
+      if (l != nullptr) region[i] = l->regionIndex;
+    }
+    const size_t n = candidates.size();
+    for (size_t i = 0; i < n; ++i) {
+      for (size_t j = i + 1; j < n; ++j) {
+        const int32_t m = table.counts[0][i * n + j];
+        if (m < 0 || region[i] < 0 || region[j] < 0) continue;
+        (region[i] == region[j] ? out.sameRoom : out.otherRoom).push_back(m);
+      }
+    }
+  }
+  return out;
+}
+
 ImageBuilderConfig sweepThresholds(const fs::path& root, const std::vector<std::string>& trainScans,
                                    const ImageBuilderConfig& base, const SweepGrid& grid,
                                    std::vector<SweepPoint>* all,
@@ -611,7 +804,8 @@ ImageBuilderConfig sweepThresholds(const fs::path& root, const std::vector<std::
   base.validate();
   WINNAV_CHECK(!trainScans.empty(), "sweepThresholds: no scans");
   WINNAV_CHECK(!grid.minMatchesSameRoom.empty() && !grid.ratio.empty() &&
-                   !grid.minSeparationM.empty() && !grid.matchMembers.empty(),
+                   !grid.minSeparationM.empty() && !grid.matchMembers.empty() &&
+                   !grid.closeM.empty() && !grid.memberEdges.empty(),
                "sweepThresholds: empty grid");
   const io::DatasetPaths paths = io::DatasetPaths::open(root);
   const io::RoomLabels labels = io::loadRoomLabels(paths.roomLabels());
@@ -620,14 +814,20 @@ ImageBuilderConfig sweepThresholds(const fs::path& root, const std::vector<std::
     for (double ratio : grid.ratio) {
       for (int32_t minMatches : grid.minMatchesSameRoom) {
         for (bool members : grid.matchMembers) {
-          SweepPoint p;
-          p.config = base;
-          p.config.minSeparationM = sep;
-          p.config.ratio = ratio;
-          p.config.minMatchesSameRoom = minMatches;
-          p.config.matchMembers = members;
-          p.config.validate();
-          points.push_back(p);
+          for (double close : grid.closeM) {
+            for (bool edges : grid.memberEdges) {
+              SweepPoint p;
+              p.config = base;
+              p.config.minSeparationM = sep;
+              p.config.ratio = ratio;
+              p.config.minMatchesSameRoom = minMatches;
+              p.config.matchMembers = members;
+              p.config.closeM = close;
+              p.config.memberEdges = edges;
+              p.config.validate();
+              points.push_back(p);
+            }
+          }
         }
       }
     }
@@ -649,8 +849,9 @@ ImageBuilderConfig sweepThresholds(const fs::path& root, const std::vector<std::
   size_t best = 0;
   for (size_t i = 0; i < points.size(); ++i) {
     const KnowledgeScore& sc = points[i].score;
-    const double r = sc.roomRecall, q = sc.onePerRoomPrecision;
-    points[i].objective = (r + q > 0 ? 2 * r * q / (r + q) : 0.0) + 0.25 * sc.adjacencyF1;
+    // Harmonic mean: none of the three scores may be traded away for the others.
+    const double r = sc.roomRecall, q = sc.onePerRoomPrecision, f = sc.adjacencyF1;
+    points[i].objective = r > 0 && q > 0 && f > 0 ? 3.0 / (1.0 / r + 1.0 / q + 1.0 / f) : 0.0;
     if (points[i].objective > points[best].objective) best = i;
   }
   const ImageBuilderConfig chosen = points[best].config;

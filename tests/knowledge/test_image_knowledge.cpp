@@ -4,13 +4,18 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <limits>
 #include <set>
 
+#include "../TestUtil.h"
 #include "../world/HouseFixtures.h"
 #include "winnav/core/Error.h"
+#include "winnav/graph/NavGraph.h"
+#include "winnav/io/DatasetPaths.h"
 #include "winnav/io/RoomLabels.h"
 #include "winnav/knowledge/ImageKnowledge.h"
 #include "winnav/world/SceneGraph.h"
+#include "winnav/world/WorldDataset.h"
 
 namespace winnav::knowledge {
 namespace {
@@ -49,20 +54,14 @@ Built buildTwoRooms(const ImageBuilderConfig& config) {
   return b;
 }
 
-// Candidates 2 m apart with same-room evidence chained through a room's members: ORB finds
-// few verified matches between panoramas 3 m apart in one room, so the sweep's defaults
-// (minSeparationM 3 m, summaries only) leave 4 summaries in this house.
+// The defaults: the sweep's choice on the default world (depth-guided matching).
 ImageBuilderConfig testConfig() {
   ImageBuilderConfig c;
-  c.minSeparationM = 2.0;
-  c.minMatchesSameRoom = 15;
-  c.matchMembers = true;
   c.threads = 2;
   return c;
 }
 
-TEST(ImageKnowledge, TwoRoomHouseGivesTwoRoomsAndTheirDoor) {
-  const Built b = buildTwoRooms(testConfig());
+void expectTwoRoomsAndTheirDoor(const Built& b) {
   ASSERT_GE(b.scene.viewpoints.size(), 4u);
   ASSERT_EQ(b.knowledge.rooms.size(), 2u);
   std::set<int32_t> trueRooms;
@@ -83,6 +82,50 @@ TEST(ImageKnowledge, TwoRoomHouseGivesTwoRoomsAndTheirDoor) {
   EXPECT_GE(rel.geodesicM, std::hypot(rb.x - ra.x, rb.y - ra.y) - 1e-9);
   EXPECT_NEAR(rel.bearingRad,
               std::fmod(std::atan2(rb.x - ra.x, rb.y - ra.y) + 2 * M_PI, 2 * M_PI), 1e-9);
+}
+
+TEST(ImageKnowledge, TwoRoomHouseGivesTwoRoomsAndTheirDoor) {
+  expectTwoRoomsAndTheirDoor(buildTwoRooms(testConfig()));
+}
+
+// Depth-guided matching separates the rooms: every pair of viewpoints inside one room shares
+// more verified matches than any pair on the two sides of the wall; the image-only homography
+// check verifies far fewer of the same-room matches (why depth is the default).
+TEST(ImageKnowledge, DepthGuidedMatchesSeparateTheRooms) {
+  const world::House h = twoRooms();
+  const world::Scene scene = world::buildScene(h);
+  const auto all = sampleCandidates(scene.connectivity, 0.0, 0.0);
+  ImageBuilderConfig homography = testConfig();
+  homography.geometricCheck = GeometricCheck::kHomography;
+  const MatchTable depth = matchCandidates(h, scene.connectivity, all, {0.9}, testConfig());
+  const MatchTable image = matchCandidates(h, scene.connectivity, all, {0.9}, homography);
+  const size_t n = all.size();
+  const world::Door& door = h.doors.front();
+  auto byDoor = [&](const world::SceneViewpoint& v) {  // looks through the door
+    return std::hypot(v.x - door.centerX(), v.y - door.centerY()) < 1.2;
+  };
+  int32_t minSame = std::numeric_limits<int32_t>::max(), maxOther = -1;
+  int64_t sameDepth = 0, sameImage = 0;
+  for (size_t i = 0; i < n; ++i) {
+    for (size_t j = i + 1; j < n; ++j) {
+      const auto& a = scene.viewpoints[all[i]];
+      const auto& b = scene.viewpoints[all[j]];
+      if (byDoor(a) || byDoor(b)) continue;
+      const int32_t m = depth.counts[0][i * n + j];
+      if (h.roomAt(a.x, a.y, 0) == h.roomAt(b.x, b.y, 0)) {
+        minSame = std::min(minSame, m);
+        sameDepth += m;
+        sameImage += image.counts[0][i * n + j];
+      } else {
+        maxOther = std::max(maxOther, m);
+      }
+    }
+  }
+  ASSERT_NE(minSame, std::numeric_limits<int32_t>::max());
+  ASSERT_GE(maxOther, 0);
+  EXPECT_GT(minSame, maxOther);
+  EXPECT_GT(minSame, 50);
+  EXPECT_LT(2 * sameImage, sameDepth);
 }
 
 TEST(ImageKnowledge, SameInputsGiveTheSameKnowledge) {
@@ -115,12 +158,9 @@ TEST(ImageKnowledge, CandidatesKeepTheirSeparation) {
   EXPECT_EQ(all.size(), scene.viewpoints.size());
   const auto cands = sampleCandidates(scene.connectivity, 1.0, 3.0);
   EXPECT_LT(cands.size(), all.size());
+  const graph::NavGraph nav = graph::NavGraph::build(scene.connectivity);
   for (size_t i = 0; i < cands.size(); ++i) {
-    for (size_t j = i + 1; j < cands.size(); ++j) {
-      const auto& a = scene.viewpoints[cands[i]];
-      const auto& b = scene.viewpoints[cands[j]];
-      EXPECT_GE(std::hypot(a.x - b.x, a.y - b.y), 3.0);
-    }
+    for (size_t j = i + 1; j < cands.size(); ++j) EXPECT_GE(nav.distanceM(cands[i], cands[j]), 3.0);
   }
 }
 
@@ -241,6 +281,12 @@ TEST(ImageKnowledge, BadConfigThrows) {
   EXPECT_THROW(bad([](ImageBuilderConfig& c) { c.orbFeatures = 0; }).validate(), Error);
   EXPECT_THROW(bad([](ImageBuilderConfig& c) { c.threads = 0; }).validate(), Error);
   EXPECT_THROW(bad([](ImageBuilderConfig& c) { c.closeM = std::nan(""); }).validate(), Error);
+  EXPECT_THROW(bad([](ImageBuilderConfig& c) { c.guideRadiusPx = 0; }).validate(), Error);
+  EXPECT_THROW(bad([](ImageBuilderConfig& c) { c.maxHammingDistance = 300; }).validate(), Error);
+  EXPECT_THROW(bad([](ImageBuilderConfig& c) { c.depthTolerance = -0.1; }).validate(), Error);
+  EXPECT_EQ(parseGeometricCheck("homography"), GeometricCheck::kHomography);
+  EXPECT_EQ(parseGeometricCheck(geometricCheckName(GeometricCheck::kDepth)), GeometricCheck::kDepth);
+  EXPECT_THROW(parseGeometricCheck("sift"), Error);
   const world::House h = twoRooms();
   const world::Scene scene = world::buildScene(h);
   EXPECT_THROW(buildSceneFromImages(h, scene.connectivity,
@@ -252,6 +298,50 @@ TEST(ImageKnowledge, BadConfigThrows) {
   empty.ratio.clear();
   EXPECT_THROW(sweepThresholds("/nonexistent", {"x"}, ImageBuilderConfig{}, empty), Error);
   EXPECT_THROW(sweepThresholds("/nonexistent", {}, ImageBuilderConfig{}), Error);
+}
+
+// The whole pipeline on generated houses: a small sweep on two houses chooses thresholds from
+// its grid, the builder with them on four other houses scores above seeded floors, and the
+// match evidence separates same-room from other-room pairs.
+TEST(ImageKnowledgeFiles, SweepBuildAndScoreOnGeneratedHouses) {
+  test::TempDir dir;
+  test::generateSmallWorld(dir.path() / "w", 6, 21);
+  const auto root = dir.path() / "w";
+  const std::vector<std::string> scans = io::loadScanList(io::DatasetPaths::open(root).scanList());
+  ASSERT_EQ(scans.size(), 6u);
+  SweepGrid grid;
+  grid.minMatchesSameRoom = {100, 300};
+  grid.ratio = {0.9};
+  grid.minSeparationM = {2.0};
+  grid.matchMembers = {false};
+  grid.closeM = {4.0};
+  grid.memberEdges = {true};
+  std::vector<SweepPoint> points;
+  const ImageBuilderConfig chosen =
+      sweepThresholds(root, {scans[0], scans[1]}, testConfig(), grid, &points);
+  ASSERT_EQ(points.size(), 2u);
+  const auto best = std::max_element(points.begin(), points.end(), [](auto& a, auto& b) {
+    return a.objective < b.objective;
+  });
+  EXPECT_EQ(chosen.minMatchesSameRoom, best->config.minMatchesSameRoom);
+  const KnowledgeSet set = buildFromImages(root, chosen, fixedType(), {scans.begin() + 2, scans.end()});
+  ASSERT_EQ(set.scans.size(), 4u);
+  EXPECT_EQ(set.source, "images");
+  EXPECT_EQ(set.parameters.at("minMatchesSameRoom").get<int32_t>(), chosen.minMatchesSameRoom);
+  EXPECT_EQ(set.parameters.at("geometricCheck").get<std::string>(), "depth");
+  const KnowledgeScore s = scoreKnowledgeSet(set, root);
+  std::printf("4 houses: recall %.3f one-per-room %.3f adjacency F1 %.3f\n", s.roomRecall,
+              s.onePerRoomPrecision, s.adjacencyF1);
+  EXPECT_GT(s.rooms, 6);
+  EXPECT_GE(s.roomRecall, 0.7);
+  EXPECT_GE(s.onePerRoomPrecision, 0.6);
+  EXPECT_GE(s.adjacencyF1, 0.5);
+  MatchEvidence e = collectMatchEvidence(root, {scans[2]}, chosen);
+  ASSERT_FALSE(e.sameRoom.empty());
+  ASSERT_FALSE(e.otherRoom.empty());
+  std::sort(e.sameRoom.begin(), e.sameRoom.end());
+  std::sort(e.otherRoom.begin(), e.otherRoom.end());
+  EXPECT_GT(e.sameRoom[e.sameRoom.size() / 2], 2 * e.otherRoom[e.otherRoom.size() / 2]);
 }
 
 }  // namespace

@@ -5,6 +5,7 @@
 
 #include <cmath>
 
+#include "../world/HouseFixtures.h"
 #include "winnav/core/Angles.h"
 #include "winnav/core/Error.h"
 #include "winnav/knowledge/LocalityMap.h"
@@ -159,10 +160,7 @@ namespace {
 
 TEST(LocalityMapTableFiles, BuildSaveLoadAndLookups) {
   test::TempDir dir;
-  world::WorldConfig wc = world::WorldConfig::forHouses(3, 8);
-  wc.r2rPathsPerHouse = 2;
-  wc.reveriePerHouse = 1;
-  world::generateWorld(dir.path() / "w", wc);
+  test::generateSmallWorld(dir.path() / "w", 3, 8);
   LocalityMapConfig cfg;
   cfg.grid = 7;
   const LocalityMapTable table = LocalityMapTable::build(dir.path() / "w", cfg);

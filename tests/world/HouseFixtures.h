@@ -1,12 +1,23 @@
 #pragma once
-// Hand-built houses shared by the renderer and knowledge tests.
+// Hand-built houses shared by the renderer and knowledge tests, and small generated worlds.
 #include <array>
 #include <cstdint>
 #include <string>
 
+#include <filesystem>
+
 #include "winnav/world/House.h"
+#include "winnav/world/WorldDataset.h"
 
 namespace winnav::test {
+
+/// A generated world of `houses` houses with few episodes (fast to write), at `root`.
+inline void generateSmallWorld(const std::filesystem::path& root, int32_t houses, uint64_t seed) {
+  world::WorldConfig c = world::WorldConfig::forHouses(houses, seed);
+  c.r2rPathsPerHouse = 2;
+  c.reveriePerHouse = 1;
+  world::generateWorld(root, c);
+}
 
 /// An axis-aligned object standing on floor 0 of `room`.
 inline world::Object fixtureBox(int64_t id, const std::string& category, int32_t room,

@@ -2,7 +2,7 @@
 /// Locality Knowledge from images (paper III-C, the HM3D procedure), run on rendered procedural
 /// houses as if their room labels were unknown:
 ///  1. candidates: the graph's viewpoints thinned greedily (file order) so that no two on the
-///     same floor (|dz| < 1.5 m) are closer than minSeparationM;
+///     same floor (|dz| < 1.5 m) are closer than minSeparationM along the graph (geodesic);
 ///  2. each candidate's 12 horizon views are rendered, converted to grey and described with
 ///     OpenCV ORB; two candidates' panoramas are matched with a brute-force Hamming k = 2
 ///     search over the pooled descriptors of all 12 views, Lowe's ratio test, and a geometric
@@ -43,15 +43,30 @@ struct RoomLabels;
 
 namespace winnav::knowledge {
 
+/// How a ratio-test match between two panoramas is verified.
+enum class GeometricCheck {
+  /// A homography per view pair found by RANSAC (image-only; planar surfaces).
+  kHomography,
+  /// The robot's own pose and depth: a keypoint of one panorama is lifted to 3-D with its
+  /// depth, projected into the other panorama's view facing it, kept only where that view's
+  /// depth shows the same surface (not hidden behind a wall), and matched only against
+  /// keypoints within guideRadiusPx of the projection (guided matching).
+  kDepth,
+};
+std::string geometricCheckName(GeometricCheck c);
+/// "depth" or "homography"; throws Error naming the value otherwise.
+GeometricCheck parseGeometricCheck(const std::string& name);
+
 /// Thresholds and sizes of the image-based builder; recorded in KnowledgeSet::parameters.
-/// Defaults of minSeparationM, ratio, minMatchesSameRoom, minInliers are the sweep's choice on
-/// the default world (first 6 train houses, 2 x 5 x 3 x 2 grid with minInliers 8): room recall
-/// 0.80, one-per-room precision 0.65, adjacency F1 0.57 there.
+/// Defaults of minSeparationM, ratio, minMatchesSameRoom, matchMembers, closeM and memberEdges
+/// are the sweep's choice on the default world (`winnav knowledge build --from images --sweep`:
+/// 60 train houses, 672 grid points): room recall 0.894, one-per-room precision 0.779,
+/// adjacency F1 0.731 there.
 struct ImageBuilderConfig {
   double sampleSpacingM = 1.0;        ///< equidistant sampling of the graph's viewpoints
-  double minSeparationM = 3.0;        ///< candidates at least this far apart (same floor)
-  int32_t minMatchesSameRoom = 20;    ///< verified matches that make two candidates one room
-  double ratio = 0.85;                ///< Lowe ratio test, best / second best distance
+  double minSeparationM = 2.0;        ///< candidates at least this far apart (same floor)
+  int32_t minMatchesSameRoom = 300;   ///< verified matches that make two candidates one room
+  double ratio = 0.9;                 ///< Lowe ratio test, best / second best distance
   int32_t minInliers = 8;             ///< homography inliers for a view pair to count
   double ransacThresholdPx = 3.0;     ///< reprojection error of a homography inlier, pixels
   int32_t ransacIterations = 200;     ///< RANSAC hypotheses per view pair (seeded, deterministic)
@@ -66,6 +81,10 @@ struct ImageBuilderConfig {
   int32_t orbFeatures = 500;          ///< cv::ORB nfeatures per view
   int32_t renderWidthPx = 160, renderHeightPx = 120;  ///< render size (the CNN's 2× size)
   int32_t threads = 2;                ///< rendering and matching threads
+  GeometricCheck geometricCheck = GeometricCheck::kDepth;
+  double guideRadiusPx = 4.0;         ///< kDepth: search radius around the projection
+  int32_t maxHammingDistance = 64;    ///< kDepth: largest descriptor distance of a match
+  double depthTolerance = 0.1;        ///< kDepth: relative depth disagreement of a visible point
   /// Throws Error naming the field for a value out of range.
   void validate() const;
   /// All fields as JSON (KnowledgeSet::parameters).
@@ -149,19 +168,32 @@ void addScore(KnowledgeScore& total, const KnowledgeScore& part);
 /// Micro-averaged score of every scan of `set` present in the root.
 KnowledgeScore scoreKnowledgeSet(const KnowledgeSet& set, const std::filesystem::path& root);
 
+/// Verified match counts of candidate pairs (same floor, within maxPairM) of the given scans,
+/// split by whether the generator's labels put both candidates in the same room: how well the
+/// matcher separates "same room" from "other room" (the limit of the room scores).
+struct MatchEvidence {
+  std::vector<int32_t> sameRoom, otherRoom;
+};
+MatchEvidence collectMatchEvidence(const std::filesystem::path& root,
+                                   const std::vector<std::string>& scans,
+                                   const ImageBuilderConfig& config);
+
 /// One grid point of the sweep and its score on the sweep's houses.
 struct SweepPoint {
   ImageBuilderConfig config;
   KnowledgeScore score;
-  double objective = 0;  ///< F1 of roomRecall and onePerRoomPrecision (+ 0.25 adjacency F1)
+  /// Harmonic mean of roomRecall, onePerRoomPrecision and adjacencyF1.
+  double objective = 0;
 };
 
 /// Grid of the sweep (every combination).
 struct SweepGrid {
-  std::vector<int32_t> minMatchesSameRoom{8, 10, 15, 20, 30};
-  std::vector<double> ratio{0.8, 0.85};
-  std::vector<double> minSeparationM{2.5, 3.0, 3.5};
+  std::vector<int32_t> minMatchesSameRoom{100, 160, 200, 250, 300, 400, 500};
+  std::vector<double> ratio{0.8, 0.9};
+  std::vector<double> minSeparationM{2.0, 2.5, 3.0};
   std::vector<bool> matchMembers{false, true};
+  std::vector<double> closeM{0.0, 3.0, 4.0, 5.0};
+  std::vector<bool> memberEdges{false, true};
 };
 
 /// Chooses thresholds for the best coverage on `trainScans` of the root: for every grid point,
