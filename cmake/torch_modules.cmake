@@ -6,16 +6,20 @@ find_package(Torch REQUIRED)
 find_package(OpenCV REQUIRED COMPONENTS core imgproc imgcodecs)
 
 winnav_add_module(models SOURCES ${CMAKE_SOURCE_DIR}/src/models/ViewCnn.cpp
+                  ${CMAKE_SOURCE_DIR}/src/models/LocalityPredictor.cpp
                   DEPS winnav_core ${TORCH_LIBRARIES})
 winnav_add_module(train SOURCES ${CMAKE_SOURCE_DIR}/src/train/CnnTrainer.cpp
                   ${CMAKE_SOURCE_DIR}/src/train/RoomClassifier.cpp
-                  DEPS winnav_models winnav_features winnav_world)
+                  ${CMAKE_SOURCE_DIR}/src/train/LocalityTrainer.cpp
+                  DEPS winnav_models winnav_features winnav_world winnav_knowledge)
 target_include_directories(winnav_train SYSTEM PRIVATE ${OpenCV_INCLUDE_DIRS})
 target_link_libraries(winnav_train PRIVATE ${OpenCV_LIBS})
 
 if(WINNAV_BUILD_TESTS)
   find_package(GTest REQUIRED)
   include(GoogleTest)
-  winnav_add_test(models winnav_models ${CMAKE_SOURCE_DIR}/tests/models/test_view_cnn.cpp)
-  winnav_add_test(train winnav_train ${CMAKE_SOURCE_DIR}/tests/train/test_cnn_trainer.cpp)
+  winnav_add_test(models winnav_models ${CMAKE_SOURCE_DIR}/tests/models/test_view_cnn.cpp
+                  ${CMAKE_SOURCE_DIR}/tests/models/test_locality_predictor.cpp)
+  winnav_add_test(train winnav_train ${CMAKE_SOURCE_DIR}/tests/train/test_cnn_trainer.cpp
+                  ${CMAKE_SOURCE_DIR}/tests/train/test_locality_trainer.cpp)
 endif()

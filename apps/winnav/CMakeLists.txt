@@ -1,4 +1,5 @@
-add_executable(winnav main.cpp Commands.cpp WorldCommands.cpp FeatureCommands.cpp CnnCommands.cpp KnowledgeCommands.cpp)
+add_executable(winnav main.cpp Commands.cpp WorldCommands.cpp FeatureCommands.cpp CnnCommands.cpp KnowledgeCommands.cpp
+               LocalityCommands.cpp)
 target_link_libraries(winnav PRIVATE winnav_bench winnav_world winnav_features winnav_train winnav_knowledge CLI11::CLI11)
 winnav_set_warnings(winnav)
 set_target_properties(winnav PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})

@@ -17,9 +17,6 @@
 #include "winnav/sim/CandidateTable.h"
 
 namespace winnav::cli {
-namespace {
-
-using Json = nlohmann::ordered_json;  // keys print in the documented order
 
 void printTable(const std::vector<std::string>& header,
                 const std::vector<std::vector<std::string>>& rows) {
@@ -43,11 +40,15 @@ void printTable(const std::vector<std::string>& header,
   for (const auto& row : rows) line(row);
 }
 
-std::string fixed(double value, int digits = 2) {
+std::string fixed(double value, int digits) {
   char buffer[64];
   std::snprintf(buffer, sizeof buffer, "%.*f", digits, value);
   return buffer;
 }
+
+namespace {
+
+using Json = nlohmann::ordered_json;  // keys print in the documented order
 
 Json summaryJson(const eval::EvalReport& report) {
   Json out = Json::object();

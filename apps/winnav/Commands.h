@@ -5,12 +5,18 @@
 #include <filesystem>
 #include <memory>
 #include <string>
+#include <vector>
 
 namespace winnav::features {
 class InMemoryStore;
 }
 
 namespace winnav::cli {
+
+/// A left-aligned first column, right-aligned others, and a rule under the header.
+void printTable(const std::vector<std::string>& header, const std::vector<std::vector<std::string>>& rows);
+/// `value` with `digits` decimals.
+std::string fixed(double value, int digits = 2);
 
 struct InspectOptions {
   std::string data, scan, viewpoint;
@@ -138,6 +144,30 @@ struct KnowledgeScoreOptions {
   std::string data, model, split = "val_unseen", check = "depth";
 };
 void knowledgeScore(const KnowledgeScoreOptions& o);
+
+struct LocalityTrainOptions {
+  std::string data, features, out, grids;
+  int32_t grid = 5, epochs = 0, maxTrainPaths = 0;
+  double cellM = 0.5;
+  uint64_t seed = 0;
+  bool resume = false;
+};
+void localityTrain(const LocalityTrainOptions& o);
+struct LocalityEvalOptions {
+  std::string data, run, split = "val_unseen", features;
+  bool json = false;
+};
+void localityEval(const LocalityEvalOptions& o);
+struct LocalityShowOptions {
+  std::string data, run, scan, viewpoint, out, features;
+  double headingRad = 0;
+};
+void localityShow(const LocalityShowOptions& o);
+struct BenchLocalityOptions {
+  int32_t grid = 5, threads = 2;
+  int64_t dim = 128;
+};
+void benchLocality(const BenchLocalityOptions& o);
 
 /// --data if given, else the shared Matterport3D data (../shared/data/mp3d); throws if neither.
 std::string resolveDataRoot(const std::string& given);

@@ -172,6 +172,41 @@ int main(int argc, char** argv) {
       ->check(CLI::IsMember({"depth", "homography"}));
   ksCmd->callback([&] { knowledgeScore(ks); });
 
+  auto* loc = app.add_subcommand("locality", "The Locality Predictor: train, evaluate, show");
+  loc->require_subcommand(1);
+  LocalityTrainOptions lt;
+  auto* ltCmd = loc->add_subcommand("train", "Train the Locality Predictor on R2R train trajectories");
+  ltCmd->add_option("--data", lt.data, "dataset root")->required();
+  ltCmd->add_option("--features", lt.features, "feature file, or NAME for ROOT/features/NAME.hdf5");
+  ltCmd->add_option("--grid", lt.grid, "locality map cells per side (odd)")->check(CLI::Range(1, 63));
+  ltCmd->add_option("--cell", lt.cellM, "cell side, metres")->check(CLI::Range(0.05, 10.0));
+  ltCmd->add_option("--grids", lt.grids, "comma-separated grid sizes: one run each into RUN_DIR/gG and one table");
+  ltCmd->add_option("--epochs", lt.epochs, "epochs (default: the trainer's)")->check(CLI::Range(1, 1000));
+  ltCmd->add_option("--max-train-paths", lt.maxTrainPaths, "use only the first N train paths")
+      ->check(CLI::Range(1, 1000000));
+  ltCmd->add_option("--seed", lt.seed, "seed")->check(CLI::NonNegativeNumber);
+  ltCmd->add_option("--out", lt.out, "run folder")->required();
+  ltCmd->add_flag("--resume", lt.resume, "continue the run in --out after its last finished epoch");
+  ltCmd->callback([&] { localityTrain(lt); });
+  LocalityEvalOptions le;
+  auto* leCmd = loc->add_subcommand("eval", "Accuracy, hidden-cell accuracy and mIoU against the two references");
+  leCmd->add_option("--data", le.data, "dataset root")->required();
+  leCmd->add_option("--run", le.run, "run folder of locality train")->required();
+  leCmd->add_option("--split", le.split, "split")->check(CLI::IsMember({"train", "val_seen", "val_unseen"}));
+  leCmd->add_option("--features", le.features, "feature file (default: the run's)");
+  leCmd->add_flag("--json", le.json, "one JSON object");
+  leCmd->callback([&] { localityEval(le); });
+  LocalityShowOptions ls;
+  auto* lsCmd = loc->add_subcommand("show", "Draw a predicted locality map next to its ground truth");
+  lsCmd->add_option("--data", ls.data, "dataset root")->required();
+  lsCmd->add_option("--run", ls.run, "run folder of locality train")->required();
+  lsCmd->add_option("--scan", ls.scan, "scan")->required();
+  lsCmd->add_option("--viewpoint", ls.viewpoint, "viewpoint id")->required();
+  lsCmd->add_option("--heading", ls.headingRad, "agent heading, radians (rounded to 30 degrees)");
+  lsCmd->add_option("--features", ls.features, "feature file (default: the run's)");
+  lsCmd->add_option("--out", ls.out, "output PNG")->required();
+  lsCmd->callback([&] { localityShow(ls); });
+
   auto* bench = app.add_subcommand("bench", "Benchmarks against reference implementations");
   bench->require_subcommand(1);
   BenchOptions benchOpts;
@@ -195,6 +230,13 @@ int main(int argc, char** argv) {
   benchFeatCmd->add_option("--model", benchFeat.model, "CNN model: also measure extraction views/s");
   benchFeatCmd->add_option("--batch", benchFeat.batchSize, "batch size")->check(CLI::Range(1, 4096));
   benchFeatCmd->callback([&] { benchFeatures(benchFeat); });
+
+  BenchLocalityOptions benchLoc;
+  auto* benchLocCmd = bench->add_subcommand("locality", "Locality Predictor step latency (batch 1) and throughput (batch 32)");
+  benchLocCmd->add_option("--grid", benchLoc.grid, "grid size (odd)")->check(CLI::Range(1, 63));
+  benchLocCmd->add_option("--dim", benchLoc.dim, "feature size D")->check(CLI::Range(1, 4096));
+  benchLocCmd->add_option("--threads", benchLoc.threads, "threads")->check(CLI::Range(1, 64));
+  benchLocCmd->callback([&] { benchLocality(benchLoc); });
 
   BenchWorldOptions benchWorldOpts;
   auto* benchWorldCmd = bench->add_subcommand("world", "Houses generated per second and views rendered per second");

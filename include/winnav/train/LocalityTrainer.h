@@ -1,0 +1,105 @@
+#pragma once
+/// Training and evaluation of the Locality Predictor (paper III-D and eq. 7, SPEC section 9) on
+/// either world: trajectories along the R2R train paths (teacher paths and perturbed ones that
+/// step to a random neighbour and walk back to the goal, each from several start headings),
+/// view features and depths from a feature store, targets from the Locality Map ground truth
+/// (knowledge/LocalityMapTable) at the agent's heading rounded to the 12 discretized ones.
+///
+/// A run folder holds config.json (everything needed to rebuild the model), log.jsonl (one
+/// line per epoch: train loss, val_unseen scores), last.pt / last.optim.pt / last.json (the
+/// latest epoch: model, AdamW state, epoch, best score; written atomically) and best.pt (the
+/// model of the best val_unseen mean IoU; early stopping after `patience` epochs without a
+/// better one). Resuming continues after the last finished epoch with the same batches and
+/// dropout draws as an uninterrupted run.
+///
+/// Evaluation scores the predictor against two references computed in the same pass:
+///  - prior-only: per cell, the likeliest of "the current room's type", "none" and "the most
+///    likely neighbour type of the current room" (the connected adjacency matrix of the train
+///    scans), weighted by how often each happens at that cell on the train maps;
+///  - visible-only: the projected map read by the per-cell probe where it is visible, the
+///    current room's type elsewhere.
+/// Both references are given the true current room type (the label of the centre cell), so
+/// they are upper bounds of what they would do with a predicted one.
+#include <cstdint>
+#include <filesystem>
+#include <functional>
+#include <string>
+#include <vector>
+
+#include "winnav/io/JsonReader.h"
+
+namespace winnav::train {
+
+struct LocalityTrainConfig {
+  int32_t grid = 5;
+  double cellM = 0.5;
+  int32_t epochs = 10;
+  int32_t batchSize = 32;        ///< trajectories per batch
+  double lr = 1e-3;              ///< AdamW
+  double weightDecay = 1e-4;
+  double gradClip = 5.0;         ///< max gradient norm
+  int32_t headingsPerPath = 2;   ///< start headings per train path and epoch (the first: R2R's)
+  double perturbProb = 0.25;     ///< per step of a perturbed trajectory: go to a random neighbour
+  int32_t patience = 3;          ///< epochs without a better val_unseen mIoU before stopping
+  int64_t mapChannels = 32, decoderDim = 256, hiddenDim = 256, actionDim = 16;
+  double dropout = 0.1;
+  int32_t maxTrainPaths = 0;     ///< 0: all R2R train paths, else the first N
+  int32_t maxEvalPaths = 0;      ///< 0: all paths of the evaluated split, else the first N
+  uint64_t seed = 0;
+  int32_t threads = 2;
+  /// Throws Error naming the field.
+  void validate() const;
+  io::Json toJson() const;
+  /// Reads toJson()'s output; throws Error naming the file and field.
+  static LocalityTrainConfig fromJson(const io::Json& j, const std::string& file);
+};
+
+/// Scores of one method on one split (cells with a known ground truth).
+struct LocalityMetrics {
+  double accuracy = 0;        ///< all cells
+  double hiddenAccuracy = 0;  ///< cells not visible from the current viewpoint
+  double meanIoU = 0;         ///< mean over the room types present in the ground truth
+  int64_t cells = 0, hiddenCells = 0;
+};
+
+struct LocalityEvalReport {
+  std::string split;
+  int64_t trajectories = 0, steps = 0;
+  LocalityMetrics predictor, priorOnly, visibleOnly;
+  io::Json toJson() const;
+};
+
+using LocalityProgressFn = std::function<void(const std::string&)>;
+
+/// Trains into `runDir` (created). `features`: a feature store file (.hdf5/.h5/.tsv) with depth
+/// summaries. With `resume`, continues the run in `runDir` (its config.json wins over
+/// `config`, except that a larger config.epochs extends the run). Returns the best val_unseen report. Throws Error for bad input, naming the file.
+LocalityEvalReport trainLocalityPredictor(const std::filesystem::path& root,
+                                          const std::filesystem::path& features,
+                                          const std::filesystem::path& runDir,
+                                          const LocalityTrainConfig& config, bool resume,
+                                          const LocalityProgressFn& progress = {});
+
+/// Scores best.pt of `runDir` on `split` of `root` (the features file recorded in the run
+/// unless `features` is given).
+LocalityEvalReport evaluateLocalityPredictor(const std::filesystem::path& root,
+                                             const std::filesystem::path& runDir,
+                                             const std::string& split,
+                                             const std::filesystem::path& features = {});
+
+/// Draws the prediction of best.pt at one viewpoint and heading (a first step: no history)
+/// next to its ground truth into `png`.
+void showLocalityPrediction(const std::filesystem::path& root, const std::filesystem::path& runDir,
+                            const std::string& scan, const std::string& viewpoint, double headingRad,
+                            const std::filesystem::path& png,
+                            const std::filesystem::path& features = {});
+
+/// `winnav bench locality`: mean step time at batch 1 and steps/s at batch 32 of a predictor
+/// of the default shape on random inputs, on `threads` threads.
+struct LocalityBench {
+  double batch1Ms = 0, batch32StepsPerS = 0, batch1StepsPerS = 0;
+  int64_t parameters = 0;
+};
+LocalityBench benchLocalityPredictor(int32_t grid, int64_t featureDim, int32_t threads);
+
+}  // namespace winnav::train
