@@ -35,7 +35,7 @@ void printReport(const train::LocalityEvalReport& r) {
               r.split.c_str(), static_cast<long long>(r.trajectories), static_cast<long long>(r.steps));
   printTable({"method", "accuracy", "hidden acc", "mIoU"},
              {metricRow("predictor", r.predictor), metricRow("prior-only", r.priorOnly),
-              metricRow("visible-only", r.visibleOnly)});
+              metricRow("visible-only", r.visibleOnly), metricRow("(prior-only, true room)", r.priorTrueRoom)});
 }
 
 std::vector<int32_t> parseGrids(const std::string& text) {
@@ -85,7 +85,8 @@ void localityTrain(const LocalityTrainOptions& o) {
     const auto r = train::trainLocalityPredictor(o.data, features, run, c, false, log);
     for (const auto& [name, m] : {std::pair<std::string, train::LocalityMetrics>{"predictor", r.predictor},
                                   {"prior-only", r.priorOnly},
-                                  {"visible-only", r.visibleOnly}}) {
+                                  {"visible-only", r.visibleOnly},
+                                  {"(prior-only, true room)", r.priorTrueRoom}}) {
       auto row = metricRow(name, m);
       row.insert(row.begin(), std::to_string(g) + "x" + std::to_string(g));
       rows.push_back(row);
@@ -115,6 +116,7 @@ void localityEval(const LocalityEvalOptions& o) {
     j["predictor"] = metrics(r.predictor);
     j["prior_only"] = metrics(r.priorOnly);
     j["visible_only"] = metrics(r.visibleOnly);
+    j["prior_only_true_room"] = metrics(r.priorTrueRoom);
     std::cout << j.dump() << '\n';
   } else {
     printReport(r);

@@ -438,7 +438,7 @@ LocalityEvalReport evaluate(models::LocalityPredictor& net, const World& w, cons
                             const std::vector<Trajectory>& trajectories, const std::string& splitName) {
   torch::NoGradGuard noGrad;
   net->eval();
-  Confusion pred, pri, vis;
+  Confusion pred, pri, vis, priTrue;
   LocalityEvalReport report;
   report.split = splitName;
   report.trajectories = static_cast<int64_t>(trajectories.size());
@@ -457,18 +457,22 @@ LocalityEvalReport evaluate(models::LocalityPredictor& net, const World& w, cons
       const int64_t* tg = s.target.data_ptr<int64_t>();
       const bool* rows = s.rowMask.data_ptr<bool>();
       const int64_t* centre = s.centreType.data_ptr<int64_t>();
+      // The references' current room, as the agent perceives it: the probe's likeliest room
+      // type (not none) at the centre cell, which every view with a depth sees.
+      const torch::Tensor perceived =
+          out.probeLogits.select(1, cells / 2).slice(1, 0, knowledge::kNumRoomTypes).argmax(1).contiguous();
+      const int64_t* room = perceived.data_ptr<int64_t>();
       for (int64_t i = 0; i < static_cast<int64_t>(batch.size()); ++i) {
         if (!rows[i]) continue;
         ++report.steps;
-        // The references' current room: the centre label (none/unknown: the prior's fallback).
-        const int64_t room = centre[i] >= 0 && centre[i] < knowledge::kNumRoomTypes ? centre[i] : prior.fallbackType;
         for (int64_t c = 0; c < cells; ++c) {
           const int64_t truth = tg[i * cells + c];
           if (truth == kIgnore) continue;
           const bool seen = vv[i * cells + c];
           pred.add(truth, pp[i * cells + c], !seen);
-          pri.add(truth, prior.predict(centre[i], c), !seen);
-          vis.add(truth, seen ? qq[i * cells + c] : room, !seen);
+          pri.add(truth, prior.predict(room[i], c), !seen);
+          vis.add(truth, seen ? qq[i * cells + c] : room[i], !seen);
+          priTrue.add(truth, prior.predict(centre[i], c), !seen);
         }
       }
     }
@@ -476,6 +480,7 @@ LocalityEvalReport evaluate(models::LocalityPredictor& net, const World& w, cons
   report.predictor = pred.metrics();
   report.priorOnly = pri.metrics();
   report.visibleOnly = vis.metrics();
+  report.priorTrueRoom = priTrue.metrics();
   return report;
 }
 
@@ -605,7 +610,8 @@ io::Json LocalityEvalReport::toJson() const {
                   {"steps", steps},
                   {"predictor", metricsJson(predictor)},
                   {"prior_only", metricsJson(priorOnly)},
-                  {"visible_only", metricsJson(visibleOnly)}};
+                  {"visible_only", metricsJson(visibleOnly)},
+                  {"prior_only_true_room", metricsJson(priorTrueRoom)}};
 }
 
 LocalityEvalReport trainLocalityPredictor(const fs::path& root, const fs::path& featuresFile, const fs::path& runDir,

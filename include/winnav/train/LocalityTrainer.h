@@ -18,8 +18,10 @@
 ///    scans), weighted by how often each happens at that cell on the train maps;
 ///  - visible-only: the projected map read by the per-cell probe where it is visible, the
 ///    current room's type elsewhere.
-/// Both references are given the true current room type (the label of the centre cell), so
-/// they are upper bounds of what they would do with a predicted one.
+/// Both references take the current room's type from what the agent sees (the probe's
+/// likeliest room type at the centre cell), as the predictor has to. A third row,
+/// prior-only with the true room (the centre cell's label), shows how much of the prior's
+/// score is the room-type perception.
 #include <cstdint>
 #include <filesystem>
 #include <functional>
@@ -66,6 +68,7 @@ struct LocalityEvalReport {
   std::string split;
   int64_t trajectories = 0, steps = 0;
   LocalityMetrics predictor, priorOnly, visibleOnly;
+  LocalityMetrics priorTrueRoom;  ///< prior-only given the true current room type
   io::Json toJson() const;
 };
 
