@@ -5,7 +5,7 @@ set -euo pipefail
 packages=(
   build-essential cmake ccache pkg-config git
   libopenblas0-pthread libtorch-dev libopencv-dev libhdf5-dev libgloo-dev
-  nlohmann-json3-dev libcli11-dev libspdlog-dev libfmt-dev
+  nlohmann-json3-dev libcli11-dev libspdlog-dev libfmt-dev libicu-dev
   libgtest-dev libgmock-dev libbenchmark-dev
   python3 python3-networkx
 )

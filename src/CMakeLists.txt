@@ -33,3 +33,4 @@ target_include_directories(winnav_features SYSTEM PUBLIC ${HDF5_C_INCLUDE_DIRS})
 
 winnav_add_module(knowledge SOURCES knowledge/LocalityMap.cpp knowledge/LocalityMapTable.cpp knowledge/Knowledge.cpp
                   knowledge/LabelKnowledge.cpp knowledge/Adjacency.cpp knowledge/ImageKnowledge.cpp DEPS winnav_world)
+winnav_add_module(text SOURCES text/Tokenizer.cpp DEPS winnav_core ICU::uc)

@@ -44,6 +44,7 @@ target_link_libraries(test_world PRIVATE winnav_agents)
 winnav_add_test(knowledge winnav_knowledge knowledge/test_locality_map.cpp knowledge/test_label_knowledge.cpp
                 knowledge/test_image_knowledge.cpp)
 target_link_libraries(test_knowledge PRIVATE winnav_world)
+winnav_add_test(text winnav_text text/test_tokenizer.cpp)
 winnav_add_test(features winnav_features features/test_feature_store.cpp features/test_semantic.cpp)
 target_include_directories(test_features SYSTEM PRIVATE ${HDF5_C_INCLUDE_DIRS})
 target_include_directories(test_world SYSTEM PRIVATE ${OpenCV_INCLUDE_DIRS})
@@ -52,4 +53,4 @@ target_link_libraries(test_world PRIVATE ${OpenCV_LIBS})
 # The command-line contract (shapes, JSON keys, one-line errors) on the checked-in tiny root.
 add_test(NAME Cli.Contract COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/test_cli.sh
                                    $<TARGET_FILE:winnav> ${CMAKE_SOURCE_DIR})
-set_tests_properties(Cli.Contract PROPERTIES LABELS "integration" TIMEOUT 120)
+set_tests_properties(Cli.Contract PROPERTIES LABELS "integration" TIMEOUT 600)

@@ -169,6 +169,13 @@ struct BenchLocalityOptions {
 };
 void benchLocality(const BenchLocalityOptions& o);
 
+struct TokenizeOptions {
+  std::string vocab, text;
+  int32_t maxLength = 80;
+};
+/// `winnav tokenize`: {"tokens": [...], "ids": [...]} per instruction (--text - : one per stdin line).
+void tokenize(const TokenizeOptions& o);
+
 /// --data if given, else the shared Matterport3D data (../shared/data/mp3d); throws if neither.
 std::string resolveDataRoot(const std::string& given);
 

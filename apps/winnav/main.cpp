@@ -172,6 +172,14 @@ int main(int argc, char** argv) {
       ->check(CLI::IsMember({"depth", "homography"}));
   ksCmd->callback([&] { knowledgeScore(ks); });
 
+  TokenizeOptions tok;
+  auto* tokCmd = app.add_subcommand("tokenize", "BERT WordPiece tokens and ids of an instruction");
+  tokCmd->add_option("--vocab", tok.vocab, "vocabulary (default ../shared/data/bert-base-uncased/vocab.txt)");
+  tokCmd->add_option("--text", tok.text, "the instruction; - reads one per line from standard input")->required();
+  tokCmd->add_option("--max-length", tok.maxLength, "ids per instruction, [CLS] and [SEP] included")
+      ->check(CLI::Range(2, 100000));
+  tokCmd->callback([&] { tokenize(tok); });
+
   auto* loc = app.add_subcommand("locality", "The Locality Predictor: train, evaluate, show");
   loc->require_subcommand(1);
   LocalityTrainOptions lt;

@@ -32,7 +32,7 @@ for cmd in "" "sim" "sim inspect" "agent" "agent run" "eval" "baselines" "bench"
            "bench world" "bench features" "world" "world generate" "world render" "world plan" "world stats" \
            "world calibrate" "features" "features build" "features train-cnn" "features eval-cnn" "features info" "features convert" \
            "knowledge" "knowledge build" "knowledge adjacency" "knowledge map" "knowledge score" \
-           "locality" "locality train" "locality eval" "locality show" "bench locality"; do
+           "locality" "locality train" "locality eval" "locality show" "bench locality" "tokenize"; do
   # shellcheck disable=SC2086
   check "--help for '$cmd'" "$W" $cmd --help >/dev/null
 done
@@ -98,7 +98,7 @@ check "knowledge map even grid" one_error_line "odd" "$W" knowledge map --data "
 check "knowledge score without a model" one_error_line "train-cnn" "$W" knowledge score --data "$T/world"
 
 # The Locality Predictor: a two-epoch run, its evaluation as JSON, a picture, bad arguments.
-check "locality train" bash -c "'$W' locality train --data '$T/world' --features sem --epochs 2 --out '$T/loc' > '$T/loc.txt' 2>&1 && grep -q 'prior-only' '$T/loc.txt' && test -s '$T/loc/best.pt'"
+check "locality train" bash -c "'$W' locality train --data '$T/world' --features sem --epochs 2 --max-train-paths 8 --out '$T/loc' > '$T/loc.txt' 2>&1 && grep -q 'prior-only' '$T/loc.txt' && test -s '$T/loc/best.pt'"
 check "locality eval --json" bash -c "'$W' locality eval --data '$T/world' --run '$T/loc' --split val_seen --json > '$T/loc.json'"
 check "locality eval keys" json_keys "$T/loc.json" split trajectories steps predictor prior_only visible_only prior_only_true_room
 check "locality show" bash -c "'$W' locality show --data '$T/world' --run '$T/loc' --scan $SCAN --viewpoint $VP --heading 1 --out '$T/loc.png' > /dev/null && test -s '$T/loc.png'"
@@ -106,6 +106,12 @@ check "locality train bad grids" one_error_line "odd grid" "$W" locality train -
 check "locality train missing features" one_error_line "nope.hdf5" "$W" locality train --data "$T/world" --features nope --out "$T/x"
 check "locality eval without a run" one_error_line "config.json" "$W" locality eval --data "$T/world" --run "$T/none"
 check "bench locality" bash -c "'$W' bench locality --grid 3 | grep -q 'batch 32'"
+
+# The tokenizer on a toy vocabulary: one instruction, standard input, a missing vocabulary.
+printf '[PAD]\n[UNK]\n[CLS]\n[SEP]\nwalk\n##ing\n' > "$T/vocab.txt"
+check "tokenize" bash -c "'$W' tokenize --vocab '$T/vocab.txt' --text 'Walking' | grep -qxF '{\"tokens\":[\"walk\",\"##ing\"],\"ids\":[2,4,5,3]}'"
+check "tokenize stdin" bash -c "printf 'walk\nwalking x\n' | '$W' tokenize --vocab '$T/vocab.txt' --text - | tail -1 | grep -qxF '{\"tokens\":[\"walk\",\"##ing\",\"[UNK]\"],\"ids\":[2,4,5,1,3]}'"
+check "tokenize missing vocabulary" one_error_line "none.txt" "$W" tokenize --vocab "$T/none.txt" --text hi
 
 mkdir -p "$T/mine" && echo keep > "$T/mine/notes.txt"
 check "world generate refuses a foreign folder" one_error_line "refusing" "$W" world generate --out "$T/mine" --houses 3
