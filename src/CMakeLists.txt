@@ -6,9 +6,9 @@ winnav_add_module(io SOURCES io/JsonReader.cpp io/Connectivity.cpp io/Episodes.c
 winnav_add_module(graph SOURCES graph/NavGraph.cpp graph/GraphSet.cpp DEPS winnav_io)
 winnav_add_module(sim SOURCES sim/Views.cpp sim/Navigation.cpp sim/CandidateTable.cpp
                   sim/EpisodeSet.cpp sim/ObjectIndex.cpp sim/BatchEnv.cpp DEPS winnav_graph)
-winnav_add_module(eval SOURCES eval/Metrics.cpp eval/Submission.cpp eval/Evaluator.cpp eval/TaskData.cpp
+winnav_add_module(eval SOURCES eval/Metrics.cpp eval/Submission.cpp eval/Evaluator.cpp eval/TaskData.cpp eval/Reward.cpp
                   DEPS winnav_sim)
-winnav_add_module(agents SOURCES agents/RuleAgents.cpp DEPS winnav_eval)
+winnav_add_module(agents SOURCES agents/RuleAgents.cpp agents/ExploredGraph.cpp DEPS winnav_eval)
 winnav_add_module(bench SOURCES bench/NaiveEnv.cpp bench/EnvBench.cpp bench/EvalBench.cpp
                   DEPS winnav_agents)
 target_compile_definitions(winnav_core PRIVATE

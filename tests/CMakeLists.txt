@@ -36,8 +36,9 @@ winnav_add_test(sim winnav_sim sim/test_views.cpp sim/test_navigation.cpp sim/te
                 sim/test_batch_env.cpp)
 # Replaces the global operator new, so it gets a binary of its own.
 winnav_add_test(sim_alloc winnav_sim sim/test_no_alloc.cpp)
-winnav_add_test(eval winnav_eval eval/test_metrics.cpp eval/test_submission.cpp eval/test_real_data.cpp)
-winnav_add_test(agents winnav_agents agents/test_agents.cpp)
+winnav_add_test(eval winnav_eval eval/test_metrics.cpp eval/test_submission.cpp eval/test_real_data.cpp
+                eval/test_reward.cpp)
+winnav_add_test(agents winnav_agents agents/test_agents.cpp agents/test_explored_graph.cpp)
 winnav_add_test(world winnav_world world/test_house.cpp world/test_renderer.cpp
                 world/test_instructions.cpp world/test_world_dataset.cpp)
 target_link_libraries(test_world PRIVATE winnav_agents)
