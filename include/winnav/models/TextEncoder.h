@@ -1,0 +1,75 @@
+#pragma once
+/// The instruction encoder: a BERT-style transformer (word + position + segment embeddings,
+/// post-LayerNorm encoder layers with GELU feed-forward blocks). Parameter names follow the
+/// Hugging Face BERT layout (embeddings.word_embeddings, encoder.layer.N.attention.self.query,
+/// ...), so converted pre-trained weights load by name (loadNamedWeights); without them the
+/// encoder trains from scratch. Tensors only.
+#include <cstdint>
+#include <filesystem>
+#include <torch/torch.h>
+
+namespace winnav::models {
+
+struct TextEncoderOptions {
+  int64_t vocabSize = 30522;
+  int64_t hidden = 768;
+  int64_t layers = 9;        ///< HAMT/TD-STP text layers
+  int64_t heads = 12;
+  int64_t intermediate = 3072;
+  int64_t maxPositions = 512;
+  int64_t typeVocab = 2;
+  double dropout = 0.1;
+  double layerNormEps = 1e-12;
+  /// 768-d, 12 heads, 9 layers (the paper's text stream).
+  static TextEncoderOptions paper() { return {}; }
+  /// Trains on 2 CPU cores in minutes: 128-d, 4 heads, 2 layers.
+  static TextEncoderOptions small();
+  /// Throws winnav::Error naming the field.
+  void validate() const;
+};
+
+/// One post-LN transformer layer with a key padding mask; shared by later cross-modal layers.
+class EncoderLayerImpl : public torch::nn::Module {
+ public:
+  EncoderLayerImpl(int64_t hidden, int64_t heads, int64_t intermediate, double dropout, double eps);
+  /// x [B, L, H]; keyMask [B, L] bool (true = attend) or an additive [B, 1 or L, L] float mask
+  /// (0 = attend, large negative = blocked). Returns [B, L, H].
+  torch::Tensor forward(const torch::Tensor& x, const torch::Tensor& mask);
+
+ private:
+  int64_t heads_;
+  torch::nn::Linear query_{nullptr}, key_{nullptr}, value_{nullptr}, attnOut_{nullptr};
+  torch::nn::LayerNorm attnNorm_{nullptr}, outNorm_{nullptr};
+  torch::nn::Linear inter_{nullptr}, out_{nullptr};
+  torch::nn::Dropout drop_{nullptr};
+};
+TORCH_MODULE(EncoderLayer);
+
+/// Additive attention mask [B, 1, L] from a key padding mask [B, L] (true = attend).
+torch::Tensor additiveKeyMask(const torch::Tensor& keyMask, torch::ScalarType dtype);
+
+class TextEncoderImpl : public torch::nn::Module {
+ public:
+  explicit TextEncoderImpl(const TextEncoderOptions& options);
+  /// ids [B, L] int64, mask [B, L] bool (true = real token). Returns [B, L, hidden]; position
+  /// 0 ([CLS]) summarises the instruction.
+  torch::Tensor forward(const torch::Tensor& ids, const torch::Tensor& mask);
+  /// Copies every tensor of `file` (a torch archive of named tensors, e.g. converted from a
+  /// Hugging Face checkpoint) into the parameter of the same name. Throws Error naming the
+  /// file and the first missing or misshapen name; names of the file without a parameter are
+  /// ignored (e.g. a pooler).
+  void loadNamedWeights(const std::filesystem::path& file);
+  /// Writes the parameters as a torch archive of named tensors (the loadNamedWeights format).
+  void saveNamedWeights(const std::filesystem::path& file);
+  const TextEncoderOptions& options() const { return options_; }
+
+ private:
+  TextEncoderOptions options_;
+  torch::nn::Embedding words_{nullptr}, positions_{nullptr}, types_{nullptr};
+  torch::nn::LayerNorm embNorm_{nullptr};
+  torch::nn::Dropout drop_{nullptr};
+  std::vector<EncoderLayer> layers_;
+};
+TORCH_MODULE(TextEncoder);
+
+}  // namespace winnav::models

@@ -1,0 +1,141 @@
+#include "winnav/models/TextEncoder.h"
+
+#include <cmath>
+#include <regex>
+
+#include "winnav/core/Error.h"
+
+namespace winnav::models {
+
+namespace {
+
+// Our parameter name -> the Hugging Face BERT name.
+std::string hfName(const std::string& ours) {
+  static const std::vector<std::pair<std::regex, std::string>> rules = {
+      {std::regex(R"(^words\.)"), "embeddings.word_embeddings."},
+      {std::regex(R"(^positions\.)"), "embeddings.position_embeddings."},
+      {std::regex(R"(^types\.)"), "embeddings.token_type_embeddings."},
+      {std::regex(R"(^emb_norm\.)"), "embeddings.LayerNorm."},
+      {std::regex(R"(^layer(\d+)\.(query|key|value)\.)"), "encoder.layer.$1.attention.self.$2."},
+      {std::regex(R"(^layer(\d+)\.attn_out\.)"), "encoder.layer.$1.attention.output.dense."},
+      {std::regex(R"(^layer(\d+)\.attn_norm\.)"), "encoder.layer.$1.attention.output.LayerNorm."},
+      {std::regex(R"(^layer(\d+)\.inter\.)"), "encoder.layer.$1.intermediate.dense."},
+      {std::regex(R"(^layer(\d+)\.out\.)"), "encoder.layer.$1.output.dense."},
+      {std::regex(R"(^layer(\d+)\.out_norm\.)"), "encoder.layer.$1.output.LayerNorm."},
+  };
+  for (const auto& [pattern, replacement] : rules) {
+    if (std::regex_search(ours, pattern)) return std::regex_replace(ours, pattern, replacement);
+  }
+  return ours;
+}
+
+}  // namespace
+
+TextEncoderOptions TextEncoderOptions::small() {
+  TextEncoderOptions o;
+  o.hidden = 128;
+  o.layers = 2;
+  o.heads = 4;
+  o.intermediate = 256;
+  return o;
+}
+
+void TextEncoderOptions::validate() const {
+  WINNAV_CHECK(vocabSize >= 1, "TextEncoderOptions: vocabSize must be >= 1, got ", vocabSize);
+  WINNAV_CHECK(hidden >= 1 && heads >= 1 && hidden % heads == 0,
+               "TextEncoderOptions: hidden must be a positive multiple of heads, got ", hidden, " and ", heads);
+  WINNAV_CHECK(layers >= 0, "TextEncoderOptions: layers must be >= 0, got ", layers);
+  WINNAV_CHECK(intermediate >= 1, "TextEncoderOptions: intermediate must be >= 1, got ", intermediate);
+  WINNAV_CHECK(maxPositions >= 2, "TextEncoderOptions: maxPositions must be >= 2, got ", maxPositions);
+  WINNAV_CHECK(typeVocab >= 1, "TextEncoderOptions: typeVocab must be >= 1, got ", typeVocab);
+  WINNAV_CHECK(dropout >= 0 && dropout < 1, "TextEncoderOptions: dropout must be in [0, 1), got ", dropout);
+}
+
+torch::Tensor additiveKeyMask(const torch::Tensor& keyMask, torch::ScalarType dtype) {
+  return torch::zeros(keyMask.sizes(), torch::TensorOptions().dtype(dtype))
+      .masked_fill(keyMask.logical_not(), -1e4)
+      .unsqueeze(1);
+}
+
+EncoderLayerImpl::EncoderLayerImpl(int64_t hidden, int64_t heads, int64_t intermediate, double dropout, double eps)
+    : heads_(heads) {
+  query_ = register_module("query", torch::nn::Linear(hidden, hidden));
+  key_ = register_module("key", torch::nn::Linear(hidden, hidden));
+  value_ = register_module("value", torch::nn::Linear(hidden, hidden));
+  attnOut_ = register_module("attn_out", torch::nn::Linear(hidden, hidden));
+  attnNorm_ = register_module("attn_norm", torch::nn::LayerNorm(torch::nn::LayerNormOptions({hidden}).eps(eps)));
+  inter_ = register_module("inter", torch::nn::Linear(hidden, intermediate));
+  out_ = register_module("out", torch::nn::Linear(intermediate, hidden));
+  outNorm_ = register_module("out_norm", torch::nn::LayerNorm(torch::nn::LayerNormOptions({hidden}).eps(eps)));
+  drop_ = register_module("drop", torch::nn::Dropout(dropout));
+}
+
+torch::Tensor EncoderLayerImpl::forward(const torch::Tensor& x, const torch::Tensor& mask) {
+  const int64_t b = x.size(0), l = x.size(1), h = x.size(2), d = h / heads_;
+  auto split = [&](const torch::Tensor& t) { return t.view({b, l, heads_, d}).transpose(1, 2); };  // [B, heads, L, d]
+  const torch::Tensor q = split(query_(x)), k = split(key_(x)), v = split(value_(x));
+  torch::Tensor scores = torch::matmul(q, k.transpose(-1, -2)) / std::sqrt(static_cast<double>(d));
+  const torch::Tensor additive = mask.scalar_type() == torch::kBool ? additiveKeyMask(mask, scores.scalar_type()) : mask;
+  scores = scores + additive.unsqueeze(1);  // [B, 1, 1 or L, L] over heads
+  const torch::Tensor attn = drop_(torch::softmax(scores, -1));
+  const torch::Tensor context = torch::matmul(attn, v).transpose(1, 2).reshape({b, l, h});
+  const torch::Tensor y = attnNorm_(x + drop_(attnOut_(context)));
+  return outNorm_(y + drop_(out_(torch::gelu(inter_(y)))));
+}
+
+TextEncoderImpl::TextEncoderImpl(const TextEncoderOptions& options) : options_(options) {
+  options_.validate();
+  words_ = register_module("words", torch::nn::Embedding(options_.vocabSize, options_.hidden));
+  positions_ = register_module("positions", torch::nn::Embedding(options_.maxPositions, options_.hidden));
+  types_ = register_module("types", torch::nn::Embedding(options_.typeVocab, options_.hidden));
+  embNorm_ = register_module(
+      "emb_norm", torch::nn::LayerNorm(torch::nn::LayerNormOptions({options_.hidden}).eps(options_.layerNormEps)));
+  drop_ = register_module("drop", torch::nn::Dropout(options_.dropout));
+  for (int64_t i = 0; i < options_.layers; ++i) {
+    layers_.push_back(register_module("layer" + std::to_string(i),
+                                      EncoderLayer(options_.hidden, options_.heads, options_.intermediate,
+                                                   options_.dropout, options_.layerNormEps)));
+  }
+}
+
+torch::Tensor TextEncoderImpl::forward(const torch::Tensor& ids, const torch::Tensor& mask) {
+  WINNAV_CHECK(ids.dim() == 2 && ids.scalar_type() == torch::kInt64, "TextEncoder: ids must be [B, L] int64");
+  WINNAV_CHECK(mask.sizes() == ids.sizes() && mask.scalar_type() == torch::kBool,
+               "TextEncoder: mask must be [B, L] bool like ids");
+  WINNAV_CHECK(ids.size(1) <= options_.maxPositions, "TextEncoder: ", ids.size(1), " tokens, at most ",
+               options_.maxPositions);
+  WINNAV_CHECK(ids.numel() == 0 || (ids.min().item<int64_t>() >= 0 && ids.max().item<int64_t>() < options_.vocabSize),
+               "TextEncoder: token ids must lie in [0, ", options_.vocabSize, ")");
+  const torch::Tensor pos = torch::arange(ids.size(1), ids.options()).unsqueeze(0);
+  torch::Tensor x = words_(ids) + positions_(pos) + types_(torch::zeros_like(ids));
+  x = drop_(embNorm_(x));
+  for (auto& layer : layers_) x = layer->forward(x, mask);
+  return x;
+}
+
+void TextEncoderImpl::saveNamedWeights(const std::filesystem::path& file) {
+  torch::serialize::OutputArchive archive;
+  for (const auto& p : named_parameters()) archive.write(hfName(p.key()), p.value().detach());
+  archive.save_to(file.string());
+}
+
+void TextEncoderImpl::loadNamedWeights(const std::filesystem::path& file) {
+  WINNAV_CHECK(std::filesystem::exists(file), file.string(), ": no such weights file");
+  torch::serialize::InputArchive archive;
+  try {
+    archive.load_from(file.string());
+  } catch (const c10::Error& e) {
+    throw Error(file.string() + ": not a torch archive of named tensors: " + e.what_without_backtrace());
+  }
+  torch::NoGradGuard noGrad;
+  for (auto& p : named_parameters()) {
+    const std::string name = hfName(p.key());
+    torch::Tensor t;
+    WINNAV_CHECK(archive.try_read(name, t), file.string(), ": has no tensor '", name, "'");
+    WINNAV_CHECK(t.sizes() == p.value().sizes(), file.string(), ": '", name, "' has shape ", t.sizes(),
+                 ", the encoder expects ", p.value().sizes());
+    p.value().copy_(t);
+  }
+}
+
+}  // namespace winnav::models
