@@ -148,6 +148,7 @@ void knowledgeScore(const KnowledgeScoreOptions& o);
 struct LocalityTrainOptions {
   std::string data, features, out, grids;
   int32_t grid = 5, epochs = 0, maxTrainPaths = 0;
+  int64_t hidden = 0;  ///< LSTM state size; 0 = the trainer's default
   double cellM = 0.5;
   uint64_t seed = 0;
   bool resume = false;

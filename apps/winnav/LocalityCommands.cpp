@@ -67,6 +67,7 @@ void localityTrain(const LocalityTrainOptions& o) {
   c.grid = o.grid;
   c.cellM = o.cellM;
   if (o.epochs > 0) c.epochs = o.epochs;
+  if (o.hidden > 0) c.hiddenDim = o.hidden;
   c.maxTrainPaths = o.maxTrainPaths;
   c.seed = o.seed;
   if (o.grids.empty()) {

@@ -190,6 +190,7 @@ int main(int argc, char** argv) {
   ltCmd->add_option("--cell", lt.cellM, "cell side, metres")->check(CLI::Range(0.05, 10.0));
   ltCmd->add_option("--grids", lt.grids, "comma-separated grid sizes: one run each into RUN_DIR/gG and one table");
   ltCmd->add_option("--epochs", lt.epochs, "epochs (default: the trainer's)")->check(CLI::Range(1, 1000));
+  ltCmd->add_option("--hidden", lt.hidden, "LSTM state size (default: the trainer's)")->check(CLI::Range(1, 8192));
   ltCmd->add_option("--max-train-paths", lt.maxTrainPaths, "use only the first N train paths")
       ->check(CLI::Range(1, 1000000));
   ltCmd->add_option("--seed", lt.seed, "seed")->check(CLI::NonNegativeNumber);

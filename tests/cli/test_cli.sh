@@ -98,7 +98,7 @@ check "knowledge map even grid" one_error_line "odd" "$W" knowledge map --data "
 check "knowledge score without a model" one_error_line "train-cnn" "$W" knowledge score --data "$T/world"
 
 # The Locality Predictor: a two-epoch run, its evaluation as JSON, a picture, bad arguments.
-check "locality train" bash -c "'$W' locality train --data '$T/world' --features sem --epochs 2 --max-train-paths 8 --out '$T/loc' > '$T/loc.txt' 2>&1 && grep -q 'prior-only' '$T/loc.txt' && test -s '$T/loc/best.pt'"
+check "locality train" bash -c "'$W' locality train --data '$T/world' --features sem --epochs 2 --max-train-paths 8 --hidden 32 --out '$T/loc' > '$T/loc.txt' 2>&1 && grep -q 'prior-only' '$T/loc.txt' && test -s '$T/loc/best.pt'"
 check "locality eval --json" bash -c "'$W' locality eval --data '$T/world' --run '$T/loc' --split val_seen --json > '$T/loc.json'"
 check "locality eval keys" json_keys "$T/loc.json" split trajectories steps predictor prior_only visible_only prior_only_true_room
 check "locality show" bash -c "'$W' locality show --data '$T/world' --run '$T/loc' --scan $SCAN --viewpoint $VP --heading 1 --out '$T/loc.png' > /dev/null && test -s '$T/loc.png'"
