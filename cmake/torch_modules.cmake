@@ -8,6 +8,7 @@ find_package(OpenCV REQUIRED COMPONENTS core imgproc imgcodecs)
 winnav_add_module(models SOURCES ${CMAKE_SOURCE_DIR}/src/models/ViewCnn.cpp
                   ${CMAKE_SOURCE_DIR}/src/models/LocalityPredictor.cpp
                   ${CMAKE_SOURCE_DIR}/src/models/TextEncoder.cpp
+                  ${CMAKE_SOURCE_DIR}/src/models/CrossModal.cpp
                   DEPS winnav_core ${TORCH_LIBRARIES})
 winnav_add_module(train SOURCES ${CMAKE_SOURCE_DIR}/src/train/CnnTrainer.cpp
                   ${CMAKE_SOURCE_DIR}/src/train/RoomClassifier.cpp
@@ -21,7 +22,8 @@ if(WINNAV_BUILD_TESTS)
   include(GoogleTest)
   winnav_add_test(models winnav_models ${CMAKE_SOURCE_DIR}/tests/models/test_view_cnn.cpp
                   ${CMAKE_SOURCE_DIR}/tests/models/test_locality_predictor.cpp
-                  ${CMAKE_SOURCE_DIR}/tests/models/test_text_encoder.cpp)
+                  ${CMAKE_SOURCE_DIR}/tests/models/test_text_encoder.cpp
+                  ${CMAKE_SOURCE_DIR}/tests/models/test_cross_modal.cpp)
   winnav_add_test(train winnav_train ${CMAKE_SOURCE_DIR}/tests/train/test_cnn_trainer.cpp
                   ${CMAKE_SOURCE_DIR}/tests/train/test_locality_trainer.cpp)
 endif()

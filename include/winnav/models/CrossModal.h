@@ -1,0 +1,51 @@
+#pragma once
+/// The cross-modal layer of HAMT / TD-STP (anchors 2.2, 2.4): text and visual tokens first
+/// attend to each other (one cross-attention module shared by both directions, both computed
+/// from the layer's inputs), then each stream runs self-attention and a feed-forward block.
+/// The visual self-attention takes a 2-D mask, which is where TD-STP's connectivity mask on
+/// history tokens goes (see historyConnectivityMask). Tensors only.
+#include <cstdint>
+#include <torch/torch.h>
+
+#include "winnav/models/TextEncoder.h"
+
+namespace winnav::models {
+
+/// Multi-head attention of queries x [B, Lq, H] over keys/values y [B, Lk, H]; `additive` is
+/// broadcastable to [B, Lq, Lk] (0 = attend, −1e4 = blocked).
+class CrossAttentionImpl : public torch::nn::Module {
+ public:
+  CrossAttentionImpl(int64_t hidden, int64_t heads, double dropout, double eps);
+  torch::Tensor forward(const torch::Tensor& x, const torch::Tensor& y, const torch::Tensor& additive);
+
+ private:
+  int64_t heads_;
+  torch::nn::Linear query_{nullptr}, key_{nullptr}, value_{nullptr}, out_{nullptr};
+  torch::nn::LayerNorm norm_{nullptr};
+  torch::nn::Dropout drop_{nullptr};
+};
+TORCH_MODULE(CrossAttention);
+
+class CrossModalLayerImpl : public torch::nn::Module {
+ public:
+  CrossModalLayerImpl(int64_t hidden, int64_t heads, int64_t intermediate, double dropout, double eps = 1e-12);
+  /// text [B, Lt, H] with textMask [B, Lt] bool; visual [B, Lv, H] with visualKeyMask [B, Lv]
+  /// bool (padding) and visualSelfMask, an additive [B, Lv, Lv] mask for the visual
+  /// self-attention (e.g. historyConnectivityMask). Returns (text, visual).
+  std::pair<torch::Tensor, torch::Tensor> forward(const torch::Tensor& text, const torch::Tensor& textMask,
+                                                  const torch::Tensor& visual, const torch::Tensor& visualKeyMask,
+                                                  const torch::Tensor& visualSelfMask);
+
+ private:
+  CrossAttention cross_{nullptr};
+  EncoderLayer textSelf_{nullptr}, visualSelf_{nullptr};
+};
+TORCH_MODULE(CrossModalLayer);
+
+/// Additive [B, Lv, Lv] mask of the visual stream: padding keys blocked everywhere, and
+/// between history tokens (positions [historyBegin, historyBegin + n)) only pairs with
+/// `adjacency` [B, n, n] (bool or 0/1, self-loops included) attend. Other tokens attend freely.
+torch::Tensor historyConnectivityMask(const torch::Tensor& visualKeyMask, const torch::Tensor& adjacency,
+                                      int64_t historyBegin);
+
+}  // namespace winnav::models
