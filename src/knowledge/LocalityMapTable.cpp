@@ -43,10 +43,11 @@ void LocalityMapTable::add(const std::string& key, const std::vector<int8_t>& ce
 }
 
 LocalityMapTable LocalityMapTable::build(const std::filesystem::path& root, const LocalityMapConfig& config,
-                                         const std::function<void(int32_t, int32_t)>& progress) {
+                                         const std::function<void(int32_t, int32_t)>& progress,
+                                         const std::vector<std::string>& only) {
   config.validate();
   const io::DatasetPaths paths = io::DatasetPaths::open(root);
-  const auto scans = io::loadScanList(paths.scanList());
+  const auto scans = only.empty() ? io::loadScanList(paths.scanList()) : only;
   std::unique_ptr<io::RoomLabels> labels;
   std::error_code ec;
   struct ScanMaps {

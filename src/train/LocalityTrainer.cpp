@@ -6,7 +6,6 @@
 #include <chrono>
 #include <cmath>
 #include <fstream>
-#include <map>
 #include <numeric>
 #include <set>
 
@@ -55,7 +54,6 @@ using Trajectory = std::vector<StepRef>;
 struct Gathered {
   int64_t dim = 0, cells = 0;
   std::vector<std::string> keys;
-  std::map<std::string, int32_t> rowOf;
   std::vector<float> features;  // [rows, 12, dim]
   std::vector<float> depth;     // [rows, 12]
   std::vector<int8_t> maps;     // [rows, 12 headings, cells]
@@ -127,7 +125,6 @@ World loadWorld(const fs::path& root, const fs::path& featuresFile, int32_t grid
       }
       const int32_t row = static_cast<int32_t>(d.keys.size());
       w.rowOfNode[s][v] = row;
-      d.rowOf[key] = row;
       d.keys.push_back(key);
       const float* f = w.store->features(key);
       d.features.insert(d.features.end(), f + kHorizonFirst * d.dim, f + (kHorizonFirst + kHorizonViews) * d.dim);
@@ -791,7 +788,7 @@ void showLocalityPrediction(const fs::path& root, const fs::path& runDir, const 
   knowledge::LocalityMapConfig mc;
   mc.grid = run.config.grid;
   mc.cellM = run.config.cellM;
-  const knowledge::LocalityMapTable table = knowledge::LocalityMapTable::build(root, mc);
+  const knowledge::LocalityMapTable table = knowledge::LocalityMapTable::build(root, mc, {}, {scan});
   WINNAV_CHECK(table.contains(key), root.string(), ": no locality map for ", key);
   const int8_t* gt = table.map(key, h);
   const fs::path gtPng = png.string() + ".truth.png";

@@ -100,12 +100,12 @@ TEST(FeatureStoreFiles, ReadsFloat64HamtStyleFiles) {
   std::vector<double> values(36 * 768);
   for (size_t i = 0; i < values.size(); ++i) values[i] = 0.001 * static_cast<double>(i % 997);
   const fs::path file = dir.path() / "vit.hdf5";
-  writeDataset(file, "zsNo4HB9uLZ_0753202108e24c0094f09c60b8f36127", H5T_IEEE_F64LE, {36, 768}, values.data());
+  writeDataset(file, "synthScan01_00112233445566778899aabbccddeeff", H5T_IEEE_F64LE, {36, 768}, values.data());
   const auto store = loadHdf5(file);
   EXPECT_EQ(store->dim(), 768);
-  const float* f = store->features("zsNo4HB9uLZ_0753202108e24c0094f09c60b8f36127");
+  const float* f = store->features("synthScan01_00112233445566778899aabbccddeeff");
   EXPECT_FLOAT_EQ(f[1234], static_cast<float>(values[1234]));
-  EXPECT_EQ(store->depthM("zsNo4HB9uLZ_0753202108e24c0094f09c60b8f36127"), nullptr);
+  EXPECT_EQ(store->depthM("synthScan01_00112233445566778899aabbccddeeff"), nullptr);
 }
 
 TEST(FeatureStoreBadFiles, BrokenHdf5FilesAreRejectedWithTheKey) {

@@ -22,9 +22,11 @@ class LocalityMapTable {
  public:
   /// Every included viewpoint of every scan: from houses/<scan>.json where it exists
   /// (procedural), else from regions/vp2room_label.json (labelled viewpoints; region −1 counts
-  /// as no label). Parallel over scans, deterministic.
+  /// as no label). Parallel over scans, deterministic. `only` (when not empty) limits the
+  /// table to those scans.
   static LocalityMapTable build(const std::filesystem::path& root, const LocalityMapConfig& config,
-                                const std::function<void(int32_t, int32_t)>& progress = {});
+                                const std::function<void(int32_t, int32_t)>& progress = {},
+                                const std::vector<std::string>& only = {});
   /// Reads a saved table; throws Error naming the file for a wrong magic, version, sizes or a
   /// truncated file.
   static LocalityMapTable load(const std::filesystem::path& file);

@@ -1,8 +1,8 @@
 #pragma once
 /// Natural-language instructions for procedural houses, worded the way R2R and REVERIE
 /// annotators word theirs. describePath() turns a path through a House into step-by-step
-/// R2R-style instructions ("Exit the bedroom and turn left. Walk down the hallway past the
-/// table and stop next to the fridge."); describeRemoteObject() gives a REVERIE-style
+/// R2R-style instructions ("Leave the bedroom through the door on your left, follow the
+/// hallway past the table and wait by the fridge."); describeRemoteObject() gives a REVERIE-style
 /// high-level command ("Go to the bathroom on level 2 and clean the sink").
 ///
 /// Everything named comes from the path: rooms are rooms of path steps, objects are objects
