@@ -9,11 +9,14 @@ winnav_add_module(models SOURCES ${CMAKE_SOURCE_DIR}/src/models/ViewCnn.cpp
                   ${CMAKE_SOURCE_DIR}/src/models/LocalityPredictor.cpp
                   ${CMAKE_SOURCE_DIR}/src/models/TextEncoder.cpp
                   ${CMAKE_SOURCE_DIR}/src/models/CrossModal.cpp
+                  ${CMAKE_SOURCE_DIR}/src/models/NavAgent.cpp
                   DEPS winnav_core ${TORCH_LIBRARIES})
 winnav_add_module(train SOURCES ${CMAKE_SOURCE_DIR}/src/train/CnnTrainer.cpp
                   ${CMAKE_SOURCE_DIR}/src/train/RoomClassifier.cpp
                   ${CMAKE_SOURCE_DIR}/src/train/LocalityTrainer.cpp
-                  DEPS winnav_models winnav_features winnav_world winnav_knowledge)
+                  ${CMAKE_SOURCE_DIR}/src/train/AgentTrainer.cpp
+                  DEPS winnav_models winnav_features winnav_world winnav_knowledge winnav_eval winnav_agents
+                  winnav_text)
 target_include_directories(winnav_train SYSTEM PRIVATE ${OpenCV_INCLUDE_DIRS})
 target_link_libraries(winnav_train PRIVATE ${OpenCV_LIBS})
 
@@ -23,7 +26,9 @@ if(WINNAV_BUILD_TESTS)
   winnav_add_test(models winnav_models ${CMAKE_SOURCE_DIR}/tests/models/test_view_cnn.cpp
                   ${CMAKE_SOURCE_DIR}/tests/models/test_locality_predictor.cpp
                   ${CMAKE_SOURCE_DIR}/tests/models/test_text_encoder.cpp
-                  ${CMAKE_SOURCE_DIR}/tests/models/test_cross_modal.cpp)
+                  ${CMAKE_SOURCE_DIR}/tests/models/test_cross_modal.cpp
+                  ${CMAKE_SOURCE_DIR}/tests/models/test_nav_agent.cpp)
   winnav_add_test(train winnav_train ${CMAKE_SOURCE_DIR}/tests/train/test_cnn_trainer.cpp
-                  ${CMAKE_SOURCE_DIR}/tests/train/test_locality_trainer.cpp)
+                  ${CMAKE_SOURCE_DIR}/tests/train/test_locality_trainer.cpp
+                  ${CMAKE_SOURCE_DIR}/tests/train/test_agent_trainer.cpp)
 endif()

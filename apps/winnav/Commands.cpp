@@ -1,4 +1,5 @@
 #include "Commands.h"
+#include "winnav/train/AgentTrainer.h"
 
 #include <algorithm>
 #include <cstdio>
@@ -108,10 +109,16 @@ void simInspect(const InspectOptions& o) {
 }
 
 void agentRun(const AgentRunOptions& o) {
-  const agents::RuleAgent agent = agents::parseRuleAgent(o.agent);
   const io::Task task = io::parseTask(o.task);
-  const eval::TaskData data = eval::TaskData::load(resolveDataRoot(o.data), task, o.split);
-  const auto predictions = agents::runRuleAgent(agent, data, o.seed);
+  const std::string root = resolveDataRoot(o.data);
+  const eval::TaskData data = eval::TaskData::load(root, task, o.split);
+  std::vector<eval::Prediction> predictions;
+  if (!o.run.empty()) {
+    WINNAV_CHECK(task == io::Task::kR2R, "agent run --run: trained agents navigate R2R instructions (--task r2r)");
+    predictions = train::runTrainedAgent(root, o.run, o.split, o.map);
+  } else {
+    predictions = agents::runRuleAgent(agents::parseRuleAgent(o.agent), data, o.seed);
+  }
   eval::writeSubmission(o.out, predictions, data.episodes, data.graphs);
   std::cerr << "wrote " << predictions.size() << " trajectories to " << o.out << '\n';
 }

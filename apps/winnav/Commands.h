@@ -26,6 +26,7 @@ void simInspect(const InspectOptions& o);
 
 struct AgentRunOptions {
   std::string agent = "shortest", data, task = "r2r", split = "val_unseen", out;
+  std::string run, map;  ///< a trained agent's run folder (then --agent is ignored); map override
   uint64_t seed = 0;
 };
 void agentRun(const AgentRunOptions& o);
@@ -176,6 +177,34 @@ struct TokenizeOptions {
 };
 /// `winnav tokenize`: {"tokens": [...], "ids": [...]} per instruction (--text - : one per stdin line).
 void tokenize(const TokenizeOptions& o);
+
+struct TrainOptions {
+  std::string data, features, agent = "tdstp", map = "predicted", profile = "small", device = "cpu", out,
+      locality, vocab, textWeights;
+  int32_t iterations = 0, validateEvery = 0, batchSize = 0, maxTrainEpisodes = 0, maxEvalEpisodes = 0;
+  double ilWeight = -1, rlWeight = -1, lr = 0;  ///< < 0 / 0: the trainer's default
+  uint64_t seed = 0;
+  bool resume = false;
+};
+/// `winnav train`: IL + A2C training of a navigation agent into a run folder.
+void trainAgent(const TrainOptions& o);
+
+struct DemoOptions {
+  std::string data;              ///< empty: a freshly generated default procedural world
+  std::string out = "build/demo";
+  int32_t iterations = 0;        ///< per agent; 0: the demo's default
+  int32_t seeds = 1;
+  uint64_t seed = 0;
+};
+/// The main job: world, features, knowledge, predictor, the four agents, one results table.
+void demo(const DemoOptions& o);
+
+struct BenchAgentOptions {
+  std::string profile = "small";
+  int64_t dim = 74;
+  int32_t threads = 2;
+};
+void benchAgent(const BenchAgentOptions& o);
 
 /// --data if given, else the shared Matterport3D data (../shared/data/mp3d); throws if neither.
 std::string resolveDataRoot(const std::string& given);

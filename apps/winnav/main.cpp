@@ -29,7 +29,10 @@ int main(int argc, char** argv) {
   auto* agent = app.add_subcommand("agent", "Run agents");
   agent->require_subcommand(1);
   AgentRunOptions run;
-  auto* runCmd = agent->add_subcommand("run", "Run a rule-based agent and write a submission");
+  auto* runCmd = agent->add_subcommand("run", "Run a rule-based or trained agent and write a submission");
+  runCmd->add_option("--run", run.run, "run folder of winnav train: run its best.pt (instead of --agent)");
+  runCmd->add_option("--map", run.map, "override the run's map source: predicted | gt | random | random-dir")
+      ->check(CLI::IsMember({"predicted", "gt", "random", "random-dir"}));
   runCmd->add_option("--agent", run.agent, "shortest | random | stop")
       ->check(CLI::IsMember({"shortest", "random", "stop"}));
   runCmd->add_option("--data", run.data, "dataset root (default ../shared/data/mp3d)");
@@ -216,6 +219,42 @@ int main(int argc, char** argv) {
   lsCmd->add_option("--out", ls.out, "output PNG")->required();
   lsCmd->callback([&] { localityShow(ls); });
 
+  TrainOptions tr;
+  auto* trainCmd = app.add_subcommand("train", "Train a navigation agent (IL + A2C) into a run folder");
+  trainCmd->add_option("--data", tr.data, "dataset root")->required();
+  trainCmd->add_option("--features", tr.features, "feature file, or NAME for ROOT/features/NAME.hdf5");
+  trainCmd->add_option("--agent", tr.agent, "vlnbert | win-vlnbert | tdstp | win-stp")
+      ->check(CLI::IsMember({"vlnbert", "win-vlnbert", "tdstp", "win-stp"}));
+  trainCmd->add_option("--map", tr.map, "WIN map source: predicted | gt | random | random-dir")
+      ->check(CLI::IsMember({"predicted", "gt", "random", "random-dir"}));
+  trainCmd->add_option("--locality", tr.locality, "Locality Predictor run folder (WIN agents)");
+  trainCmd->add_option("--profile", tr.profile, "small | paper")->check(CLI::IsMember({"small", "paper"}));
+  trainCmd->add_option("--device", tr.device, "cpu | cuda")->check(CLI::IsMember({"cpu", "cuda"}));
+  trainCmd->add_option("--iterations", tr.iterations, "training iterations")->check(CLI::PositiveNumber);
+  trainCmd->add_option("--validate-every", tr.validateEvery, "iterations between validations")->check(CLI::PositiveNumber);
+  trainCmd->add_option("--batch", tr.batchSize, "instructions per iteration")->check(CLI::PositiveNumber);
+  trainCmd->add_option("--il-weight", tr.ilWeight, "lambda_IL")->check(CLI::NonNegativeNumber);
+  trainCmd->add_option("--rl-weight", tr.rlWeight, "weight of the A2C pass (0: imitation only)")->check(CLI::NonNegativeNumber);
+  trainCmd->add_option("--lr", tr.lr, "AdamW learning rate")->check(CLI::PositiveNumber);
+  trainCmd->add_option("--max-train", tr.maxTrainEpisodes, "use the first N train instructions")->check(CLI::NonNegativeNumber);
+  trainCmd->add_option("--max-eval", tr.maxEvalEpisodes, "validate on the first N instructions")->check(CLI::NonNegativeNumber);
+  trainCmd->add_option("--vocab", tr.vocab, "WordPiece vocabulary (default: bert-base-uncased)");
+  trainCmd->add_option("--text-weights", tr.textWeights, "converted BERT weights for the text encoder");
+  trainCmd->add_option("--seed", tr.seed, "random seed")->check(CLI::NonNegativeNumber);
+  trainCmd->add_option("--out", tr.out, "run folder")->required();
+  trainCmd->add_flag("--resume", tr.resume, "continue the run in --out from its last checkpoint");
+  trainCmd->callback([&] { trainAgent(tr); });
+
+  DemoOptions dm;
+  auto* demoCmd = app.add_subcommand(
+      "demo", "The main job: world, features, knowledge, predictor, the four agents and the results table");
+  demoCmd->add_option("--data", dm.data, "dataset root (default: generate the procedural world)");
+  demoCmd->add_option("--out", dm.out, "output folder (world, runs, results.md)");
+  demoCmd->add_option("--iterations", dm.iterations, "training iterations per agent")->check(CLI::PositiveNumber);
+  demoCmd->add_option("--seeds", dm.seeds, "seeds per agent (mean +- std)")->check(CLI::Range(1, 10));
+  demoCmd->add_option("--seed", dm.seed, "first seed")->check(CLI::NonNegativeNumber);
+  demoCmd->callback([&] { demo(dm); });
+
   auto* bench = app.add_subcommand("bench", "Benchmarks against reference implementations");
   bench->require_subcommand(1);
   BenchOptions benchOpts;
@@ -239,6 +278,13 @@ int main(int argc, char** argv) {
   benchFeatCmd->add_option("--model", benchFeat.model, "CNN model: also measure extraction views/s");
   benchFeatCmd->add_option("--batch", benchFeat.batchSize, "batch size")->check(CLI::Range(1, 4096));
   benchFeatCmd->callback([&] { benchFeatures(benchFeat); });
+
+  BenchAgentOptions benchAg;
+  auto* benchAgCmd = bench->add_subcommand("agent", "Agent step latency (batch 1) and training episodes/s (batch 8)");
+  benchAgCmd->add_option("--profile", benchAg.profile, "small | paper")->check(CLI::IsMember({"small", "paper"}));
+  benchAgCmd->add_option("--dim", benchAg.dim, "feature size D")->check(CLI::Range(1, 4096));
+  benchAgCmd->add_option("--threads", benchAg.threads, "threads")->check(CLI::Range(1, 256));
+  benchAgCmd->callback([&] { benchAgent(benchAg); });
 
   BenchLocalityOptions benchLoc;
   auto* benchLocCmd = bench->add_subcommand("locality", "Locality Predictor step latency (batch 1) and throughput (batch 32)");

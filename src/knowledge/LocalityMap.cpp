@@ -1,5 +1,7 @@
 #include "winnav/knowledge/LocalityMap.h"
 
+#include <algorithm>
+#include <cctype>
 #include <cmath>
 #include <limits>
 
@@ -38,6 +40,44 @@ int8_t roomTypeIndex(const std::string& code) {
     if (kCodes[i] == code[0]) return i;
   }
   return kCellUnknown;
+}
+
+int8_t instructedRoomType(const std::string& instruction) {
+  static const std::vector<std::pair<std::string, std::string>> names = [] {
+    std::vector<std::pair<std::string, std::string>> v;
+    for (const char* c : {"a", "b", "c", "d", "e", "f", "g", "h", "i", "j", "k", "l", "m", "n", "o",
+                          "p", "r", "s", "t", "u", "v", "w", "x", "y", "B", "C", "D", "S"}) {
+      v.emplace_back(world::roomTypeName(c), c);
+    }
+    for (const auto& [word, code] : std::vector<std::pair<std::string, std::string>>{
+             {"bath", "a"}, {"restroom", "t"}, {"hall", "h"}, {"corridor", "h"}, {"laundry", "j"},
+             {"foyer", "e"}, {"entrance", "e"}, {"lobby", "e"}, {"staircase", "s"}, {"stairway", "s"},
+             {"steps", "s"}, {"den", "f"}, {"study", "o"}, {"patio", "p"}, {"deck", "y"}, {"lounge", "n"}}) {
+      v.emplace_back(word, code);
+    }
+    std::stable_sort(v.begin(), v.end(), [](const auto& a, const auto& b) { return a.first.size() > b.first.size(); });
+    return v;
+  }();
+  std::string lower = " ";
+  for (char ch : instruction) {
+    const auto u = static_cast<unsigned char>(ch);
+    lower += std::isalpha(u) ? static_cast<char>(std::tolower(u)) : ' ';
+  }
+  lower += ' ';
+  size_t bestEnd = 0;
+  int8_t best = kCellUnknown;
+  for (const auto& [name, code] : names) {
+    const std::string needle = " " + name + " ";
+    for (size_t pos = lower.find(needle); pos != std::string::npos; pos = lower.find(needle, pos + 1)) {
+      // The mention ending last wins; at the same end the longer name (sorted first) wins, so
+      // "dining room" is not read as "room".
+      if (best == kCellUnknown || pos + needle.size() > bestEnd) {
+        bestEnd = pos + needle.size();
+        best = roomTypeIndex(code);
+      }
+    }
+  }
+  return best;
 }
 
 std::vector<int8_t> localityMapFromPlan(const world::House& house, int32_t floor, double x, double y,

@@ -59,7 +59,7 @@ torch::Tensor historyConnectivityMask(const torch::Tensor& visualKeyMask, const 
   torch::Tensor allowed = visualKeyMask.unsqueeze(1).expand({b, lv, lv}).clone();
   torch::Tensor block = allowed.narrow(1, historyBegin, n).narrow(2, historyBegin, n);
   block.logical_and_(adjacency.to(torch::kBool));
-  return torch::zeros({b, lv, lv}).masked_fill(allowed.logical_not(), -1e4);
+  return torch::zeros({b, lv, lv}, torch::TensorOptions().device(visualKeyMask.device())).masked_fill(allowed.logical_not(), -1e4);
 }
 
 }  // namespace winnav::models

@@ -52,7 +52,7 @@ void TextEncoderOptions::validate() const {
 }
 
 torch::Tensor additiveKeyMask(const torch::Tensor& keyMask, torch::ScalarType dtype) {
-  return torch::zeros(keyMask.sizes(), torch::TensorOptions().dtype(dtype))
+  return torch::zeros(keyMask.sizes(), torch::TensorOptions().dtype(dtype).device(keyMask.device()))
       .masked_fill(keyMask.logical_not(), -1e4)
       .unsqueeze(1);
 }

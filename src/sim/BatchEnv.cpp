@@ -150,6 +150,33 @@ void BatchEnv::stepTo(const graph::NodeId* targets) {
   }
 }
 
+void BatchEnv::stepRoutes(const std::vector<std::vector<graph::NodeId>>& routes) {
+  WINNAV_CHECK(static_cast<int32_t>(routes.size()) == config_.batchSize, "env: ", routes.size(),
+               " routes for a batch of ", config_.batchSize);
+  for (int32_t b = 0; b < config_.batchSize; ++b) {
+    if (!obs_.active[b]) continue;
+    const graph::NavGraph& g = graphs_.graph(obs_.scanIndex[b]);
+    graph::NodeId at = states_[b].node;
+    for (size_t k = 0; k < routes[b].size(); ++k) {
+      const graph::NodeId next = routes[b][k];
+      WINNAV_CHECK(next >= 0 && next < g.numNodes() && g.isEdge(at, next), "env: item ", b, ": hop ", k,
+                   " of the route, ", at, " -> ", next, ", is not an edge of scan '", g.scan(), "'");
+      at = next;
+    }
+  }
+  for (int32_t b = 0; b < config_.batchSize; ++b) {
+    if (!obs_.active[b]) continue;
+    ++actionsTaken_[b];
+    if (routes[b].empty()) {
+      obs_.active[b] = 0;  // stop
+      continue;
+    }
+    for (const graph::NodeId next : routes[b]) moveOneHop(b, next);
+    if (actionsTaken_[b] >= config_.maxActions) obs_.active[b] = 0;
+    refresh(b);
+  }
+}
+
 bool BatchEnv::allDone() const { return numActive() == 0; }
 
 int32_t BatchEnv::numActive() const {

@@ -1,5 +1,6 @@
 #include "winnav/train/CnnTrainer.h"
 
+#include "Threads.h"
 #include "ModelIo.h"
 
 #include <torch/nn/functional/loss.h>
@@ -532,7 +533,7 @@ CnnEvalReport trainViewCnn(const fs::path& root, const CnnTrainConfig& config,
   auto seconds = [&] {
     return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   };
-  torch::set_num_threads(config.threads);
+  detail::setThreads(config.threads);
   const io::DatasetPaths paths = io::DatasetPaths::open(root);
   const io::RoomLabels labels = io::loadRoomLabels(paths.roomLabels());
   const std::vector<HouseViews> trainHouses = loadSplit(paths, labels, "train", config.maxTrainHouses);
@@ -663,7 +664,7 @@ CnnEvalReport trainViewCnn(const fs::path& root, const CnnTrainConfig& config,
 CnnEvalReport evaluateViewCnn(const fs::path& root, const fs::path& modelPath,
                               const std::string& split, int32_t threads) {
   WINNAV_CHECK(threads >= 1, "evaluateViewCnn: threads must be >= 1, got ", threads);
-  torch::set_num_threads(threads);
+  detail::setThreads(threads);
   LoadedModel model = loadModel(modelPath);
   const io::DatasetPaths paths = io::DatasetPaths::open(root);
   const io::RoomLabels labels = io::loadRoomLabels(paths.roomLabels());
@@ -678,7 +679,7 @@ std::unique_ptr<features::InMemoryStore> buildCnnFeatures(const fs::path& root,
                                                           const ProgressFn& progress,
                                                           int32_t threads) {
   WINNAV_CHECK(threads >= 1, "buildCnnFeatures: threads must be >= 1, got ", threads);
-  torch::set_num_threads(threads);
+  detail::setThreads(threads);
   LoadedModel model = loadModel(modelPath);
   const io::DatasetPaths paths = io::DatasetPaths::open(root);
   const int64_t dim = model.net->options().featureDim();
@@ -718,7 +719,7 @@ double benchCnnViewsPerSecond(const fs::path& root, const fs::path& modelPath, i
   WINNAV_CHECK(batch >= 1 && batch <= 4096, "benchCnnViewsPerSecond: batch must be in 1..4096, got ",
                batch);
   WINNAV_CHECK(threads >= 1, "benchCnnViewsPerSecond: threads must be >= 1, got ", threads);
-  torch::set_num_threads(threads);
+  detail::setThreads(threads);
   LoadedModel model = loadModel(modelPath);
   const io::DatasetPaths paths = io::DatasetPaths::open(root);
   const std::vector<std::string> scans = io::loadScanList(paths.scanList());

@@ -9,6 +9,7 @@
 #include <numeric>
 #include <set>
 
+#include "Threads.h"
 #include "winnav/core/Error.h"
 #include "winnav/core/Rng.h"
 #include "winnav/features/FeatureStore.h"
@@ -20,6 +21,7 @@
 #include "winnav/knowledge/LabelKnowledge.h"
 #include "winnav/knowledge/LocalityMapTable.h"
 #include "winnav/models/LocalityPredictor.h"
+#include "LocalityIo.h"
 
 namespace winnav::train {
 namespace fs = std::filesystem;
@@ -519,6 +521,18 @@ models::LocalityPredictor loadBest(const fs::path& runDir, const RunFiles& run) 
 
 }  // namespace
 
+detail::FrozenPredictor detail::loadFrozenPredictor(const fs::path& runDir) {
+  const RunFiles run = readRun(runDir);
+  FrozenPredictor p;
+  p.net = loadBest(runDir, run);
+  for (auto& param : p.net->parameters()) param.set_requires_grad(false);
+  p.grid = run.config.grid;
+  p.cellM = run.config.cellM;
+  p.featureDim = run.dim;
+  p.features = run.features;
+  return p;
+}
+
 void LocalityTrainConfig::validate() const {
   WINNAV_CHECK(grid >= 1 && grid <= 63 && grid % 2 == 1, "locality train: grid must be odd in 1..63, got ", grid);
   WINNAV_CHECK(std::isfinite(cellM) && cellM > 0 && cellM <= 10, "locality train: cell must be in (0, 10] m, got ",
@@ -631,7 +645,7 @@ LocalityEvalReport trainLocalityPredictor(const fs::path& root, const fs::path& 
     badEpochs = static_cast<int32_t>(io::asInt(io::requireField(last, "bad_epochs", where), where.field("bad_epochs")));
   }
   config.validate();
-  torch::set_num_threads(config.threads);
+  detail::setThreads(config.threads);
   World w = loadWorld(root, features, config.grid, config.cellM, progress);
   const Split train = loadSplit(w, "train", config.maxTrainPaths);
   const Split val = loadSplit(w, "val_unseen", config.maxEvalPaths);
@@ -744,7 +758,7 @@ LocalityEvalReport trainLocalityPredictor(const fs::path& root, const fs::path& 
 LocalityEvalReport evaluateLocalityPredictor(const fs::path& root, const fs::path& runDir, const std::string& split,
                                              const fs::path& featuresOverride) {
   const RunFiles run = readRun(runDir);
-  torch::set_num_threads(run.config.threads);
+  detail::setThreads(run.config.threads);
   World w = loadWorld(root, featuresOverride.empty() ? run.features : featuresOverride, run.config.grid,
                       run.config.cellM, {});
   WINNAV_CHECK(w.data.dim == run.dim, "features D=", w.data.dim, " but the run was trained on D=", run.dim);
@@ -800,7 +814,7 @@ void showLocalityPrediction(const fs::path& root, const fs::path& runDir, const 
 }
 
 LocalityBench benchLocalityPredictor(int32_t grid, int64_t featureDim, int32_t threads) {
-  torch::set_num_threads(threads);
+  detail::setThreads(threads);
   torch::manual_seed(0);
   LocalityTrainConfig c;
   c.grid = grid;

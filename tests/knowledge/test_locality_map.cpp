@@ -207,5 +207,17 @@ TEST(LocalityMapTableRealData, LabelledMapsOfASmallScan) {
   EXPECT_GT(known, 10400u);
 }
 
+TEST(LocalityMap, InstructedRoomIsTheLastRoomNamed) {
+  EXPECT_EQ(instructedRoomType("Walk out of the bedroom, down the hall and stop in the kitchen."),
+            roomTypeIndex("k"));
+  EXPECT_EQ(instructedRoomType("Go past the kitchen into the Dining Room"), roomTypeIndex("d"));  // not "room"
+  EXPECT_EQ(instructedRoomType("Wait in the hall."), roomTypeIndex("h"));
+  EXPECT_EQ(instructedRoomType("Stop at the top of the staircase"), roomTypeIndex("s"));
+  EXPECT_EQ(instructedRoomType("Enter the room on the left"), kCellUnknown);  // "room" names no type
+  EXPECT_EQ(instructedRoomType("Turn left at the hallways end"), kCellUnknown);  // whole words only
+  EXPECT_EQ(instructedRoomType("Walk forward and stop by the lamp"), kCellUnknown);
+  EXPECT_EQ(instructedRoomType(""), kCellUnknown);
+}
+
 }  // namespace
 }  // namespace winnav::knowledge

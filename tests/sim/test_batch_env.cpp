@@ -174,6 +174,29 @@ TEST_F(BatchEnvTest, DueEastMoveFacesEast) {
   EXPECT_NEAR(env.observation().headingRad[0], kPi / 2, 1e-6);
 }
 
+TEST_F(BatchEnvTest, StepRoutesExpandsAMultiHopMoveIntoGraphEdges) {
+  EnvConfig cfg;
+  cfg.batchSize = 2;
+  BatchEnv env(graphs, tables, cfg);
+  const Episode a = makeEpisode(g, {6, 0}, 0.0);
+  const Episode b = makeEpisode(g, {5, 1}, 0.0);
+  env.reset({&a, &b});
+  // A route given hop by hop (a planner over its explored graph), and a stop.
+  env.stepRoutes({{0, 1, 2}, {}});
+  std::vector<NodeId> nodes;
+  for (const auto& p : env.trajectory(0)) nodes.push_back(p.node);
+  EXPECT_THAT(nodes, ElementsAre(6, 0, 1, 2));
+  EXPECT_NEAR(trajectoryLength(g, env.trajectory(0)), std::sqrt(2.0) + 2 + std::sqrt(8.0), 1e-9);  // n6-n0-n1-n2
+  EXPECT_EQ(env.actionsTaken(0), 1);
+  EXPECT_EQ(env.observation().node[0], 2);
+  EXPECT_FALSE(env.observation().active[1]);
+  // A route that is not a chain of edges throws and moves nothing.
+  EXPECT_THAT(errorMessage([&] { env.stepRoutes({{3, 4, 0}, {}}); }), HasSubstr("is not an edge"));
+  EXPECT_EQ(env.observation().node[0], 2);
+  EXPECT_EQ(env.trajectory(0).size(), 4u);
+  EXPECT_THAT(errorMessage([&] { env.stepRoutes({{}}); }), HasSubstr("1 routes for a batch of 2"));
+}
+
 TEST_F(BatchEnvTest, MultiHopStepToRecordsEveryHop) {
   EnvConfig cfg;
   cfg.batchSize = 2;

@@ -51,4 +51,11 @@ std::vector<int8_t> localityMapFromLabels(const std::vector<LabelledPoint>& poin
 /// kCellUnknown for an unknown code.
 int8_t roomTypeIndex(const std::string& code);
 
+/// The room type an instruction names last ("... and stop in the kitchen" → kitchen), by the
+/// region names of world::roomTypeName and common synonyms (hall, bath, foyer, den, ...),
+/// case-insensitive, whole words, two-word names before their last word ("dining room" is
+/// not "room"). The generic "room" (z) and "junk" (Z) name no type. kCellUnknown when it names
+/// none.
+int8_t instructedRoomType(const std::string& instruction);
+
 }  // namespace winnav::knowledge

@@ -69,6 +69,11 @@ class BatchEnv {
   /// kInvalidNode stops; any other node is reached hop by hop along a shortest path, each hop
   /// recorded. Throws Error when the target is unreachable.
   void stepTo(const graph::NodeId* targets);
+  /// One decision per item as an explicit route (the global action space of a planner that
+  /// knows only the explored graph): an empty route stops; otherwise routes[b] lists the nodes
+  /// after the current one, each a navigation-graph neighbour of the one before, and every hop
+  /// is recorded. Throws Error, with nothing moved, when a route is not a chain of edges.
+  void stepRoutes(const std::vector<std::vector<graph::NodeId>>& routes);
 
   const BatchObservation& observation() const { return obs_; }
   bool allDone() const;

@@ -1,0 +1,243 @@
+// `winnav train`, `winnav agent run --run`, `winnav demo` and `winnav bench agent`: the
+// navigation agents from training to the paper's main table.
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <fstream>
+#include <iostream>
+#include <map>
+
+#include <nlohmann/json.hpp>
+
+#include "Commands.h"
+#include "winnav/agents/RuleAgents.h"
+#include "winnav/core/Error.h"
+#include "winnav/eval/Evaluator.h"
+#include "winnav/eval/TaskData.h"
+#include "winnav/models/NavAgent.h"
+#include "winnav/train/AgentTrainer.h"
+#include "winnav/train/LocalityTrainer.h"
+
+namespace winnav::cli {
+namespace {
+
+namespace fs = std::filesystem;
+using Clock = std::chrono::steady_clock;
+double secondsSince(Clock::time_point t0) { return std::chrono::duration<double>(Clock::now() - t0).count(); }
+
+void log(const std::string& line) { std::fprintf(stderr, "%s\n", line.c_str()); }
+
+fs::path featuresPath(const std::string& root, const std::string& name) {
+  const fs::path p(name);
+  if (name.empty() || p.has_parent_path() || p.has_extension()) return p;
+  return fs::path(root) / "features" / (name + ".hdf5");
+}
+
+const std::vector<std::string> kMetrics = {"tl", "ne", "sr", "spl", "ndtw"};
+
+// mean ± std (sample std over seeds; a single seed prints the value alone).
+std::string meanStd(const std::vector<double>& v, int digits) {
+  double mean = 0;
+  for (double x : v) mean += x;
+  mean /= static_cast<double>(v.size());
+  if (v.size() < 2) return fixed(mean, digits);
+  double var = 0;
+  for (double x : v) var += (x - mean) * (x - mean);
+  return fixed(mean, digits) + " ± " + fixed(std::sqrt(var / static_cast<double>(v.size() - 1)), digits);
+}
+
+// One row of the results table: per split and metric, one value per seed.
+struct ResultRow {
+  std::string label;
+  std::map<std::string, std::map<std::string, std::vector<double>>> values;  // split -> metric -> seeds
+  void add(const train::AgentScores& s) {
+    for (const std::string& m : kMetrics) values[s.split][m].push_back(s.get(m));
+  }
+};
+
+train::AgentScores scoreRandom(const std::string& root, const std::string& split, uint64_t seed) {
+  const eval::TaskData data = eval::TaskData::load(root, io::Task::kR2R, split);
+  const auto preds = agents::runRuleAgent(agents::RuleAgent::kRandom, data, seed);
+  const eval::EvalReport r = eval::evaluate(data.episodes, data.graphs, preds, nullptr, "random");
+  train::AgentScores s;
+  s.split = split;
+  s.episodes = static_cast<int64_t>(preds.size());
+  s.summary = r.summary();
+  return s;
+}
+
+void printResults(const std::vector<ResultRow>& rows, const std::vector<std::string>& splits, std::ostream* md) {
+  std::vector<std::string> header{"agent"};
+  for (const std::string& sp : splits) {
+    for (const std::string& m : kMetrics) {
+      std::string name = m == "ndtw" ? "nDTW" : m == "tl" ? "TL" : m == "ne" ? "NE" : m == "sr" ? "SR" : "SPL";
+      header.push_back(sp + " " + name);
+    }
+  }
+  std::vector<std::vector<std::string>> table;
+  for (const ResultRow& r : rows) {
+    std::vector<std::string> line{r.label};
+    for (const std::string& sp : splits) {
+      for (const std::string& m : kMetrics) {
+        const auto it = r.values.find(sp);
+        line.push_back(it == r.values.end() ? "-" : meanStd(it->second.at(m), m == "tl" || m == "ne" ? 2 : 1));
+      }
+    }
+    table.push_back(line);
+  }
+  printTable(header, table);
+  if (md == nullptr) return;
+  *md << "|";
+  for (const auto& h : header) *md << " " << h << " |";
+  *md << "\n|";
+  for (size_t i = 0; i < header.size(); ++i) *md << (i == 0 ? "---|" : "---:|");
+  *md << "\n";
+  for (const auto& line : table) {
+    *md << "|";
+    for (const auto& cell : line) *md << " " << cell << " |";
+    *md << "\n";
+  }
+}
+
+}  // namespace
+
+void trainAgent(const TrainOptions& o) {
+  train::AgentTrainConfig c;
+  c.agent = o.agent;
+  c.map = o.map;
+  c.profile = o.profile;
+  c.device = o.device;
+  c.features = featuresPath(o.data, o.features);
+  WINNAV_CHECK(o.resume || !c.features.empty(), "--features is required (a file or a NAME in ROOT/features/)");
+  c.locality = o.locality;
+  c.vocab = o.vocab;
+  c.textWeights = o.textWeights;
+  if (o.iterations > 0) c.iterations = o.iterations;
+  if (o.validateEvery > 0) c.validateEvery = o.validateEvery;
+  if (o.batchSize > 0) c.batchSize = o.batchSize;
+  if (o.ilWeight >= 0) c.ilWeight = o.ilWeight;
+  if (o.rlWeight >= 0) c.rlWeight = o.rlWeight;
+  if (o.lr > 0) c.lr = o.lr;
+  c.maxTrainEpisodes = o.maxTrainEpisodes;
+  c.maxEvalEpisodes = o.maxEvalEpisodes;
+  c.seed = o.seed;
+  const train::AgentTrainReport r = train::trainAgent(o.data, o.out, c, o.resume, log);
+  std::printf("best model: %s/best.pt (iteration %d, %.0f s)\n", o.out.c_str(), r.bestIteration, r.seconds);
+  ResultRow row{o.agent, {}};
+  row.add(r.valSeen);
+  row.add(r.valUnseen);
+  printResults({row}, {"val_seen", "val_unseen"}, nullptr);
+}
+
+void demo(const DemoOptions& o) {
+  const auto t0 = Clock::now();
+  const fs::path out = o.out;
+  fs::create_directories(out);
+  const bool procedural = o.data.empty();
+  const std::string root = procedural ? (out / "world").string() : o.data;
+  auto stage = [&](const std::string& what) {
+    std::fprintf(stderr, "\n== %s  (%.0f s so far)\n", what.c_str(), secondsSince(t0));
+  };
+  if (procedural) {
+    if (fs::exists(fs::path(root) / "world.json")) {
+      stage("world: reusing " + root);
+    } else {
+      stage("world: generating the default procedural world into " + root);
+      WorldGenerateOptions w;
+      w.out = root;
+      w.seed = o.seed;
+      worldGenerate(w);
+    }
+  }
+  const fs::path features = procedural ? fs::path(root) / "features" / "sem.hdf5" : out / "features" / "sem.hdf5";
+  if (fs::exists(features)) {
+    stage("features: reusing " + features.string());
+  } else {
+    stage("features: semantic view features (default noise) -> " + features.string());
+    fs::create_directories(features.parent_path());
+    FeaturesBuildOptions f;
+    f.data = root;
+    f.out = features;
+    featuresBuild(f);
+  }
+  if (procedural) {
+    stage("knowledge: Locality Knowledge from the labelled graphs");
+    KnowledgeBuildOptions k;
+    k.data = root;
+    knowledgeBuild(k);
+  }
+  const fs::path locality = out / "runs" / "locality";
+  if (fs::exists(locality / "best.pt") && fs::exists(locality / "last.json")) {
+    stage("locality predictor: reusing " + locality.string());
+  } else {
+    stage("locality predictor: training (5x5, 0.5 m) -> " + locality.string());
+    train::LocalityTrainConfig lc;
+    lc.epochs = procedural ? 4 : 3;
+    lc.seed = o.seed;
+    train::trainLocalityPredictor(root, features, locality, lc, false, log);
+  }
+  struct AgentSpec {
+    std::string agent, map, label;
+  };
+  const std::vector<AgentSpec> specs = {{"vlnbert", "predicted", "VLN-BERT"},
+                                        {"win-vlnbert", "predicted", "WIN + VLN-BERT"},
+                                        {"tdstp", "predicted", "TD-STP"},
+                                        {"win-stp", "predicted", "WIN + STP"},
+                                        {"win-stp", "gt", "WIN + STP (gt map)"}};
+  std::vector<ResultRow> rows;
+  rows.push_back({"random walk", {}});
+  for (const auto& s : specs) rows.push_back({s.label, {}});
+  io::Json runs = io::Json::array();
+  for (int32_t k = 0; k < o.seeds; ++k) {
+    const uint64_t seed = o.seed + static_cast<uint64_t>(k);
+    for (const std::string split : {"val_seen", "val_unseen"}) rows[0].add(scoreRandom(root, split, seed));
+    for (size_t i = 0; i < specs.size(); ++i) {
+      const AgentSpec& s = specs[i];
+      const fs::path run = out / "runs" / (s.agent + (s.map == "predicted" ? "" : "-" + s.map)) / ("seed" + std::to_string(seed));
+      stage("agent " + s.label + ", seed " + std::to_string(seed) + " -> " + run.string());
+      train::AgentTrainConfig c;
+      c.agent = s.agent;
+      c.map = s.map;
+      c.features = features;
+      c.locality = locality;
+      c.seed = seed;
+      c.iterations = o.iterations > 0 ? o.iterations : (procedural ? 600 : 1500);
+      c.validateEvery = std::max(1, c.iterations / 4);
+      if (!procedural) c.maxEvalEpisodes = 0;
+      const bool resume = fs::exists(run / "last.json");
+      const train::AgentTrainReport r = train::trainAgent(root, run, c, resume, log);
+      rows[i + 1].add(r.valSeen);
+      rows[i + 1].add(r.valUnseen);
+      runs.push_back({{"agent", s.agent}, {"map", s.map}, {"seed", seed}, {"run", run.string()},
+                      {"best_iteration", r.bestIteration}, {"val_seen", r.valSeen.toJson()},
+                      {"val_unseen", r.valUnseen.toJson()}, {"seconds", r.seconds}});
+    }
+  }
+  std::ofstream md(out / "results.md");
+  md << "# winnav demo: " << (procedural ? "procedural world" : root) << "\n\n"
+     << "R2R metrics (TL, NE in metres; SR, SPL, nDTW in percent) of best.pt (model selection on val_unseen SPL), "
+     << o.seeds << " seed(s)" << (o.seeds > 1 ? ", mean ± std" : "") << ".\n\n";
+  std::printf("\nR2R on %s, %d seed(s) (TL/NE metres, SR/SPL/nDTW percent)\n", procedural ? "the procedural world" : root.c_str(),
+              o.seeds);
+  printResults(rows, {"val_seen", "val_unseen"}, &md);
+  std::ofstream(out / "results.json") << io::Json{{"data", root}, {"seeds", o.seeds}, {"runs", runs}}.dump(1) << "\n";
+  std::printf("wrote %s/results.md and results.json (%.0f s in all)\n", out.string().c_str(), secondsSince(t0));
+}
+
+void benchAgent(const BenchAgentOptions& o) {
+  const auto rows = train::benchAgents(o.profile, o.dim, o.threads);
+  std::printf("agents, %s profile, %d threads, synthetic R2R-sized inputs (D=%lld)\n", o.profile.c_str(), o.threads,
+              static_cast<long long>(o.dim));
+  double ref = 0;
+  std::vector<std::vector<std::string>> table;
+  for (const auto& r : rows) {
+    if (r.agent == "tdstp") ref = r.stepMs;
+  }
+  for (const auto& r : rows) {
+    table.push_back({r.agent, std::to_string(r.parameters), fixed(r.stepMs, 2), fixed(r.stepMs / ref, 2) + "x",
+                     fixed(r.trainEpisodesPerS, 1)});
+  }
+  printTable({"agent", "parameters", "step ms (batch 1)", "vs TD-STP", "train episodes/s (batch 8)"}, table);
+}
+
+}  // namespace winnav::cli

@@ -1,0 +1,253 @@
+#include "winnav/models/NavAgent.h"
+
+#include <cmath>
+
+#include "winnav/core/Error.h"
+
+namespace winnav::models {
+
+namespace {
+
+torch::nn::Sequential mlp(int64_t in, int64_t hidden, int64_t out, double dropout) {
+  return torch::nn::Sequential(torch::nn::Linear(in, hidden), torch::nn::ReLU(),
+                               torch::nn::LayerNorm(torch::nn::LayerNormOptions({hidden}).eps(1e-12)),
+                               torch::nn::Dropout(dropout), torch::nn::Linear(hidden, out));
+}
+
+void checkShape(const torch::Tensor& t, std::initializer_list<int64_t> shape, const char* name) {
+  WINNAV_CHECK(t.defined(), "NavAgent: input '", name, "' is missing");
+  WINNAV_CHECK(t.sizes() == c10::IntArrayRef(shape), "NavAgent: input '", name, "' has shape ", t.sizes(),
+               ", expected ", c10::IntArrayRef(shape));
+}
+
+}  // namespace
+
+AgentKind parseAgentKind(const std::string& name) {
+  if (name == "vlnbert") return AgentKind::kVlnBert;
+  if (name == "win-vlnbert") return AgentKind::kWinVlnBert;
+  if (name == "tdstp") return AgentKind::kTdStp;
+  if (name == "win-stp") return AgentKind::kWinStp;
+  throw Error("agent: unknown kind '" + name + "' (expected vlnbert, win-vlnbert, tdstp or win-stp)");
+}
+
+const char* agentKindName(AgentKind kind) {
+  switch (kind) {
+    case AgentKind::kVlnBert: return "vlnbert";
+    case AgentKind::kWinVlnBert: return "win-vlnbert";
+    case AgentKind::kTdStp: return "tdstp";
+    case AgentKind::kWinStp: return "win-stp";
+  }
+  return "?";
+}
+
+const char* agentKindLabel(AgentKind kind) {
+  switch (kind) {
+    case AgentKind::kVlnBert: return "VLN-BERT";
+    case AgentKind::kWinVlnBert: return "WIN + VLN-BERT";
+    case AgentKind::kTdStp: return "TD-STP";
+    case AgentKind::kWinStp: return "WIN + STP";
+  }
+  return "?";
+}
+
+bool usesLocality(AgentKind kind) { return kind == AgentKind::kWinVlnBert || kind == AgentKind::kWinStp; }
+bool usesStp(AgentKind kind) { return kind == AgentKind::kTdStp || kind == AgentKind::kWinStp; }
+
+NavAgentOptions NavAgentOptions::small(AgentKind kind, int64_t featureDim) {
+  NavAgentOptions o;
+  o.kind = kind;
+  o.featureDim = featureDim;
+  o.text = TextEncoderOptions::small();
+  o.crossLayers = 2;
+  return o;
+}
+
+NavAgentOptions NavAgentOptions::paper(AgentKind kind, int64_t featureDim) {
+  NavAgentOptions o;
+  o.kind = kind;
+  o.featureDim = featureDim;
+  o.text = TextEncoderOptions::paper();
+  o.crossLayers = 4;
+  return o;
+}
+
+void NavAgentOptions::validate() const {
+  text.validate();
+  WINNAV_CHECK(featureDim >= 1, "NavAgentOptions: featureDim must be >= 1, got ", featureDim);
+  WINNAV_CHECK(crossLayers >= 1, "NavAgentOptions: crossLayers must be >= 1, got ", crossLayers);
+  WINNAV_CHECK(maxSteps >= 1, "NavAgentOptions: maxSteps must be >= 1, got ", maxSteps);
+  WINNAV_CHECK(sceneGrid >= 1 && sceneGrid % 2 == 1, "NavAgentOptions: sceneGrid must be odd, got ", sceneGrid);
+  WINNAV_CHECK(sceneSpacingM > 0 && std::isfinite(sceneSpacingM), "NavAgentOptions: sceneSpacingM must be > 0, got ",
+               sceneSpacingM);
+  WINNAV_CHECK(mapClasses >= 2, "NavAgentOptions: mapClasses must be >= 2, got ", mapClasses);
+  WINNAV_CHECK(dropout >= 0 && dropout < 1, "NavAgentOptions: dropout must be in [0, 1), got ", dropout);
+  WINNAV_CHECK(featureDropout >= 0 && featureDropout < 1, "NavAgentOptions: featureDropout must be in [0, 1), got ",
+               featureDropout);
+  WINNAV_CHECK(roomPriorEps > 0 && roomPriorEps <= 1, "NavAgentOptions: roomPriorEps must be in (0, 1], got ",
+               roomPriorEps);
+}
+
+NavAgentImpl::NavAgentImpl(const NavAgentOptions& options) : options_(options) {
+  options_.validate();
+  const int64_t h = options_.hidden();
+  const double p = options_.dropout;
+  auto norm = [&] { return torch::nn::LayerNorm(torch::nn::LayerNormOptions({h}).eps(1e-12)); };
+  text_ = register_module("text", TextEncoder(options_.text));
+  featProj_ = register_module("feat_proj", torch::nn::Linear(options_.featureDim, h));
+  angleProj_ = register_module("angle_proj", torch::nn::Linear(4, h));
+  posProj_ = register_module("pos_proj", torch::nn::Linear(3, h));
+  featNorm_ = register_module("feat_norm", norm());
+  angleNorm_ = register_module("angle_norm", norm());
+  posNorm_ = register_module("pos_norm", norm());
+  tokNorm_ = register_module("tok_norm", norm());
+  navType_ = register_module("nav_type", torch::nn::Embedding(5, h));
+  stepEmb_ = register_module("step_emb", torch::nn::Embedding(options_.maxSteps, h));
+  featDrop_ = register_module("feat_drop", torch::nn::Dropout(options_.featureDropout));
+  drop_ = register_module("drop", torch::nn::Dropout(p));
+  for (int64_t i = 0; i < options_.crossLayers; ++i) {
+    layers_.push_back(register_module("cross" + std::to_string(i),
+                                      CrossModalLayer(h, options_.text.heads, options_.text.intermediate, p)));
+  }
+  actionHead_ = register_module("action_head", mlp(h, h, 1, p));
+  critic_ = register_module("critic", mlp(h, h, 1, p));
+  if (usesStp(options_.kind)) {
+    historyCls_ = register_parameter("history_cls", torch::randn({1, 1, h}) * 0.02);
+    historyMapper_ = register_module("history_mapper", mlp(h, h, h, p));
+    targetHead_ = register_module("target_head", mlp(h, h / 2, 1, p));
+  } else {
+    stateInit_ = register_module("state_init", torch::nn::Linear(h, h));
+    stateUpdate_ = register_module("state_update", torch::nn::Linear(2 * h, h));
+  }
+  if (options_.kind == AgentKind::kWinStp) {
+    mapProj_ = register_module("map_proj", torch::nn::Sequential(torch::nn::Linear(options_.sceneMapDim(), h),
+                                                                 torch::nn::LayerNorm(torch::nn::LayerNormOptions({h}))));
+    viewRoomProj_ = register_module(
+        "view_room_proj", torch::nn::Sequential(torch::nn::Linear(options_.viewRoomDim(), h),
+                                                torch::nn::LayerNorm(torch::nn::LayerNormOptions({h}))));
+  }
+}
+
+torch::Tensor NavAgentImpl::scenePositions() const {
+  const int64_t g = options_.sceneGrid;
+  const double s = options_.sceneSpacingM, r = static_cast<double>(g - 1) / 2.0 * s;
+  torch::Tensor pos = torch::zeros({g * g, 3});
+  auto a = pos.accessor<float, 2>();
+  for (int64_t i = 0; i < g; ++i) {
+    for (int64_t j = 0; j < g; ++j) {
+      a[i * g + j][0] = static_cast<float>(-r + static_cast<double>(i) * s);
+      a[i * g + j][1] = static_cast<float>(-r + static_cast<double>(j) * s);
+    }
+  }
+  return pos;
+}
+
+torch::Tensor NavAgentImpl::encodePosition(const torch::Tensor& pos) {
+  // Metres in units of the scene spacing keep the inputs of the linear layer near 1.
+  return posNorm_(posProj_(pos / options_.sceneSpacingM));
+}
+
+NavState NavAgentImpl::start(const torch::Tensor& ids, const torch::Tensor& mask) {
+  NavState s;
+  s.text = text_->forward(ids, mask);
+  s.textMask = mask;
+  const int64_t b = ids.size(0), h = options_.hidden();
+  const torch::Tensor cls = s.text.select(1, 0);
+  if (usesStp(options_.kind)) {
+    s.history = torch::zeros({b, 0, h}, s.text.options());
+    s.historyCls = historyCls_.expand({b, 1, h});
+    s.scene = encodePosition(scenePositions().to(s.text.device())).unsqueeze(0) * cls.unsqueeze(1);
+  } else {
+    s.state = torch::tanh(stateInit_(cls));
+  }
+  return s;
+}
+
+torch::Tensor NavAgentImpl::embedObservation(const NavStepInput& in) {
+  torch::Tensor x = featNorm_(featProj_(featDrop_(in.obsFeat))) + angleNorm_(angleProj_(in.obsAngle)) +
+                    navType_(in.obsType) + encodePosition(in.obsPos);
+  if (options_.kind == AgentKind::kWinStp) x = x + viewRoomProj_->forward(in.viewRoom);
+  return drop_(tokNorm_(x));
+}
+
+NavStepOutput NavAgentImpl::step(const NavStepInput& in, NavState& state) {
+  const int64_t b = state.text.size(0);
+  WINNAV_CHECK(in.obsFeat.defined() && in.obsFeat.dim() == 3, "NavAgent: input 'obsFeat' must be [B, O, D]");
+  const int64_t o = in.obsFeat.size(1);
+  checkShape(in.obsFeat, {b, o, options_.featureDim}, "obsFeat");
+  checkShape(in.obsAngle, {b, o, 4}, "obsAngle");
+  checkShape(in.obsType, {b, o}, "obsType");
+  checkShape(in.obsPos, {b, o, 3}, "obsPos");
+  checkShape(in.obsMask, {b, o}, "obsMask");
+  checkShape(in.obsAction, {b, o}, "obsAction");
+  const torch::Tensor obs = embedObservation(in);
+  NavStepOutput out;
+  const torch::Tensor dev = torch::ones({1}, state.text.options());  // device / dtype carrier
+  if (!usesStp(options_.kind)) {
+    // [state | observation]
+    const torch::Tensor visual = torch::cat({state.state.unsqueeze(1), obs}, 1);
+    const torch::Tensor keyMask = torch::cat({torch::ones({b, 1}, in.obsMask.options()), in.obsMask}, 1);
+    const torch::Tensor selfMask = additiveKeyMask(keyMask, visual.scalar_type()).expand({b, o + 1, o + 1});
+    torch::Tensor t = state.text, v = visual;
+    for (auto& layer : layers_) std::tie(t, v) = layer->forward(t, state.textMask, v, keyMask, selfMask);
+    const torch::Tensor stateOut = v.select(1, 0);
+    const torch::Tensor obsOut = v.narrow(1, 1, o);
+    torch::Tensor logits = actionHead_->forward(obsOut * stateOut.unsqueeze(1)).squeeze(-1);
+    if (options_.kind == AgentKind::kWinVlnBert) {
+      checkShape(in.roomPrior, {b, o}, "roomPrior");
+      logits = logits + torch::log(options_.roomPriorEps + in.roomPrior);
+    }
+    logits = logits.masked_fill(in.obsAction.logical_not(), kMaskedLogit);
+    const torch::Tensor attended = (torch::softmax(logits, 1).unsqueeze(-1) * obsOut).sum(1);
+    state.state = torch::tanh(stateUpdate_(torch::cat({stateOut, attended}, 1)));
+    out.logits = logits;
+    out.value = critic_->forward(stateOut).squeeze(-1);
+    return out;
+  }
+
+  // STP: append this step's history token, then [history CLS | history | observation | scene].
+  const int64_t n = state.history.size(1) + 1, g2 = options_.sceneCells();
+  checkShape(in.histFeat, {b, options_.featureDim}, "histFeat");
+  checkShape(in.histAngle, {b, 4}, "histAngle");
+  checkShape(in.histPos, {b, 3}, "histPos");
+  checkShape(in.step, {b}, "step");
+  checkShape(in.histValid, {b, n}, "histValid");
+  checkShape(in.histAdjacency, {b, n, n}, "histAdjacency");
+  checkShape(in.histAction, {b, n}, "histAction");
+  const torch::Tensor token =
+      drop_(tokNorm_(featNorm_(featProj_(featDrop_(in.histFeat))) + angleNorm_(angleProj_(in.histAngle)) +
+                     stepEmb_(in.step.clamp_max(options_.maxSteps - 1)) + encodePosition(in.histPos) +
+                     navType_(torch::full({b}, static_cast<int64_t>(kTokHistory), in.step.options()))));
+  const torch::Tensor history = torch::cat({state.history, token.unsqueeze(1)}, 1);
+  const torch::Tensor cls = state.text.select(1, 0);
+  torch::Tensor scene = state.scene;
+  if (options_.kind == AgentKind::kWinStp) {
+    checkShape(in.sceneMap, {b, g2, options_.sceneMapDim()}, "sceneMap");
+    checkShape(in.viewRoom, {b, o, options_.viewRoomDim()}, "viewRoom");
+    const torch::Tensor cellPos = encodePosition(scenePositions().to(dev.device())).unsqueeze(0);
+    scene = scene + cellPos * cls.unsqueeze(1) * mapProj_->forward(in.sceneMap);
+  }
+  const torch::Tensor visual = torch::cat({state.historyCls, history, obs, scene}, 1);
+  const torch::Tensor keyMask =
+      torch::cat({torch::ones({b, 1}, in.obsMask.options()), in.histValid, in.obsMask,
+                  torch::ones({b, g2}, in.obsMask.options())},
+                 1);
+  const torch::Tensor selfMask = historyConnectivityMask(keyMask, in.histAdjacency, 1);
+  torch::Tensor t = state.text, v = visual;
+  for (auto& layer : layers_) std::tie(t, v) = layer->forward(t, state.textMask, v, keyMask, selfMask);
+  WINNAV_ASSERT(v.size(1) == 1 + n + o + g2);
+  const torch::Tensor textCls = t.select(1, 0).unsqueeze(1);
+  const torch::Tensor histOut = v.narrow(1, 1, n), obsOut = v.narrow(1, 1 + n, o), sceneOut = v.narrow(1, 1 + n + o, g2);
+  const torch::Tensor candidates = torch::cat({historyMapper_->forward(histOut), obsOut}, 1);
+  torch::Tensor logits = actionHead_->forward(candidates * textCls).squeeze(-1);
+  const torch::Tensor allowed = torch::cat({in.histAction.logical_and(in.histValid), in.obsAction}, 1);
+  out.logits = logits.masked_fill(allowed.logical_not(), kMaskedLogit);
+  out.targetLogits = targetHead_->forward(sceneOut * textCls).squeeze(-1);
+  out.value = critic_->forward(textCls.squeeze(1) * v.select(1, 0)).squeeze(-1);
+  out.historyTokens = n;
+  state.history = histOut;
+  state.historyCls = v.narrow(1, 0, 1);
+  state.scene = sceneOut;
+  return out;
+}
+
+}  // namespace winnav::models

@@ -1,0 +1,189 @@
+// The navigation agents on synthetic tensors: shapes and masks of every token group and output,
+// the global action space of STP, WIN + VLN-BERT's multiplication by the map probability, and
+// WIN + STP's map reaching the decision.
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "winnav/core/Error.h"
+#include "winnav/models/NavAgent.h"
+
+namespace winnav::models {
+namespace {
+
+constexpr int64_t kDim = 12, kB = 2, kCands = 3, kO = 1 + kCands + 36, kTokens = 7;
+
+NavAgentOptions tinyOptions(AgentKind kind) {
+  NavAgentOptions o = NavAgentOptions::small(kind, kDim);
+  o.text.vocabSize = 50;
+  o.text.hidden = 32;
+  o.text.heads = 4;
+  o.text.intermediate = 64;
+  o.text.layers = 1;
+  o.crossLayers = 1;
+  return o;
+}
+
+NavStepInput input(const NavAgentOptions& o, int64_t t) {
+  NavStepInput in;
+  in.obsFeat = torch::rand({kB, kO, kDim});
+  in.obsAngle = torch::rand({kB, kO, 4});
+  in.obsType = torch::full({kB, kO}, static_cast<int64_t>(kTokOther), torch::kInt64);
+  in.obsType.select(1, 0).fill_(static_cast<int64_t>(kTokStop));
+  in.obsType.narrow(1, 1, kCands).fill_(static_cast<int64_t>(kTokCandidate));
+  in.obsPos = torch::randn({kB, kO, 3});
+  in.obsMask = torch::ones({kB, kO}, torch::kBool);
+  in.obsAction = torch::zeros({kB, kO}, torch::kBool);
+  in.obsAction.narrow(1, 0, 1 + kCands).fill_(true);
+  in.obsAction[1][kCands] = false;  // item 1 has one candidate fewer
+  in.obsMask[1][kCands] = false;
+  in.histFeat = torch::rand({kB, kDim});
+  in.histAngle = torch::rand({kB, 4});
+  in.histPos = torch::randn({kB, 3});
+  in.step = torch::full({kB}, t, torch::kInt64);
+  in.histValid = torch::ones({kB, t + 1}, torch::kBool);
+  in.histAdjacency = torch::eye(t + 1, torch::kBool).unsqueeze(0).expand({kB, t + 1, t + 1}).clone();
+  in.histAction = torch::ones({kB, t + 1}, torch::kBool);
+  in.histAction.select(1, t).fill_(false);  // the node the agent stands on
+  in.sceneMap = torch::rand({kB, o.sceneCells(), o.sceneMapDim()});
+  in.viewRoom = torch::rand({kB, kO, o.viewRoomDim()});
+  in.roomPrior = torch::ones({kB, kO});
+  return in;
+}
+
+NavState startState(NavAgent& net) {
+  return net->start(torch::randint(1, 50, {kB, kTokens}, torch::kInt64), torch::ones({kB, kTokens}, torch::kBool));
+}
+
+TEST(NavAgent, ParsesKindsAndRejectsUnknownOnes) {
+  for (const char* name : {"vlnbert", "win-vlnbert", "tdstp", "win-stp"}) {
+    EXPECT_STREQ(agentKindName(parseAgentKind(name)), name);
+  }
+  EXPECT_THROW(parseAgentKind("seq2seq"), Error);
+  EXPECT_TRUE(usesLocality(AgentKind::kWinStp) && usesLocality(AgentKind::kWinVlnBert));
+  EXPECT_FALSE(usesLocality(AgentKind::kTdStp) || usesLocality(AgentKind::kVlnBert));
+  NavAgentOptions bad = tinyOptions(AgentKind::kTdStp);
+  bad.sceneGrid = 4;
+  EXPECT_THROW(bad.validate(), Error);
+}
+
+TEST(NavAgent, ScenePositionsAreTheWorldAlignedGridAroundTheStart) {
+  torch::manual_seed(0);
+  NavAgent net(tinyOptions(AgentKind::kTdStp));
+  const torch::Tensor p = net->scenePositions();
+  ASSERT_EQ(p.sizes(), (c10::IntArrayRef{25, 3}));
+  EXPECT_FLOAT_EQ(p[0][0].item<float>(), -12.0f);
+  EXPECT_FLOAT_EQ(p[0][1].item<float>(), -12.0f);
+  EXPECT_FLOAT_EQ(p[12][0].item<float>(), 0.0f);  // the centre cell is the start
+  EXPECT_FLOAT_EQ(p[13][1].item<float>(), 6.0f);  // index i·G + j: j moves along y
+  EXPECT_FLOAT_EQ(p[24][0].item<float>(), 12.0f);
+}
+
+TEST(NavAgent, StpTokenGroupsGrowWithHistoryAndMaskImpossibleActions) {
+  for (AgentKind kind : {AgentKind::kTdStp, AgentKind::kWinStp}) {
+    torch::manual_seed(1);
+    const NavAgentOptions o = tinyOptions(kind);
+    NavAgent net(o);
+    net->eval();
+    NavState s = startState(net);
+    ASSERT_EQ(s.history.size(1), 0);
+    ASSERT_EQ(s.scene.sizes(), (c10::IntArrayRef{kB, 25, 32}));
+    for (int64_t t = 0; t < 3; ++t) {
+      const NavStepOutput out = net->step(input(o, t), s);
+      EXPECT_EQ(out.historyTokens, t + 1);
+      ASSERT_EQ(out.logits.sizes(), (c10::IntArrayRef{kB, t + 1 + kO}));
+      EXPECT_EQ(out.value.sizes(), (c10::IntArrayRef{kB}));
+      EXPECT_EQ(out.targetLogits.sizes(), (c10::IntArrayRef{kB, 25}));
+      EXPECT_EQ(s.history.sizes(), (c10::IntArrayRef{kB, t + 1, 32}));
+      // The current node, the other views and the missing candidate are impossible actions.
+      EXPECT_EQ(out.logits[0][t].item<double>(), kMaskedLogit);
+      EXPECT_EQ(out.logits[0][t + 1 + 1 + kCands].item<double>(), kMaskedLogit);  // first other view
+      EXPECT_EQ(out.logits[1][t + 1 + kCands].item<double>(), kMaskedLogit);
+      EXPECT_GT(out.logits[0][t + 1].item<double>(), kMaskedLogit / 2);  // stop
+      EXPECT_GT(out.logits[0][t + 1 + kCands].item<double>(), kMaskedLogit / 2);
+      for (int64_t k = 0; k < t; ++k) EXPECT_GT(out.logits[0][k].item<double>(), kMaskedLogit / 2) << k;
+      EXPECT_TRUE(torch::isfinite(out.logits).all().item<bool>());
+    }
+  }
+}
+
+TEST(NavAgent, StpRejectsAHistoryMaskOfTheWrongLength) {
+  torch::manual_seed(1);
+  const NavAgentOptions o = tinyOptions(AgentKind::kTdStp);
+  NavAgent net(o);
+  NavState s = startState(net);
+  NavStepInput in = input(o, 0);
+  in.histValid = torch::ones({kB, 2}, torch::kBool);
+  try {
+    net->step(in, s);
+    FAIL() << "no error";
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find("histValid"), std::string::npos) << e.what();
+  }
+}
+
+TEST(NavAgent, VlnBertScoresObservationSlotsOnlyAndUpdatesItsState) {
+  torch::manual_seed(2);
+  const NavAgentOptions o = tinyOptions(AgentKind::kVlnBert);
+  NavAgent net(o);
+  net->eval();
+  NavState s = startState(net);
+  const torch::Tensor before = s.state.clone();
+  const NavStepOutput out = net->step(input(o, 0), s);
+  EXPECT_EQ(out.historyTokens, 0);
+  ASSERT_EQ(out.logits.sizes(), (c10::IntArrayRef{kB, kO}));
+  EXPECT_FALSE(out.targetLogits.defined());
+  EXPECT_EQ(out.logits[0][1 + kCands].item<double>(), kMaskedLogit);
+  EXPECT_FALSE(torch::allclose(before, s.state));
+}
+
+TEST(NavAgent, WinVlnBertMultipliesActionProbabilitiesByTheMapProbability) {
+  torch::manual_seed(3);
+  const NavAgentOptions o = tinyOptions(AgentKind::kWinVlnBert);
+  NavAgent net(o);
+  net->eval();
+  torch::NoGradGuard noGrad;
+  const torch::Tensor ids = torch::randint(1, 50, {kB, kTokens}, torch::kInt64);
+  const torch::Tensor mask = torch::ones({kB, kTokens}, torch::kBool);
+  torch::manual_seed(4);
+  NavStepInput in = input(o, 0);
+  NavState s1 = net->start(ids, mask);
+  const torch::Tensor plain = net->step(in, s1).logits;
+  in.roomPrior = torch::rand({kB, kO});
+  NavState s2 = net->start(ids, mask);
+  const torch::Tensor weighted = net->step(in, s2).logits;
+  // p'(a) ∝ p(a)·(ε + q(a)): the log-probability ratio of two actions shifts by the log ratio of
+  // their (ε + q).
+  const double eps = o.roomPriorEps;
+  for (int64_t a = 1; a <= kCands; ++a) {
+    const double shift = (weighted[0][a] - weighted[0][0]).item<double>() - (plain[0][a] - plain[0][0]).item<double>();
+    const double expected = std::log(eps + in.roomPrior[0][a].item<double>()) - std::log(eps + in.roomPrior[0][0].item<double>());
+    EXPECT_NEAR(shift, expected, 1e-4) << a;
+  }
+}
+
+TEST(NavAgent, WinStpDecisionDependsOnTheSceneMapAndTdStpHasNone) {
+  for (AgentKind kind : {AgentKind::kWinStp, AgentKind::kTdStp}) {
+    torch::manual_seed(5);
+    const NavAgentOptions o = tinyOptions(kind);
+    NavAgent net(o);
+    net->eval();
+    torch::NoGradGuard noGrad;
+    const torch::Tensor ids = torch::randint(1, 50, {kB, kTokens}, torch::kInt64);
+    const torch::Tensor mask = torch::ones({kB, kTokens}, torch::kBool);
+    NavStepInput in = input(o, 0);
+    NavState s1 = net->start(ids, mask);
+    const torch::Tensor a = net->step(in, s1).logits;
+    in.sceneMap = torch::rand_like(in.sceneMap);
+    NavState s2 = net->start(ids, mask);
+    const torch::Tensor b = net->step(in, s2).logits;
+    if (kind == AgentKind::kWinStp) {
+      EXPECT_FALSE(torch::allclose(a, b)) << "the map does not reach the action logits";
+    } else {
+      EXPECT_TRUE(torch::equal(a, b));
+    }
+  }
+}
+
+}  // namespace
+}  // namespace winnav::models
