@@ -1,11 +1,17 @@
 // `winnav train`, `winnav agent run --run`, `winnav demo` and `winnav bench agent`: the
 // navigation agents from training to the paper's main table.
+#include <fcntl.h>
+#include <spawn.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
 #include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <fstream>
 #include <iostream>
 #include <map>
+#include <thread>
 
 #include <nlohmann/json.hpp>
 
@@ -14,6 +20,7 @@
 #include "winnav/core/Error.h"
 #include "winnav/eval/Evaluator.h"
 #include "winnav/eval/TaskData.h"
+#include "winnav/io/JsonReader.h"
 #include "winnav/models/NavAgent.h"
 #include "winnav/train/AgentTrainer.h"
 #include "winnav/train/LocalityTrainer.h"
@@ -99,6 +106,96 @@ void printResults(const std::vector<ResultRow>& rows, const std::vector<std::str
   }
 }
 
+// One `winnav train` child process of the demo.
+struct TrainJob {
+  std::string label;
+  fs::path run;
+  std::vector<std::string> args;  // after "winnav"
+};
+
+std::string lastLine(const fs::path& file) {
+  std::ifstream in(file);
+  std::string line, last;
+  while (std::getline(in, line)) {
+    if (!line.empty()) last = line;
+  }
+  return last;
+}
+
+// Runs the jobs `parallel` at a time as child processes of this executable (each single-threaded,
+// with its own RNG, so a run is the same whether alone or beside others), output in RUN/train.log,
+// printing the latest progress line of every running job each 30 s. Throws naming the log of
+// the first job that failed.
+void runTrainJobs(const std::vector<TrainJob>& jobs, int32_t parallel) {
+  char self[4096];
+  const ssize_t n = readlink("/proc/self/exe", self, sizeof self - 1);
+  WINNAV_CHECK(n > 0, "demo: cannot find the winnav executable (/proc/self/exe)");
+  self[n] = '\0';
+  struct Running {
+    pid_t pid;
+    size_t job;
+  };
+  std::vector<Running> running;
+  size_t next = 0;
+  auto lastReport = Clock::now();
+  std::string failure;
+  while ((next < jobs.size() && failure.empty()) || !running.empty()) {
+    while (failure.empty() && next < jobs.size() && static_cast<int32_t>(running.size()) < parallel) {
+      const TrainJob& j = jobs[next];
+      fs::create_directories(j.run);
+      const std::string logFile = (j.run / "train.log").string();
+      posix_spawn_file_actions_t fa;
+      posix_spawn_file_actions_init(&fa);
+      posix_spawn_file_actions_addopen(&fa, 1, logFile.c_str(), O_WRONLY | O_CREAT | O_APPEND, 0644);
+      posix_spawn_file_actions_adddup2(&fa, 1, 2);
+      std::vector<std::string> argv{self};
+      argv.insert(argv.end(), j.args.begin(), j.args.end());
+      std::vector<char*> cargv;
+      for (auto& a : argv) cargv.push_back(a.data());
+      cargv.push_back(nullptr);
+      pid_t pid = 0;
+      const int rc = posix_spawn(&pid, self, &fa, nullptr, cargv.data(), environ);
+      posix_spawn_file_actions_destroy(&fa);
+      WINNAV_CHECK(rc == 0, "demo: cannot start ", self, " for ", j.label);
+      std::fprintf(stderr, "  started %s (log: %s)\n", j.label.c_str(), logFile.c_str());
+      running.push_back({pid, next++});
+    }
+    std::this_thread::sleep_for(std::chrono::milliseconds(500));
+    for (size_t k = 0; k < running.size();) {
+      int status = 0;
+      if (waitpid(running[k].pid, &status, WNOHANG) == running[k].pid) {
+        const TrainJob& j = jobs[running[k].job];
+        const bool ok = WIFEXITED(status) && WEXITSTATUS(status) == 0;
+        std::fprintf(stderr, "  %s %s\n", ok ? "finished" : "FAILED", j.label.c_str());
+        if (!ok && failure.empty()) {
+          failure = j.label + " failed: " + lastLine(j.run / "train.log") + " (log: " + (j.run / "train.log").string() + ")";
+        }
+        running.erase(running.begin() + static_cast<std::ptrdiff_t>(k));
+      } else {
+        ++k;
+      }
+    }
+    if (secondsSince(lastReport) > 30) {
+      lastReport = Clock::now();
+      for (const Running& r : running) {
+        std::fprintf(stderr, "  %-22s %s\n", jobs[r.job].label.c_str(), lastLine(jobs[r.job].run / "train.log").c_str());
+      }
+    }
+  }
+  WINNAV_CHECK(failure.empty(), "demo: ", failure);
+}
+
+train::AgentScores scoresFromJson(const io::Json& j, const std::string& file) {
+  const io::JsonWhere where(file);
+  train::AgentScores s;
+  s.split = io::asString(io::requireField(j, "split", where), where.field("split"));
+  s.episodes = io::asInt(io::requireField(j, "episodes", where), where.field("episodes"));
+  for (const std::string& m : {"tl", "ne", "sr", "osr", "spl", "ndtw", "sdtw", "cls"}) {
+    s.summary.emplace_back(m, io::asFiniteNumber(io::requireField(j, m, where), where.field(m)));
+  }
+  return s;
+}
+
 }  // namespace
 
 void trainAgent(const TrainOptions& o) {
@@ -117,7 +214,9 @@ void trainAgent(const TrainOptions& o) {
   if (o.batchSize > 0) c.batchSize = o.batchSize;
   if (o.ilWeight >= 0) c.ilWeight = o.ilWeight;
   if (o.rlWeight >= 0) c.rlWeight = o.rlWeight;
+  if (o.historyTeacherWeight >= 0) c.historyTeacherWeight = o.historyTeacherWeight;
   if (o.lr > 0) c.lr = o.lr;
+  if (o.featureDropout >= 0) c.featureDropout = o.featureDropout;
   c.maxTrainEpisodes = o.maxTrainEpisodes;
   c.maxEvalEpisodes = o.maxEvalEpisodes;
   c.seed = o.seed;
@@ -167,14 +266,14 @@ void demo(const DemoOptions& o) {
     knowledgeBuild(k);
   }
   const fs::path locality = out / "runs" / "locality";
-  if (fs::exists(locality / "best.pt") && fs::exists(locality / "last.json")) {
-    stage("locality predictor: reusing " + locality.string());
-  } else {
-    stage("locality predictor: training (5x5, 0.5 m) -> " + locality.string());
+  {
+    const bool resume = fs::exists(locality / "last.json");  // an earlier demo's run, finished or not
+    stage(std::string("locality predictor: ") + (resume ? "resuming" : "training") + " (5x5, 0.5 m) -> " +
+          locality.string());
     train::LocalityTrainConfig lc;
     lc.epochs = procedural ? 4 : 3;
     lc.seed = o.seed;
-    train::trainLocalityPredictor(root, features, locality, lc, false, log);
+    train::trainLocalityPredictor(root, features, locality, lc, resume, log);
   }
   struct AgentSpec {
     std::string agent, map, label;
@@ -188,29 +287,41 @@ void demo(const DemoOptions& o) {
   rows.push_back({"random walk", {}});
   for (const auto& s : specs) rows.push_back({s.label, {}});
   io::Json runs = io::Json::array();
+  std::vector<TrainJob> jobs;
+  const int32_t iterations = o.iterations > 0 ? o.iterations : (procedural ? 400 : 1500);
   for (int32_t k = 0; k < o.seeds; ++k) {
     const uint64_t seed = o.seed + static_cast<uint64_t>(k);
     for (const std::string split : {"val_seen", "val_unseen"}) rows[0].add(scoreRandom(root, split, seed));
+    for (const AgentSpec& s : specs) {
+      const fs::path run = out / "runs" / (s.agent + (s.map == "predicted" ? "" : "-" + s.map)) / ("seed" + std::to_string(seed));
+      if (fs::exists(run / "report.json")) continue;  // finished earlier
+      TrainJob j{s.label + " seed " + std::to_string(seed), run,
+                 {"train", "--data", root, "--features", features.string(), "--agent", s.agent, "--map", s.map,
+                  "--locality", locality.string(), "--seed", std::to_string(seed), "--iterations",
+                  std::to_string(iterations), "--validate-every", std::to_string(std::max(1, iterations / 2)), "--out",
+                  run.string()}};
+      if (fs::exists(run / "last.json")) j.args.push_back("--resume");
+      jobs.push_back(j);
+    }
+  }
+  const int32_t parallel = o.jobs > 0 ? o.jobs
+                                      : std::clamp(static_cast<int32_t>(std::thread::hardware_concurrency()), 1, 5);
+  stage("agents: " + std::to_string(jobs.size()) + " training runs of " + std::to_string(iterations) +
+        " iterations, " + std::to_string(parallel) + " at a time");
+  runTrainJobs(jobs, parallel);
+  for (int32_t k = 0; k < o.seeds; ++k) {
+    const uint64_t seed = o.seed + static_cast<uint64_t>(k);
     for (size_t i = 0; i < specs.size(); ++i) {
       const AgentSpec& s = specs[i];
       const fs::path run = out / "runs" / (s.agent + (s.map == "predicted" ? "" : "-" + s.map)) / ("seed" + std::to_string(seed));
-      stage("agent " + s.label + ", seed " + std::to_string(seed) + " -> " + run.string());
-      train::AgentTrainConfig c;
-      c.agent = s.agent;
-      c.map = s.map;
-      c.features = features;
-      c.locality = locality;
-      c.seed = seed;
-      c.iterations = o.iterations > 0 ? o.iterations : (procedural ? 600 : 1500);
-      c.validateEvery = std::max(1, c.iterations / 4);
-      if (!procedural) c.maxEvalEpisodes = 0;
-      const bool resume = fs::exists(run / "last.json");
-      const train::AgentTrainReport r = train::trainAgent(root, run, c, resume, log);
-      rows[i + 1].add(r.valSeen);
-      rows[i + 1].add(r.valUnseen);
-      runs.push_back({{"agent", s.agent}, {"map", s.map}, {"seed", seed}, {"run", run.string()},
-                      {"best_iteration", r.bestIteration}, {"val_seen", r.valSeen.toJson()},
-                      {"val_unseen", r.valUnseen.toJson()}, {"seconds", r.seconds}});
+      const fs::path file = run / "report.json";
+      const io::Json r = io::readJsonFile(file);
+      const io::JsonWhere where(file.string());
+      const train::AgentScores seen = scoresFromJson(io::requireField(r, "val_seen", where), file.string());
+      const train::AgentScores unseen = scoresFromJson(io::requireField(r, "val_unseen", where), file.string());
+      rows[i + 1].add(seen);
+      rows[i + 1].add(unseen);
+      runs.push_back({{"agent", s.agent}, {"map", s.map}, {"seed", seed}, {"run", run.string()}, {"report", r}});
     }
   }
   std::ofstream md(out / "results.md");

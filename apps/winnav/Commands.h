@@ -182,7 +182,7 @@ struct TrainOptions {
   std::string data, features, agent = "tdstp", map = "predicted", profile = "small", device = "cpu", out,
       locality, vocab, textWeights;
   int32_t iterations = 0, validateEvery = 0, batchSize = 0, maxTrainEpisodes = 0, maxEvalEpisodes = 0;
-  double ilWeight = -1, rlWeight = -1, lr = 0;  ///< < 0 / 0: the trainer's default
+  double ilWeight = -1, rlWeight = -1, historyTeacherWeight = -1, lr = 0, featureDropout = -1;  ///< < 0 / 0: the trainer's default
   uint64_t seed = 0;
   bool resume = false;
 };
@@ -194,6 +194,7 @@ struct DemoOptions {
   std::string out = "build/demo";
   int32_t iterations = 0;        ///< per agent; 0: the demo's default
   int32_t seeds = 1;
+  int32_t jobs = 0;              ///< training runs at a time; 0: the number of cores (at most 5)
   uint64_t seed = 0;
 };
 /// The main job: world, features, knowledge, predictor, the four agents, one results table.

@@ -235,7 +235,11 @@ int main(int argc, char** argv) {
   trainCmd->add_option("--batch", tr.batchSize, "instructions per iteration")->check(CLI::PositiveNumber);
   trainCmd->add_option("--il-weight", tr.ilWeight, "lambda_IL")->check(CLI::NonNegativeNumber);
   trainCmd->add_option("--rl-weight", tr.rlWeight, "weight of the A2C pass (0: imitation only)")->check(CLI::NonNegativeNumber);
+  trainCmd->add_option("--teacher-weight", tr.historyTeacherWeight,
+                       "history-teacher loss on sampled rollouts (with --il-weight 0: student forcing)")
+      ->check(CLI::NonNegativeNumber);
   trainCmd->add_option("--lr", tr.lr, "AdamW learning rate")->check(CLI::PositiveNumber);
+  trainCmd->add_option("--feature-dropout", tr.featureDropout, "dropout on the view features")->check(CLI::Range(0.0, 0.95));
   trainCmd->add_option("--max-train", tr.maxTrainEpisodes, "use the first N train instructions")->check(CLI::NonNegativeNumber);
   trainCmd->add_option("--max-eval", tr.maxEvalEpisodes, "validate on the first N instructions")->check(CLI::NonNegativeNumber);
   trainCmd->add_option("--vocab", tr.vocab, "WordPiece vocabulary (default: bert-base-uncased)");
@@ -253,6 +257,7 @@ int main(int argc, char** argv) {
   demoCmd->add_option("--iterations", dm.iterations, "training iterations per agent")->check(CLI::PositiveNumber);
   demoCmd->add_option("--seeds", dm.seeds, "seeds per agent (mean +- std)")->check(CLI::Range(1, 10));
   demoCmd->add_option("--seed", dm.seed, "first seed")->check(CLI::NonNegativeNumber);
+  demoCmd->add_option("--jobs", dm.jobs, "training runs at a time (default: the number of cores)")->check(CLI::Range(1, 64));
   demoCmd->callback([&] { demo(dm); });
 
   auto* bench = app.add_subcommand("bench", "Benchmarks against reference implementations");

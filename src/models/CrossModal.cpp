@@ -39,12 +39,14 @@ std::pair<torch::Tensor, torch::Tensor> CrossModalLayerImpl::forward(const torch
                                                                      const torch::Tensor& textMask,
                                                                      const torch::Tensor& visual,
                                                                      const torch::Tensor& visualKeyMask,
-                                                                     const torch::Tensor& visualSelfMask) {
+                                                                     const torch::Tensor& visualSelfMask,
+                                                                     bool updateText) {
   WINNAV_CHECK(visualSelfMask.dim() == 3 && visualSelfMask.size(1) == visual.size(1) &&
                    visualSelfMask.size(2) == visual.size(1),
                "CrossModalLayer: visualSelfMask must be [B, Lv, Lv]");
   // Both directions from the layer's inputs, through the one shared module.
   const torch::Tensor v = cross_(visual, text, additiveKeyMask(textMask, visual.scalar_type()));
+  if (!updateText) return {text, visualSelf_(v, visualSelfMask)};
   const torch::Tensor t = cross_(text, visual, additiveKeyMask(visualKeyMask, text.scalar_type()));
   return {textSelf_(t, textMask), visualSelf_(v, visualSelfMask)};
 }

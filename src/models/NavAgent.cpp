@@ -188,7 +188,8 @@ NavStepOutput NavAgentImpl::step(const NavStepInput& in, NavState& state) {
     const torch::Tensor keyMask = torch::cat({torch::ones({b, 1}, in.obsMask.options()), in.obsMask}, 1);
     const torch::Tensor selfMask = additiveKeyMask(keyMask, visual.scalar_type()).expand({b, o + 1, o + 1});
     torch::Tensor t = state.text, v = visual;
-    for (auto& layer : layers_) std::tie(t, v) = layer->forward(t, state.textMask, v, keyMask, selfMask);
+    // Recurrent VLN-BERT: the instruction is keys and values only; the state token carries it.
+    for (auto& layer : layers_) std::tie(t, v) = layer->forward(t, state.textMask, v, keyMask, selfMask, false);
     const torch::Tensor stateOut = v.select(1, 0);
     const torch::Tensor obsOut = v.narrow(1, 1, o);
     torch::Tensor logits = actionHead_->forward(obsOut * stateOut.unsqueeze(1)).squeeze(-1);

@@ -537,7 +537,9 @@ RolloutResult Rollout::run() {
     }
     const models::NavStepOutput out = net_->step(in, state_);
     const int64_t n = out.historyTokens, a = out.logits.size(1);
-    // Anti-oscillation penalty of the global action space (STP).
+    // Anti-oscillation penalty of the global action space (STP). It shapes what is chosen;
+    // the imitation losses read the unpenalised logits, so that a teacher target the penalty
+    // pushes to −100 does not dominate the loss (a pitfall of the reference code).
     torch::Tensor logits = out.logits;
     if (stp_) {
       torch::Tensor penalty = torch::zeros({b_, a});
@@ -571,7 +573,7 @@ RolloutResult Rollout::run() {
     const torch::Tensor teacherDev = teacher.to(c_.device);
     if (train && mode_ == Mode::kTeacher) {
       il = il + torch::nn::functional::cross_entropy(
-                    logits, teacherDev, torch::nn::functional::CrossEntropyFuncOptions().ignore_index(kIgnore).reduction(torch::kSum)) /
+                    out.logits, teacherDev, torch::nn::functional::CrossEntropyFuncOptions().ignore_index(kIgnore).reduction(torch::kSum)) /
                     b_;
     }
     if (train && stp_) {
@@ -595,7 +597,7 @@ RolloutResult Rollout::run() {
       entropies.push_back(-(logp.exp() * logp).sum(1));
       values.push_back(out.value);
       masks.push_back(activeRow);
-      if (stp_ && cfg.historyTeacherWeight > 0) {
+      if (cfg.historyTeacherWeight > 0) {
         // History teacher: the allowed action whose node is nearest the goal (stop on ties).
         torch::Tensor ht = torch::full({b_}, kIgnore, torch::kInt64);
         const torch::Tensor allowed = (out.logits > models::kMaskedLogit / 2).to(torch::kCPU);
@@ -620,7 +622,7 @@ RolloutResult Rollout::run() {
           ht[b] = best;
         }
         history = history + torch::nn::functional::cross_entropy(
-                                logits, ht.to(c_.device),
+                                out.logits, ht.to(c_.device),
                                 torch::nn::functional::CrossEntropyFuncOptions().ignore_index(kIgnore).reduction(torch::kSum)) /
                                 b_;
       }
@@ -839,7 +841,8 @@ void AgentTrainConfig::validate() const {
                                                                            {"targetWeight", targetWeight}}) {
     WINNAV_CHECK(v >= 0 && std::isfinite(v), "train: ", name, " must be >= 0, got ", v);
   }
-  WINNAV_CHECK(ilWeight > 0 || rlWeight > 0, "train: ilWeight and rlWeight are both 0: nothing to learn from");
+  WINNAV_CHECK(ilWeight > 0 || rlWeight > 0 || historyTeacherWeight > 0,
+               "train: ilWeight, rlWeight and historyTeacherWeight are all 0: nothing to learn from");
   WINNAV_CHECK(gamma >= 0 && gamma <= 1, "train: gamma must be in [0, 1], got ", gamma);
   WINNAV_CHECK(dropout >= 0 && dropout < 1 && featureDropout >= 0 && featureDropout < 1,
                "train: dropout and featureDropout must be in [0, 1)");
@@ -997,13 +1000,13 @@ AgentTrainReport trainAgent(const fs::path& root, const fs::path& runDir, const 
     net->train();
     optimizer.zero_grad();
     double loss = 0, success = 0;
-    {
+    if (config.ilWeight > 0) {
       Rollout r(c, net, train, batch, Mode::kTeacher, Rng::forItem(config.seed + 1, static_cast<uint64_t>(it)).engine()());
       RolloutResult res = r.run();
       res.loss.backward();
       loss += res.loss.item<double>();
     }
-    if (config.rlWeight > 0) {
+    if (config.rlWeight > 0 || config.ilWeight == 0) {
       Rollout r(c, net, train, batch, Mode::kSample, Rng::forItem(config.seed + 2, static_cast<uint64_t>(it)).engine()());
       RolloutResult res = r.run();
       res.loss.backward();
@@ -1021,8 +1024,8 @@ AgentTrainReport trainAgent(const fs::path& root, const fs::path& runDir, const 
       std::snprintf(buf, sizeof buf, "%s iter %d/%d  loss %.3f  train SR %s  %.2f it/s",
                     progressBar(static_cast<double>(it) / config.iterations).c_str(), it, config.iterations,
                     lossSum / window,
-                    config.rlWeight > 0 ? (std::to_string(static_cast<int>(100 * successSum / window)) + "%").c_str()
-                                        : "(IL only)",
+                    (config.rlWeight > 0 || config.ilWeight == 0) ? (std::to_string(static_cast<int>(100 * successSum / window)) + "%").c_str()
+                                        : "(teacher forcing only)",
                     window / std::max(1e-9, secondsSince(tWindow)));
       progress(buf);
     }
@@ -1067,6 +1070,12 @@ AgentTrainReport trainAgent(const fs::path& root, const fs::path& runDir, const 
   report.valSeen = scoreSplit(c, best, valSeen);
   report.valUnseen = scoreSplit(c, best, valUnseen);
   report.seconds = secondsSince(t0);
+  atomicWriteText(runDir / "report.json", io::Json{{"best_iteration", report.bestIteration},
+                                                   {"val_seen", report.valSeen.toJson()},
+                                                   {"val_unseen", report.valUnseen.toJson()},
+                                                   {"seconds", report.seconds}}
+                                                  .dump(1) +
+                                              "\n");
   return report;
 }
 

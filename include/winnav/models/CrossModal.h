@@ -31,10 +31,12 @@ class CrossModalLayerImpl : public torch::nn::Module {
   CrossModalLayerImpl(int64_t hidden, int64_t heads, int64_t intermediate, double dropout, double eps = 1e-12);
   /// text [B, Lt, H] with textMask [B, Lt] bool; visual [B, Lv, H] with visualKeyMask [B, Lv]
   /// bool (padding) and visualSelfMask, an additive [B, Lv, Lv] mask for the visual
-  /// self-attention (e.g. historyConnectivityMask). Returns (text, visual).
+  /// self-attention (e.g. historyConnectivityMask). Returns (text, visual). With updateText
+  /// false the text only serves as keys and values (Recurrent VLN-BERT) and is returned as is,
+  /// which halves the cost of a step.
   std::pair<torch::Tensor, torch::Tensor> forward(const torch::Tensor& text, const torch::Tensor& textMask,
                                                   const torch::Tensor& visual, const torch::Tensor& visualKeyMask,
-                                                  const torch::Tensor& visualSelfMask);
+                                                  const torch::Tensor& visualSelfMask, bool updateText = true);
 
  private:
   CrossAttention cross_{nullptr};

@@ -8,16 +8,19 @@
 ///  - a sampled pass (when rlWeight > 0): A2C with γ, the TD-STP step reward
 ///    (eval/Reward.h, unchanged distance handled), critic loss 0.5·(R − V)², an entropy
 ///    bonus, returns bootstrapped from the critic for episodes cut by maxActions; STP agents
-///    add the history-teacher loss (cross-entropy toward the allowed action whose node is
-///    nearest the goal, stop where the agent stands nearest);
+///    and every agent add the history-teacher loss (cross-entropy toward the allowed action
+///    whose node is nearest the goal, stop where the agent stands nearest);
 ///  - STP agents: the target-cell loss (the scene cell nearest the goal) in both passes.
+/// ilWeight 0 skips the teacher-forcing pass: the sampled pass's history-teacher loss is then
+/// the imitation signal (student forcing, Anderson et al.'s better-generalising variant).
 /// AdamW, gradient clipping, dropout and feature dropout in the model. Every `validateEvery`
 /// iterations the model runs greedily on val_seen and val_unseen; best.pt is the model of
 /// the best val_unseen SPL (ties: the earlier), the selection rule recorded in config.json.
 ///
 /// A run folder holds config.json, log.jsonl (one line per validation), last.pt,
 /// last.optim.pt, last.json (iteration, best SPL; written atomically, last.json last) and
-/// best.pt. All randomness of iteration i (batch order, dropout, sampling) derives from
+/// best.pt; at the end report.json (best iteration and the scores of best.pt on both
+/// validation splits). All randomness of iteration i (batch order, dropout, sampling) derives from
 /// (seed, i), so the checkpoint's iteration is the whole RNG state and a resumed run repeats
 /// an uninterrupted one exactly.
 ///
