@@ -190,7 +190,7 @@ train::AgentScores scoresFromJson(const io::Json& j, const std::string& file) {
   train::AgentScores s;
   s.split = io::asString(io::requireField(j, "split", where), where.field("split"));
   s.episodes = io::asInt(io::requireField(j, "episodes", where), where.field("episodes"));
-  for (const std::string& m : {"tl", "ne", "sr", "osr", "spl", "ndtw", "sdtw", "cls"}) {
+  for (const char* m : {"tl", "ne", "sr", "osr", "spl", "ndtw", "sdtw", "cls"}) {
     s.summary.emplace_back(m, io::asFiniteNumber(io::requireField(j, m, where), where.field(m)));
   }
   return s;
@@ -210,12 +210,14 @@ void trainAgent(const TrainOptions& o) {
   c.vocab = o.vocab;
   c.textWeights = o.textWeights;
   if (o.iterations > 0) c.iterations = o.iterations;
+  if (o.resume && o.iterations == 0) c.iterations = 1;  // keep the run's own count
   if (o.validateEvery > 0) c.validateEvery = o.validateEvery;
   if (o.batchSize > 0) c.batchSize = o.batchSize;
   if (o.ilWeight >= 0) c.ilWeight = o.ilWeight;
   if (o.rlWeight >= 0) c.rlWeight = o.rlWeight;
   if (o.historyTeacherWeight >= 0) c.historyTeacherWeight = o.historyTeacherWeight;
   if (o.lr > 0) c.lr = o.lr;
+  if (o.warmup >= 0) c.warmup = o.warmup;
   if (o.featureDropout >= 0) c.featureDropout = o.featureDropout;
   c.maxTrainEpisodes = o.maxTrainEpisodes;
   c.maxEvalEpisodes = o.maxEvalEpisodes;
@@ -288,11 +290,13 @@ void demo(const DemoOptions& o) {
   for (const auto& s : specs) rows.push_back({s.label, {}});
   io::Json runs = io::Json::array();
   std::vector<TrainJob> jobs;
-  const int32_t iterations = o.iterations > 0 ? o.iterations : (procedural ? 400 : 1500);
+  const int32_t iterations = o.iterations > 0 ? o.iterations : (procedural ? 600 : 1500);
   for (int32_t k = 0; k < o.seeds; ++k) {
     const uint64_t seed = o.seed + static_cast<uint64_t>(k);
     for (const std::string split : {"val_seen", "val_unseen"}) rows[0].add(scoreRandom(root, split, seed));
-    for (const AgentSpec& s : specs) {
+    // The slowest (STP) runs first, so the short ones fill the cores at the end.
+    for (const size_t i : {size_t{3}, size_t{4}, size_t{2}, size_t{0}, size_t{1}}) {
+      const AgentSpec& s = specs[i];
       const fs::path run = out / "runs" / (s.agent + (s.map == "predicted" ? "" : "-" + s.map)) / ("seed" + std::to_string(seed));
       if (fs::exists(run / "report.json")) continue;  // finished earlier
       TrainJob j{s.label + " seed " + std::to_string(seed), run,

@@ -181,7 +181,7 @@ void tokenize(const TokenizeOptions& o);
 struct TrainOptions {
   std::string data, features, agent = "tdstp", map = "predicted", profile = "small", device = "cpu", out,
       locality, vocab, textWeights;
-  int32_t iterations = 0, validateEvery = 0, batchSize = 0, maxTrainEpisodes = 0, maxEvalEpisodes = 0;
+  int32_t iterations = 0, validateEvery = 0, batchSize = 0, maxTrainEpisodes = 0, maxEvalEpisodes = 0, warmup = -1;
   double ilWeight = -1, rlWeight = -1, historyTeacherWeight = -1, lr = 0, featureDropout = -1;  ///< < 0 / 0: the trainer's default
   uint64_t seed = 0;
   bool resume = false;

@@ -239,6 +239,7 @@ int main(int argc, char** argv) {
                        "history-teacher loss on sampled rollouts (with --il-weight 0: student forcing)")
       ->check(CLI::NonNegativeNumber);
   trainCmd->add_option("--lr", tr.lr, "AdamW learning rate")->check(CLI::PositiveNumber);
+  trainCmd->add_option("--warmup", tr.warmup, "iterations of linear learning-rate warm-up")->check(CLI::NonNegativeNumber);
   trainCmd->add_option("--feature-dropout", tr.featureDropout, "dropout on the view features")->check(CLI::Range(0.0, 0.95));
   trainCmd->add_option("--max-train", tr.maxTrainEpisodes, "use the first N train instructions")->check(CLI::NonNegativeNumber);
   trainCmd->add_option("--max-eval", tr.maxEvalEpisodes, "validate on the first N instructions")->check(CLI::NonNegativeNumber);

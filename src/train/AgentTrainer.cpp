@@ -833,6 +833,7 @@ void AgentTrainConfig::validate() const {
   WINNAV_CHECK(maxInstrTokens >= 2 && maxInstrTokens <= 512, "train: maxInstrTokens must be in 2..512, got ",
                maxInstrTokens);
   WINNAV_CHECK(lr > 0 && std::isfinite(lr), "train: lr must be > 0, got ", lr);
+  WINNAV_CHECK(warmup >= 0, "train: warmup must be >= 0, got ", warmup);
   WINNAV_CHECK(weightDecay >= 0 && gradClip > 0, "train: weightDecay must be >= 0 and gradClip > 0");
   for (const auto& [name, v] : std::vector<std::pair<const char*, double>>{{"ilWeight", ilWeight},
                                                                            {"rlWeight", rlWeight},
@@ -865,6 +866,7 @@ io::Json AgentTrainConfig::toJson() const {
                   {"maxActions", maxActions},
                   {"maxInstrTokens", maxInstrTokens},
                   {"lr", lr},
+                  {"warmup", warmup},
                   {"weightDecay", weightDecay},
                   {"gradClip", gradClip},
                   {"ilWeight", ilWeight},
@@ -902,6 +904,7 @@ AgentTrainConfig AgentTrainConfig::fromJson(const io::Json& j, const std::string
   c.maxActions = static_cast<int32_t>(integer("maxActions"));
   c.maxInstrTokens = static_cast<int32_t>(integer("maxInstrTokens"));
   c.lr = number("lr");
+  c.warmup = static_cast<int32_t>(integer("warmup"));
   c.weightDecay = number("weightDecay");
   c.gradClip = number("gradClip");
   c.ilWeight = number("ilWeight");
@@ -998,6 +1001,8 @@ AgentTrainReport trainAgent(const fs::path& root, const fs::path& runDir, const 
     torch::manual_seed(config.seed * 1000003ull + static_cast<uint64_t>(it));
     const std::vector<size_t> batch = batchFor(it);
     net->train();
+    const double lrNow = config.warmup > 0 ? config.lr * std::min(1.0, static_cast<double>(it) / config.warmup) : config.lr;
+    for (auto& group : optimizer.param_groups()) static_cast<torch::optim::AdamWOptions&>(group.options()).lr(lrNow);
     optimizer.zero_grad();
     double loss = 0, success = 0;
     if (config.ilWeight > 0) {

@@ -32,7 +32,8 @@ for cmd in "" "sim" "sim inspect" "agent" "agent run" "eval" "baselines" "bench"
            "bench world" "bench features" "world" "world generate" "world render" "world plan" "world stats" \
            "world calibrate" "features" "features build" "features train-cnn" "features eval-cnn" "features info" "features convert" \
            "knowledge" "knowledge build" "knowledge adjacency" "knowledge map" "knowledge score" \
-           "locality" "locality train" "locality eval" "locality show" "bench locality" "tokenize"; do
+           "locality" "locality train" "locality eval" "locality show" "bench locality" "tokenize" \
+           "train" "demo" "bench agent"; do
   # shellcheck disable=SC2086
   check "--help for '$cmd'" "$W" $cmd --help >/dev/null
 done
@@ -106,6 +107,17 @@ check "locality train bad grids" one_error_line "odd grid" "$W" locality train -
 check "locality train missing features" one_error_line "nope.hdf5" "$W" locality train --data "$T/world" --features nope --out "$T/x"
 check "locality eval without a run" one_error_line "config.json" "$W" locality eval --data "$T/world" --run "$T/none"
 check "bench locality" bash -c "'$W' bench locality --grid 3 | grep -q 'batch 32'"
+
+# A navigation agent: two training iterations, its submission, the official metrics, bad input.
+printf '[PAD]\n[UNK]\n[CLS]\n[SEP]\nwalk\nthe\n' > "$T/agentvocab.txt"
+check "train tdstp" bash -c "'$W' train --data '$T/world' --features sem --agent tdstp --iterations 2 --validate-every 2 --max-eval 6 --vocab '$T/agentvocab.txt' --out '$T/agent' > '$T/train.txt' 2>&1 && grep -q 'best model' '$T/train.txt' && test -s '$T/agent/report.json' -a -s '$T/agent/last.optim.pt'"
+check "agent run --run" bash -c "'$W' agent run --run '$T/agent' --data '$T/world' --split val_seen --out '$T/agent.json' 2>/dev/null && test -s '$T/agent.json'"
+check "eval of a trained agent" bash -c "'$W' eval --data '$T/world' --split val_seen --preds '$T/agent.json' --json > '$T/agent_eval.json'"
+check "eval keys of a trained agent" json_keys "$T/agent_eval.json" tl ne sr osr spl ndtw sdtw cls
+check "train --resume past the end" bash -c "'$W' train --data '$T/world' --out '$T/agent' --resume > /dev/null 2>&1"
+check "train win-stp without a predictor" one_error_line "--locality" "$W" train --data "$T/world" --features sem --agent win-stp --vocab "$T/agentvocab.txt" --out "$T/x"
+check "train missing features" one_error_line "nope.hdf5" "$W" train --data "$T/world" --features nope --vocab "$T/agentvocab.txt" --out "$T/x"
+check "agent run without a run" one_error_line "config.json" "$W" agent run --run "$T/none" --data "$T/world" --split val_seen --out "$T/x.json"
 
 # The tokenizer on a toy vocabulary: one instruction, standard input, a missing vocabulary.
 printf '[PAD]\n[UNK]\n[CLS]\n[SEP]\nwalk\n##ing\n' > "$T/vocab.txt"

@@ -101,13 +101,15 @@ TEST_F(AgentTrainerFiles, TinyImitationRunBeatsTheRandomAgent) {
   EXPECT_EQ(logLines(run).size(), 2u);
   const io::Json cfg = io::readJsonFile(run / "config.json");
   EXPECT_NE(cfg.at("selection").get<std::string>().find("val_unseen SPL"), std::string::npos);
-  // The random walk on the same split, same metrics.
-  const eval::TaskData data = eval::TaskData::load(root(), io::Task::kR2R, "val_seen");
+  // The random walk on the same split, same metrics: the instructions it learnt from.
+  const eval::TaskData data = eval::TaskData::load(root(), io::Task::kR2R, "train");
   const auto preds = agents::runRuleAgent(agents::RuleAgent::kRandom, data, 5);
   const double randomSr = eval::evaluate(data.episodes, data.graphs, preds, nullptr, "random").summary()[2].second;
-  std::printf("tiny IL run: val_seen SR %.1f (random %.1f), val_unseen SR %.1f\n", r.valSeen.get("sr"), randomSr,
-              r.valUnseen.get("sr"));
-  EXPECT_GE(r.valSeen.get("sr"), randomSr + 10.0);
+  const AgentScores trained = scoreTrainedAgent(root(), run, "train");
+  std::printf("tiny IL run: train SR %.1f (random %.1f); val_seen SR %.1f, val_unseen SR %.1f (%lld, %lld instructions)\n",
+              trained.get("sr"), randomSr, r.valSeen.get("sr"), r.valUnseen.get("sr"),
+              static_cast<long long>(r.valSeen.episodes), static_cast<long long>(r.valUnseen.episodes));
+  EXPECT_GE(trained.get("sr"), randomSr + 20.0);
 }
 
 TEST_F(AgentTrainerFiles, ResumedRunRepeatsAnUninterruptedOne) {

@@ -55,6 +55,7 @@ struct AgentTrainConfig {
   int32_t maxActions = 15;
   int32_t maxInstrTokens = 80;
   double lr = 3e-4;
+  int32_t warmup = 0;                 ///< iterations of linear learning-rate warm-up
   double weightDecay = 0.01;
   double gradClip = 40.0;
   double ilWeight = 1.0;              ///< λ_IL
