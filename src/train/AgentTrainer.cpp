@@ -9,6 +9,7 @@
 #include <numeric>
 #include <optional>
 
+#include "RunFiles.h"
 #include "Threads.h"
 #include "LocalityIo.h"
 #include "winnav/agents/ExploredGraph.h"
@@ -31,8 +32,10 @@ namespace fs = std::filesystem;
 
 namespace {
 
-using Clock = std::chrono::steady_clock;
-double secondsSince(Clock::time_point t0) { return std::chrono::duration<double>(Clock::now() - t0).count(); }
+using detail::atomicTorchSave;
+using detail::atomicWriteText;
+using detail::Clock;
+using detail::secondsSince;
 
 constexpr int32_t kViews = features::kNumViews, kHorizonFirst = 12, kHorizonViews = 12;
 constexpr double kStepRad = 2.0 * M_PI / kHorizonViews;
@@ -57,22 +60,6 @@ int32_t headingIndex(double rad) {
 
 double wrapAngle(double a) { return std::atan2(std::sin(a), std::cos(a)); }
 
-void atomicWriteText(const fs::path& file, const std::string& text) {
-  const fs::path tmp = file.string() + ".tmp";
-  {
-    std::ofstream out(tmp, std::ios::binary);
-    out << text;
-    WINNAV_CHECK(out.good(), tmp.string(), ": cannot write");
-  }
-  fs::rename(tmp, file);
-}
-
-template <typename T>
-void atomicTorchSave(const T& object, const fs::path& file) {
-  const fs::path tmp = file.string() + ".tmp";
-  torch::save(object, tmp.string());
-  fs::rename(tmp, file);
-}
 
 // One split with what the rollouts need per instruction.
 struct SplitData {

@@ -9,6 +9,7 @@
 #include <numeric>
 #include <set>
 
+#include "RunFiles.h"
 #include "Threads.h"
 #include "winnav/core/Error.h"
 #include "winnav/core/Rng.h"
@@ -34,8 +35,10 @@ constexpr int64_t kNumClasses = knowledge::kNumRoomTypes + 1;
 constexpr int64_t kIgnore = -100;
 constexpr double kStepRad = 2.0 * M_PI / kHorizonViews;
 
-using Clock = std::chrono::steady_clock;
-double secondsSince(Clock::time_point t0) { return std::chrono::duration<double>(Clock::now() - t0).count(); }
+using detail::atomicTorchSave;
+using detail::atomicWriteText;
+using detail::Clock;
+using detail::secondsSince;
 
 int32_t headingIndex(double rad) {
   const double steps = std::round(rad / kStepRad);
@@ -79,22 +82,6 @@ struct World {
 
 fs::path modelFile(const fs::path& run, const std::string& name) { return run / (name + ".pt"); }
 
-void atomicWriteText(const fs::path& file, const std::string& text) {
-  const fs::path tmp = file.string() + ".tmp";
-  {
-    std::ofstream out(tmp, std::ios::binary);
-    out << text;
-    WINNAV_CHECK(out.good(), tmp.string(), ": cannot write");
-  }
-  fs::rename(tmp, file);
-}
-
-template <typename T>
-void atomicTorchSave(const T& object, const fs::path& file) {
-  const fs::path tmp = file.string() + ".tmp";
-  torch::save(object, tmp.string());
-  fs::rename(tmp, file);
-}
 
 World loadWorld(const fs::path& root, const fs::path& featuresFile, int32_t grid, double cellM,
                 const LocalityProgressFn& progress) {

@@ -89,10 +89,11 @@ test::TempDir* AgentTrainerFiles::dir_ = nullptr;
 
 TEST_F(AgentTrainerFiles, TinyImitationRunBeatsTheRandomAgent) {
   AgentTrainConfig c = tiny("tdstp");
-  c.iterations = 160;
-  c.validateEvery = 80;
-  c.maxEvalEpisodes = 0;
+  c.iterations = 300;
+  c.validateEvery = 150;
+  c.maxEvalEpisodes = 24;
   c.lr = 1e-3;
+  c.warmup = 30;
   const fs::path run = dir_->path() / "il";
   const AgentTrainReport r = trainAgent(root(), run, c, false);
   for (const char* f : {"config.json", "log.jsonl", "best.pt", "last.pt", "last.optim.pt", "last.json"}) {
