@@ -290,7 +290,7 @@ void demo(const DemoOptions& o) {
   for (const auto& s : specs) rows.push_back({s.label, {}});
   io::Json runs = io::Json::array();
   std::vector<TrainJob> jobs;
-  const int32_t iterations = o.iterations > 0 ? o.iterations : (procedural ? 600 : 1500);
+  const int32_t iterations = o.iterations > 0 ? o.iterations : 600;
   for (int32_t k = 0; k < o.seeds; ++k) {
     const uint64_t seed = o.seed + static_cast<uint64_t>(k);
     for (const std::string split : {"val_seen", "val_unseen"}) rows[0].add(scoreRandom(root, split, seed));
