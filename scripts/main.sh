@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # The main job: install, build, and run `winnav demo` on a freshly generated default procedural
 # world (world, semantic features, Locality Knowledge, Locality Predictor, the four agents of
-# the paper's main table, one results table; about 15 minutes on 2 cores), then the rule-based
+# the paper's main table, one results table; 12 minutes on 2 cores), then the rule-based
 # agents' R2R and REVERIE tables for the world and, where the real Matterport3D data is at
 # ../shared/data/mp3d (or the root given as $1), for it.
 set -euo pipefail
