@@ -181,7 +181,6 @@ NavStepOutput NavAgentImpl::step(const NavStepInput& in, NavState& state) {
   checkShape(in.obsAction, {b, o}, "obsAction");
   const torch::Tensor obs = embedObservation(in);
   NavStepOutput out;
-  const torch::Tensor dev = torch::ones({1}, state.text.options());  // device / dtype carrier
   if (!usesStp(options_.kind)) {
     // [state | observation]
     const torch::Tensor visual = torch::cat({state.state.unsqueeze(1), obs}, 1);
@@ -224,7 +223,7 @@ NavStepOutput NavAgentImpl::step(const NavStepInput& in, NavState& state) {
   if (options_.kind == AgentKind::kWinStp) {
     checkShape(in.sceneMap, {b, g2, options_.sceneMapDim()}, "sceneMap");
     checkShape(in.viewRoom, {b, o, options_.viewRoomDim()}, "viewRoom");
-    const torch::Tensor cellPos = encodePosition(scenePositions().to(dev.device())).unsqueeze(0);
+    const torch::Tensor cellPos = encodePosition(scenePositions().to(state.text.device())).unsqueeze(0);
     scene = scene + cellPos * cls.unsqueeze(1) * mapProj_->forward(in.sceneMap);
   }
   const torch::Tensor visual = torch::cat({state.historyCls, history, obs, scene}, 1);

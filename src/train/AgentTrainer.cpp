@@ -98,7 +98,6 @@ SplitData loadSplit(const Context& c, const std::string& split, int32_t maxEpiso
   SplitData d{eval::TaskData::load(c.root, io::Task::kR2R, split), {}, {}};
   if (maxEpisodes > 0 && d.task.episodes.size() > static_cast<size_t>(maxEpisodes)) {
     std::vector<io::EpisodeRecord> records;
-    std::vector<std::string> kept;
     // Keep whole records (all instructions of a path) up to the limit.
     size_t count = 0;
     for (const io::EpisodeRecord& r : d.task.episodes.records()) {
@@ -1071,26 +1070,37 @@ AgentTrainReport trainAgent(const fs::path& root, const fs::path& runDir, const 
   return report;
 }
 
-std::vector<eval::Prediction> runTrainedAgent(const fs::path& root, const fs::path& runDir, const std::string& split,
-                                              const std::string& map) {
+namespace {
+
+// A finished run, ready to navigate `split` (with `map` overriding its map source when given).
+struct LoadedRun {
+  Context context;
+  SplitData data;
+  models::NavAgent net{nullptr};
+};
+
+LoadedRun loadRun(const fs::path& root, const fs::path& runDir, const std::string& split, const std::string& map) {
   RunConfig run = readRunConfig(runDir);
   if (!map.empty()) run.config.map = map;
   detail::setThreads(run.config.threads);
-  Context c = loadContext(root, run.config, {});
-  const SplitData data = loadSplit(c, split, 0);
-  models::NavAgent net = loadModel(c, runDir / "best.pt");
-  return runGreedy(c, net, data);
+  LoadedRun r{loadContext(root, run.config, {}), {}, nullptr};
+  r.data = loadSplit(r.context, split, 0);
+  r.net = loadModel(r.context, runDir / "best.pt");
+  return r;
+}
+
+}  // namespace
+
+std::vector<eval::Prediction> runTrainedAgent(const fs::path& root, const fs::path& runDir, const std::string& split,
+                                              const std::string& map) {
+  LoadedRun r = loadRun(root, runDir, split, map);
+  return runGreedy(r.context, r.net, r.data);
 }
 
 AgentScores scoreTrainedAgent(const fs::path& root, const fs::path& runDir, const std::string& split,
                               const std::string& map) {
-  RunConfig run = readRunConfig(runDir);
-  if (!map.empty()) run.config.map = map;
-  detail::setThreads(run.config.threads);
-  Context c = loadContext(root, run.config, {});
-  const SplitData data = loadSplit(c, split, 0);
-  models::NavAgent net = loadModel(c, runDir / "best.pt");
-  return scoreSplit(c, net, data);
+  LoadedRun r = loadRun(root, runDir, split, map);
+  return scoreSplit(r.context, r.net, r.data);
 }
 
 std::vector<AgentBenchRow> benchAgents(const std::string& profile, int64_t featureDim, int32_t threads) {
