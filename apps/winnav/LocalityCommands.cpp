@@ -67,6 +67,7 @@ void localityTrain(const LocalityTrainOptions& o) {
   c.grid = o.grid;
   c.cellM = o.cellM;
   if (o.epochs > 0) c.epochs = o.epochs;
+  if (o.resume && o.epochs <= 0) c.epochs = 0;  // a resume without --epochs keeps the run's count
   if (o.hidden > 0) c.hiddenDim = o.hidden;
   c.maxTrainPaths = o.maxTrainPaths;
   c.seed = o.seed;

@@ -239,6 +239,11 @@ NavStepOutput NavAgentImpl::step(const NavStepInput& in, NavState& state) {
   const torch::Tensor histOut = v.narrow(1, 1, n), obsOut = v.narrow(1, 1 + n, o), sceneOut = v.narrow(1, 1 + n + o, g2);
   const torch::Tensor candidates = torch::cat({historyMapper_->forward(histOut), obsOut}, 1);
   torch::Tensor logits = actionHead_->forward(candidates * textCls).squeeze(-1);
+  if (options_.kind == AgentKind::kWinStp) {
+    checkShape(in.roomPrior, {b, o}, "roomPrior");
+    checkShape(in.histPrior, {b, n}, "histPrior");
+    logits = logits + torch::log(options_.roomPriorEps + torch::cat({in.histPrior, in.roomPrior}, 1));
+  }
   const torch::Tensor allowed = torch::cat({in.histAction.logical_and(in.histValid), in.obsAction}, 1);
   out.logits = logits.masked_fill(allowed.logical_not(), kMaskedLogit);
   out.targetLogits = targetHead_->forward(sceneOut * textCls).squeeze(-1);

@@ -172,6 +172,7 @@ struct Item {
   const graph::NavGraph* g = nullptr;
   std::optional<agents::ExploredGraph> explored;
   std::vector<graph::NodeId> histNodes;  // node of each history token (one per decision)
+  std::vector<float> histPrior;          // WIN + STP: the stop slot's roomPrior at that token
   std::vector<uint8_t> histValid;
   graph::Vec3 start{};
   double startHeading = 0;
@@ -339,7 +340,7 @@ void Rollout::buildInput(models::NavStepInput& in, int64_t cmax, const torch::Te
   const int32_t mg = c_.mapConfig.grid, cells = mg * mg;
   torch::Tensor viewRoom, roomPrior;
   if (win_) {
-    viewRoom = torch::zeros({b_, o, kNumClasses + 3});
+    viewRoom = torch::zeros({b_, o, kNumClasses + 4});
     roomPrior = torch::ones({b_, o});
   }
   // Egocentric cell bearings (relative to the agent's heading) for the per-view sectors.
@@ -402,20 +403,26 @@ void Rollout::buildInput(models::NavStepInput& in, int64_t cmax, const torch::Te
               models::kTokOther, here);
     }
     if (win_) {
+      // Per slot: the room-type distribution (the stop slot: the agent's own cell; a candidate:
+      // its 60-degree sector), the probability of the instructed room type there (0 when the
+      // instruction names none), and a candidate's direction and distance.
       auto vr = viewRoom[b];
-      float stopPrior = 1.0f;
-      if (roomType_[b] >= 0) stopPrior = egoC[b][cells / 2][roomType_[b]].item<float>();
-      roomPrior[b][0] = stopPrior;
+      const int32_t instructed = roomType_[b];
+      float* stop = vr[0].data_ptr<float>();
+      const float* centre = egoC[b][cells / 2].data_ptr<float>();
+      std::copy_n(centre, kNumClasses, stop);
+      if (instructed >= 0) roomPrior[b][0] = stop[kNumClasses] = centre[instructed];
       for (int32_t k = 0; k < obs.numCandidates[b]; ++k) {
         const size_t ci = static_cast<size_t>(b) * obs.maxCandidates + k;
         float prior = 1.0f;
         float* dst = vr[1 + k].data_ptr<float>();
-        sector(b, obs.candHeadingRad[ci], dst, roomType_[b], prior);
+        sector(b, obs.candHeadingRad[ci], dst, instructed, prior);
         roomPrior[b][1 + k] = prior;
+        if (instructed >= 0) dst[kNumClasses] = prior;
         const graph::Vec3& cp = it.g->position(obs.candNode[ci]);
-        dst[kNumClasses] = static_cast<float>(std::cos(obs.candHeadingRad[ci]));
-        dst[kNumClasses + 1] = static_cast<float>(std::sin(obs.candHeadingRad[ci]));
-        dst[kNumClasses + 2] = static_cast<float>(std::hypot(cp.x - here.x, cp.y - here.y) / 3.0);
+        dst[kNumClasses + 1] = static_cast<float>(std::cos(obs.candHeadingRad[ci]));
+        dst[kNumClasses + 2] = static_cast<float>(std::sin(obs.candHeadingRad[ci]));
+        dst[kNumClasses + 3] = static_cast<float>(std::hypot(cp.x - here.x, cp.y - here.y) / 3.0);
       }
     }
   }
@@ -438,6 +445,7 @@ void Rollout::buildInput(models::NavStepInput& in, int64_t cmax, const torch::Te
     const graph::NodeId node = obs.node[b];
     it.histNodes.push_back(node);
     it.histValid.push_back(obs.active[b]);
+    if (win_) it.histPrior.push_back(roomPrior[b][0].item<float>());
     if (!obs.active[b]) continue;
     it.explored->visit(node);
     const float* f = c_.store->features(features::featureKey(it.g->scan(), it.g->viewpointId(node)));
@@ -469,9 +477,14 @@ void Rollout::buildInput(models::NavStepInput& in, int64_t cmax, const torch::Te
   in.histAdjacency = in.histAdjacency.to(c_.device);
   in.histAction = in.histAction.to(c_.device);
   if (c_.kind != models::AgentKind::kWinStp) return;
+  in.histPrior = torch::ones({b_, n});
+  for (int32_t b = 0; b < b_; ++b) {
+    std::copy(items_[b].histPrior.begin(), items_[b].histPrior.end(), in.histPrior[b].data_ptr<float>());
+  }
+  in.histPrior = in.histPrior.to(c_.device);
   // The egocentric map moved onto the scene grid by the agent's pose, averaged per cell.
   const int64_t g2 = g_ * g_;
-  torch::Tensor sceneMap = torch::zeros({b_, g2, kNumClasses + 1});
+  torch::Tensor sceneMap = torch::zeros({b_, g2, kNumClasses + 2});
   for (int32_t b = 0; b < b_; ++b) {
     Item& it = items_[b];
     if (obs.active[b]) {
@@ -496,7 +509,8 @@ void Rollout::buildInput(models::NavStepInput& in, int64_t cmax, const torch::Te
       if (it.mapCount[cell] <= 0) continue;
       float* dst = sm[cell].data_ptr<float>();
       for (int64_t cl = 0; cl < kNumClasses; ++cl) dst[cl] = it.mapSum[cell * kNumClasses + cl] / it.mapCount[cell];
-      dst[kNumClasses] = std::log1p(it.mapCount[cell]);
+      if (roomType_[b] >= 0) dst[kNumClasses] = dst[roomType_[b]];
+      dst[kNumClasses + 1] = std::log1p(it.mapCount[cell]);
     }
   }
   in.sceneMap = sceneMap.to(c_.device);
@@ -1137,6 +1151,7 @@ std::vector<AgentBenchRow> benchAgents(const std::string& profile, int64_t featu
       in.sceneMap = torch::rand({b, o.sceneCells(), o.sceneMapDim()});
       in.viewRoom = torch::rand({b, obsLen, o.viewRoomDim()});
       in.roomPrior = torch::rand({b, obsLen});
+      in.histPrior = torch::rand({b, t + 1});
       return in;
     };
     auto episode = [&](int64_t b, bool grad) {

@@ -103,6 +103,7 @@ check "locality train" bash -c "'$W' locality train --data '$T/world' --features
 check "locality eval --json" bash -c "'$W' locality eval --data '$T/world' --run '$T/loc' --split val_seen --json > '$T/loc.json'"
 check "locality eval keys" json_keys "$T/loc.json" split trajectories steps predictor prior_only visible_only prior_only_true_room
 check "locality show" bash -c "'$W' locality show --data '$T/world' --run '$T/loc' --scan $SCAN --viewpoint $VP --heading 1 --out '$T/loc.png' > /dev/null && test -s '$T/loc.png'"
+check "locality train resume keeps epochs" bash -c "'$W' locality train --data '$T/world' --resume --out '$T/loc' > '$T/loc2.txt' 2>&1 && grep -q '\"epoch\": *2' '$T/loc/last.json'"
 check "locality train bad grids" one_error_line "odd grid" "$W" locality train --data "$T/world" --features sem --grids 3,4 --out "$T/x"
 check "locality train missing features" one_error_line "nope.hdf5" "$W" locality train --data "$T/world" --features nope --out "$T/x"
 check "locality eval without a run" one_error_line "config.json" "$W" locality eval --data "$T/world" --run "$T/none"

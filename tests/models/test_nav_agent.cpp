@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <vector>
 
 #include "winnav/core/Error.h"
 #include "winnav/models/NavAgent.h"
@@ -48,11 +49,21 @@ NavStepInput input(const NavAgentOptions& o, int64_t t) {
   in.sceneMap = torch::rand({kB, o.sceneCells(), o.sceneMapDim()});
   in.viewRoom = torch::rand({kB, kO, o.viewRoomDim()});
   in.roomPrior = torch::ones({kB, kO});
+  in.histPrior = torch::ones({kB, t + 1});
   return in;
 }
 
-NavState startState(NavAgent& net) {
-  return net->start(torch::randint(1, 50, {kB, kTokens}, torch::kInt64), torch::ones({kB, kTokens}, torch::kBool));
+torch::Tensor randomIds() { return torch::randint(1, 50, {kB, kTokens}, torch::kInt64); }
+torch::Tensor fullMask() { return torch::ones({kB, kTokens}, torch::kBool); }
+
+NavState startState(NavAgent& net) { return net->start(randomIds(), fullMask()); }
+
+// A network built under `seed`, in eval mode (no dropout).
+NavAgent evalNet(const NavAgentOptions& o, uint64_t seed) {
+  torch::manual_seed(seed);
+  NavAgent net(o);
+  net->eval();
+  return net;
 }
 
 TEST(NavAgent, ParsesKindsAndRejectsUnknownOnes) {
@@ -137,40 +148,50 @@ TEST(NavAgent, VlnBertScoresObservationSlotsOnlyAndUpdatesItsState) {
   EXPECT_FALSE(torch::allclose(before, s.state));
 }
 
-TEST(NavAgent, WinVlnBertMultipliesActionProbabilitiesByTheMapProbability) {
-  torch::manual_seed(3);
-  const NavAgentOptions o = tinyOptions(AgentKind::kWinVlnBert);
-  NavAgent net(o);
-  net->eval();
-  torch::NoGradGuard noGrad;
-  const torch::Tensor ids = torch::randint(1, 50, {kB, kTokens}, torch::kInt64);
-  const torch::Tensor mask = torch::ones({kB, kTokens}, torch::kBool);
-  torch::manual_seed(4);
-  NavStepInput in = input(o, 0);
-  NavState s1 = net->start(ids, mask);
-  const torch::Tensor plain = net->step(in, s1).logits;
-  in.roomPrior = torch::rand({kB, kO});
-  NavState s2 = net->start(ids, mask);
-  const torch::Tensor weighted = net->step(in, s2).logits;
-  // p'(a) ∝ p(a)·(ε + q(a)): the log-probability ratio of two actions shifts by the log ratio of
-  // their (ε + q).
-  const double eps = o.roomPriorEps;
-  for (int64_t a = 1; a <= kCands; ++a) {
-    const double shift = (weighted[0][a] - weighted[0][0]).item<double>() - (plain[0][a] - plain[0][0]).item<double>();
-    const double expected = std::log(eps + in.roomPrior[0][a].item<double>()) - std::log(eps + in.roomPrior[0][0].item<double>());
-    EXPECT_NEAR(shift, expected, 1e-4) << a;
+TEST(NavAgent, WinAgentsMultiplyActionProbabilitiesByTheMapProbability) {
+  for (AgentKind kind : {AgentKind::kWinVlnBert, AgentKind::kWinStp}) {
+    const NavAgentOptions o = tinyOptions(kind);
+    NavAgent net = evalNet(o, 3);
+    torch::NoGradGuard noGrad;
+    const torch::Tensor ids = randomIds(), mask = fullMask();
+    torch::manual_seed(4);
+    const int64_t t = 2;  // STP: three history tokens at the last step, two of them jumps
+    std::vector<NavStepInput> steps;
+    for (int64_t k = 0; k <= t; ++k) steps.push_back(input(o, k));
+    const auto lastLogits = [&](const NavStepInput& last) {
+      NavState s = net->start(ids, mask);
+      for (int64_t k = 0; k < t; ++k) net->step(steps[static_cast<size_t>(k)], s);
+      return net->step(last, s).logits;
+    };
+    NavStepInput in = steps.back();
+    const torch::Tensor plain = lastLogits(in);
+    in.roomPrior = torch::rand({kB, kO});
+    in.histPrior = torch::rand({kB, t + 1});
+    const torch::Tensor weighted = lastLogits(in);
+    // p'(a) ∝ p(a)·(ε + q(a)): the log-probability ratio of two actions shifts by the log ratio
+    // of their (ε + q). STP's logits are [history | observation]; slot 0 of observation is stop.
+    const int64_t hist = kind == AgentKind::kWinStp ? t + 1 : 0;
+    const torch::Tensor q = hist > 0 ? torch::cat({in.histPrior, in.roomPrior}, 1) : in.roomPrior;
+    const double eps = o.roomPriorEps;
+    std::vector<int64_t> actions;
+    for (int64_t a = 0; a < t && hist > 0; ++a) actions.push_back(a);  // jumps back
+    for (int64_t a = 1; a <= kCands; ++a) actions.push_back(hist + a);  // candidates
+    for (int64_t a : actions) {
+      const int64_t stop = hist;
+      const double shift =
+          (weighted[0][a] - weighted[0][stop]).item<double>() - (plain[0][a] - plain[0][stop]).item<double>();
+      const double expected = std::log(eps + q[0][a].item<double>()) - std::log(eps + q[0][stop].item<double>());
+      EXPECT_NEAR(shift, expected, 1e-4) << agentKindName(kind) << " action " << a;
+    }
   }
 }
 
 TEST(NavAgent, WinStpDecisionDependsOnTheSceneMapAndTdStpHasNone) {
   for (AgentKind kind : {AgentKind::kWinStp, AgentKind::kTdStp}) {
-    torch::manual_seed(5);
     const NavAgentOptions o = tinyOptions(kind);
-    NavAgent net(o);
-    net->eval();
+    NavAgent net = evalNet(o, 5);
     torch::NoGradGuard noGrad;
-    const torch::Tensor ids = torch::randint(1, 50, {kB, kTokens}, torch::kInt64);
-    const torch::Tensor mask = torch::ones({kB, kTokens}, torch::kBool);
+    const torch::Tensor ids = randomIds(), mask = fullMask();
     NavStepInput in = input(o, 0);
     NavState s1 = net->start(ids, mask);
     const torch::Tensor a = net->step(in, s1).logits;

@@ -19,7 +19,10 @@
 ///  - kWinStp: kTdStp plus the locality map (paper III-E, Fig. 4): each step the scene tokens
 ///    add c_i = f_P(l_i) ⊙ x_0 ⊙ f_M(M_i), where M is the Locality Predictor's egocentric map
 ///    moved onto the scene grid by the agent's pose (sceneMap), and every view token adds a
-///    room-type / orientation / distance feature (viewRoom).
+///    room-type / instructed-room / orientation / distance feature (viewRoom). Its actions
+///    take kWinVlnBert's fusion too: candidates and stop add log(roomPriorEps + roomPrior),
+///    a jump back adds log(roomPriorEps + histPrior), the map's probability of the instructed
+///    room at that node when it was visited.
 ///
 /// Observation layout, every kind: slot 0 is stop, slots 1..C the candidates, then the other
 /// panorama views; obsMask says which slots exist. Angles are [cos θ, sin θ, cos φ, sin φ] of
@@ -62,17 +65,19 @@ struct NavAgentOptions {
   int64_t mapClasses = 31;    ///< locality classes (30 room types + none)
   double dropout = 0.1;
   double featureDropout = 0.3;  ///< on the raw view features, training only
-  double roomPriorEps = 0.1;    ///< kWinVlnBert: floor of the multiplied map probability
+  double roomPriorEps = 0.1;    ///< WIN agents: floor of the multiplied map probability
   /// 128-d, 4 heads, 2 text + 2 cross-modal layers: trains on 2 CPU cores in minutes.
   static NavAgentOptions small(AgentKind kind, int64_t featureDim);
   /// 768-d, 12 heads, 9 text + 4 cross-modal layers (HAMT / TD-STP sizes).
   static NavAgentOptions paper(AgentKind kind, int64_t featureDim);
   int64_t hidden() const { return text.hidden; }
   int64_t sceneCells() const { return sceneGrid * sceneGrid; }
-  /// Per-cell size of sceneMap: class distribution + log(1 + observations).
-  int64_t sceneMapDim() const { return mapClasses + 1; }
-  /// Per-view size of viewRoom: class distribution in the view's sector + cos, sin, distance.
-  int64_t viewRoomDim() const { return mapClasses + 3; }
+  /// Per-cell size of sceneMap: class distribution + probability of the instructed room type +
+  /// log(1 + observations).
+  int64_t sceneMapDim() const { return mapClasses + 2; }
+  /// Per-view size of viewRoom: class distribution in the view's sector + probability of the
+  /// instructed room type there + cos, sin, distance.
+  int64_t viewRoomDim() const { return mapClasses + 4; }
   /// Throws Error naming the field.
   void validate() const;
 };
@@ -97,7 +102,8 @@ struct NavStepInput {
   // WIN only.
   torch::Tensor sceneMap;   ///< [B, G², sceneMapDim] (kWinStp)
   torch::Tensor viewRoom;   ///< [B, O, viewRoomDim] (kWinStp)
-  torch::Tensor roomPrior;  ///< [B, O] in [0, 1] (kWinVlnBert; 1 = no information)
+  torch::Tensor roomPrior;  ///< [B, O] in [0, 1] (WIN agents; 1 = no information)
+  torch::Tensor histPrior;  ///< [B, N] in [0, 1] (kWinStp): roomPrior's stop slot at each history node
 };
 
 /// Recurrent state of a batch between steps.
