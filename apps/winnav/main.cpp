@@ -241,8 +241,14 @@ int main(int argc, char** argv) {
   trainCmd->add_option("--lr", tr.lr, "AdamW learning rate")->check(CLI::PositiveNumber);
   trainCmd->add_option("--warmup", tr.warmup, "iterations of linear learning-rate warm-up")->check(CLI::NonNegativeNumber);
   trainCmd->add_option("--feature-dropout", tr.featureDropout, "dropout on the view features")->check(CLI::Range(0.0, 0.95));
-  trainCmd->add_option("--max-train", tr.maxTrainEpisodes, "use the first N train instructions")->check(CLI::NonNegativeNumber);
-  trainCmd->add_option("--max-eval", tr.maxEvalEpisodes, "validate on the first N instructions")->check(CLI::NonNegativeNumber);
+  trainCmd
+      ->add_option("--max-train", tr.maxTrainEpisodes,
+                   "use the first train paths up to N instructions (whole paths: a few more)")
+      ->check(CLI::NonNegativeNumber);
+  trainCmd
+      ->add_option("--max-eval", tr.maxEvalEpisodes,
+                   "validate on the first paths up to N instructions (whole paths)")
+      ->check(CLI::NonNegativeNumber);
   trainCmd->add_option("--vocab", tr.vocab, "WordPiece vocabulary (default: bert-base-uncased)");
   trainCmd->add_option("--text-weights", tr.textWeights, "converted BERT weights for the text encoder");
   trainCmd->add_option("--seed", tr.seed, "random seed")->check(CLI::NonNegativeNumber);

@@ -6,8 +6,10 @@
 #include <chrono>
 #include <cmath>
 #include <fstream>
+#include <limits>
 #include <numeric>
 #include <optional>
+#include <utility>
 
 #include "RunFiles.h"
 #include "Threads.h"
@@ -598,28 +600,23 @@ RolloutResult Rollout::run() {
       values.push_back(out.value);
       masks.push_back(activeRow);
       if (cfg.historyTeacherWeight > 0) {
-        // History teacher: the allowed action whose node is nearest the goal (stop on ties).
+        // History teacher (TD-STP): the allowed action whose node lies furthest along the
+        // reference path; when none is on it, the one nearest the goal. Stop wins ties.
         torch::Tensor ht = torch::full({b_}, kIgnore, torch::kInt64);
         const torch::Tensor allowed = (out.logits > models::kMaskedLogit / 2).to(torch::kCPU);
         auto al = allowed.accessor<bool, 2>();
         for (int32_t b = 0; b < b_; ++b) {
           const Item& it = items_[b];
           if (!obs.active[b] || !it.ep->hasReference()) continue;
-          int64_t best = n;
-          double bestD = it.g->distanceM(obs.node[b], it.ep->goal);
-          auto consider = [&](int64_t slot, graph::NodeId node) {
-            if (!al[b][slot]) return;
-            const double dd = it.g->distanceM(node, it.ep->goal);
-            if (dd < bestD - 1e-6) {
-              bestD = dd;
-              best = slot;
-            }
-          };
-          for (int64_t k = 0; k < n; ++k) consider(k, it.histNodes[k]);
-          for (int32_t k = 0; k < obs.numCandidates[b]; ++k) {
-            consider(n + 1 + k, obs.candNode[static_cast<size_t>(b) * obs.maxCandidates + k]);
+          std::vector<std::pair<int64_t, graph::NodeId>> options{{n, obs.node[b]}};  // stop first
+          for (int64_t k = 0; k < n; ++k) {
+            if (al[b][k]) options.emplace_back(k, it.histNodes[k]);
           }
-          ht[b] = best;
+          for (int32_t k = 0; k < obs.numCandidates[b]; ++k) {
+            if (al[b][n + 1 + k]) options.emplace_back(n + 1 + k, obs.candNode[static_cast<size_t>(b) * obs.maxCandidates + k]);
+          }
+          ht[b] = historyTeacherTarget(options, it.ep->path,
+                                       [&](graph::NodeId node) { return it.g->distanceM(node, it.ep->goal); });
         }
         history = history + torch::nn::functional::cross_entropy(
                                 out.logits, ht.to(c_.device),
@@ -807,6 +804,36 @@ std::string formatScores(const AgentScores& s) {
 }  // namespace
 
 // ---------------------------------------------------------------------------------------------
+
+int64_t historyTeacherTarget(const std::vector<std::pair<int64_t, int32_t>>& options,
+                             const std::vector<int32_t>& referencePath,
+                             const std::function<double(int32_t)>& distanceToGoal) {
+  WINNAV_CHECK(!options.empty(), "historyTeacherTarget: no allowed action");
+  const auto pathIndex = [&](int32_t node) {
+    for (size_t i = referencePath.size(); i-- > 0;) {
+      if (referencePath[i] == node) return static_cast<int64_t>(i);
+    }
+    return int64_t{-1};
+  };
+  int64_t best = options.front().first, bestIndex = -1;
+  for (const auto& [slot, node] : options) {
+    const int64_t i = pathIndex(node);
+    if (i > bestIndex) {
+      bestIndex = i;
+      best = slot;
+    }
+  }
+  if (bestIndex >= 0) return best;
+  double bestD = std::numeric_limits<double>::infinity();
+  for (const auto& [slot, node] : options) {
+    const double d = distanceToGoal(node);
+    if (d < bestD - 1e-6) {
+      bestD = d;
+      best = slot;
+    }
+  }
+  return best;
+}
 
 double AgentScores::get(const std::string& key) const {
   for (const auto& [k, v] : summary) {

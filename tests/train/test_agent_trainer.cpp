@@ -183,5 +183,25 @@ TEST_F(AgentTrainerFiles, BadInputNamesTheField) {
   EXPECT_NE(m.find("last.pt"), std::string::npos) << m;
 }
 
+TEST(HistoryTeacher, PrefersTheNodeFurthestAlongTheReferencePath) {
+  const std::vector<int32_t> path{7, 10, 11, 12};
+  const auto distance = [](int32_t node) { return node == 99 ? 0.0 : 5.0; };
+  // Stop at node 10 (path index 1), a jump back to 7 (index 0), a candidate 11 (index 2) and an
+  // off-path candidate 99 that is nearer the goal: the path wins.
+  EXPECT_EQ(historyTeacherTarget({{5, 10}, {0, 7}, {6, 11}, {7, 99}}, path, distance), 6);
+  // Standing on the goal: stop.
+  EXPECT_EQ(historyTeacherTarget({{5, 12}, {0, 11}, {6, 99}}, path, distance), 5);
+  // A jump back onto the path beats leaving it.
+  EXPECT_EQ(historyTeacherTarget({{5, 40}, {1, 10}, {6, 99}}, path, distance), 1);
+}
+
+TEST(HistoryTeacher, OffThePathTakesTheNodeNearestTheGoalAndStopOnTies) {
+  const std::vector<int32_t> path{1, 2, 3};
+  const auto distance = [](int32_t node) { return node == 51 ? 1.0 : node == 52 ? 2.0 : 3.0; };
+  EXPECT_EQ(historyTeacherTarget({{5, 50}, {6, 51}, {7, 52}}, path, distance), 6);
+  EXPECT_EQ(historyTeacherTarget({{5, 50}, {6, 53}}, path, distance), 5);  // equal: stop
+  EXPECT_THROW(historyTeacherTarget({}, path, distance), Error);
+}
+
 }  // namespace
 }  // namespace winnav::train

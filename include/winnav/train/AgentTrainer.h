@@ -111,6 +111,14 @@ std::vector<eval::Prediction> runTrainedAgent(const std::filesystem::path& root,
 AgentScores scoreTrainedAgent(const std::filesystem::path& root, const std::filesystem::path& runDir,
                               const std::string& split, const std::string& map = {});
 
+/// The history teacher's target during a sampled rollout (TD-STP): among the allowed actions
+/// `options` (logit slot, node the action leads to), the one whose node lies furthest along
+/// `referencePath`; when none is on it, the one with the smallest `distanceToGoal`. The
+/// earlier option wins ties, so put stop first.
+int64_t historyTeacherTarget(const std::vector<std::pair<int64_t, int32_t>>& options,
+                             const std::vector<int32_t>& referencePath,
+                             const std::function<double(int32_t)>& distanceToGoal);
+
 /// `winnav bench agent`: per agent kind, the mean decision latency at batch 1 and training
 /// throughput (teacher-forced episodes/s, forward + backward + AdamW) at batch 8 of the given
 /// profile on synthetic inputs of R2R size (60 instruction tokens, 6 decisions, 5 candidates,
