@@ -2,15 +2,15 @@
 # Reproduces the agent tables of the README: the main table on the procedural world with 3
 # seeds (mean ± std), the same on real Matterport3D R2R with semantic features, and the
 # test-time map-type ablation of WIN + STP (the predicted-map model run with each map source).
-# Usage: scripts/agent_table.sh [OUT (default build/agents)] [MP3D_ROOT] [MP3D_SEEDS (default 1)]
-# Times measured on 2 cores: about 40 min for the procedural part (15 runs), about 40 min per
-# Matterport3D seed (5 runs of 600 iterations).
+# Usage: scripts/agent_table.sh [OUT (default build/agents)] [MP3D_ROOT] [MP3D_SEEDS (default 3)]
+# Times measured on 2 cores: about 45 min for the procedural part (15 runs), 25 to 55 min per
+# Matterport3D seed (5 runs of 600 iterations) after the predictor.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 W=./build/release/winnav
 out="${1:-build/agents}"
 mp3d="${2:-../shared/data/mp3d}"
-seeds="${3:-1}"
+seeds="${3:-3}"
 ablation() {  # ablation ROOT RUN: the predicted-map WIN + STP with every map source
   for map in random random-dir predicted gt; do
     $W agent run --run "$2" --data "$1" --split val_unseen --map "$map" --out "$2/preds_$map.json" 2>/dev/null
