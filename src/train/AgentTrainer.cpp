@@ -340,11 +340,9 @@ void Rollout::buildInput(models::NavStepInput& in, int64_t cmax, const torch::Te
   auto msk = in.obsMask.accessor<bool, 2>();
   auto act = in.obsAction.accessor<bool, 2>();
   const int32_t mg = c_.mapConfig.grid, cells = mg * mg;
-  torch::Tensor viewRoom, roomPrior;
-  if (win_) {
-    viewRoom = torch::zeros({b_, o, kNumClasses + 4});
-    roomPrior = torch::ones({b_, o});
-  }
+  torch::Tensor viewRoom, roomPrior = torch::ones({b_, win_ ? o : 0});
+  if (win_) viewRoom = torch::zeros({b_, o, kNumClasses + 4});
+  auto priorAt = roomPrior.accessor<float, 2>();
   // Egocentric cell bearings (relative to the agent's heading) for the per-view sectors.
   std::vector<double> cellBearing(static_cast<size_t>(cells)), cellDist(static_cast<size_t>(cells));
   for (int32_t r = 0; r < mg; ++r) {
@@ -413,14 +411,12 @@ void Rollout::buildInput(models::NavStepInput& in, int64_t cmax, const torch::Te
       float* stop = vr[0].data_ptr<float>();
       const float* centre = egoC[b][cells / 2].data_ptr<float>();
       std::copy_n(centre, kNumClasses, stop);
-      if (instructed >= 0) roomPrior[b][0] = stop[kNumClasses] = centre[instructed];
+      if (instructed >= 0) priorAt[b][0] = stop[kNumClasses] = centre[instructed];
       for (int32_t k = 0; k < obs.numCandidates[b]; ++k) {
         const size_t ci = static_cast<size_t>(b) * obs.maxCandidates + k;
-        float prior = 1.0f;
         float* dst = vr[1 + k].data_ptr<float>();
-        sector(b, obs.candHeadingRad[ci], dst, instructed, prior);
-        roomPrior[b][1 + k] = prior;
-        if (instructed >= 0) dst[kNumClasses] = prior;
+        sector(b, obs.candHeadingRad[ci], dst, instructed, priorAt[b][1 + k]);
+        if (instructed >= 0) dst[kNumClasses] = priorAt[b][1 + k];
         const graph::Vec3& cp = it.g->position(obs.candNode[ci]);
         dst[kNumClasses + 1] = static_cast<float>(std::cos(obs.candHeadingRad[ci]));
         dst[kNumClasses + 2] = static_cast<float>(std::sin(obs.candHeadingRad[ci]));
@@ -447,7 +443,7 @@ void Rollout::buildInput(models::NavStepInput& in, int64_t cmax, const torch::Te
     const graph::NodeId node = obs.node[b];
     it.histNodes.push_back(node);
     it.histValid.push_back(obs.active[b]);
-    if (win_) it.histPrior.push_back(roomPrior[b][0].item<float>());
+    if (win_) it.histPrior.push_back(priorAt[b][0]);
     if (!obs.active[b]) continue;
     it.explored->visit(node);
     const float* f = c_.store->features(features::featureKey(it.g->scan(), it.g->viewpointId(node)));
