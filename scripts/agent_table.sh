@@ -21,6 +21,6 @@ ablation() {  # ablation ROOT RUN: the predicted-map WIN + STP with every map so
 $W demo --out "$out/procedural" --seeds 3
 ablation "$out/procedural/world" "$out/procedural/runs/win-stp/seed0"
 if [ -d "$mp3d/connectivity" ]; then
-  $W demo --data "$mp3d" --out "$out/mp3d" --iterations 600 --seeds "$seeds"
+  $W demo --data "$mp3d" --out "$out/mp3d" --seeds "$seeds"  # 1500 iterations, the default with --data
   ablation "$mp3d" "$out/mp3d/runs/win-stp/seed0"
 fi

@@ -230,12 +230,45 @@ void trainAgent(const TrainOptions& o) {
   printResults({row}, {"val_seen", "val_unseen"}, nullptr);
 }
 
+namespace {
+
+/// An earlier demo's run in `run` is reused (finished) or resumed: refuse one trained for another
+/// number of iterations, which would otherwise enter the table under this demo's budget.
+void requireSameIterations(const fs::path& run, int32_t iterations) {
+  const fs::path file = run / "config.json";
+  if (!fs::exists(file)) return;
+  const io::Json j = io::readJsonFile(file);
+  const int32_t had =
+      train::AgentTrainConfig::fromJson(io::requireField(j, "train", io::JsonWhere(file.string())), file.string()).iterations;
+  WINNAV_CHECK(had == iterations, file.string(), ": train.iterations is ", had, " but this demo trains ", iterations,
+               " (pass --iterations ", had, " to reuse it, or another --out)");
+}
+
+}  // namespace
+
 void demo(const DemoOptions& o) {
   const auto t0 = Clock::now();
   const fs::path out = o.out;
   fs::create_directories(out);
   const bool procedural = o.data.empty();
   const std::string root = procedural ? (out / "world").string() : o.data;
+  struct AgentSpec {
+    std::string agent, map, label;
+  };
+  const std::vector<AgentSpec> specs = {{"vlnbert", "predicted", "VLN-BERT"},
+                                        {"win-vlnbert", "predicted", "WIN + VLN-BERT"},
+                                        {"tdstp", "predicted", "TD-STP"},
+                                        {"win-stp", "predicted", "WIN + STP"},
+                                        {"win-stp", "gt", "WIN + STP (gt map)"}};
+  auto runDir = [&](const AgentSpec& s, uint64_t seed) {
+    return out / "runs" / (s.agent + (s.map == "predicted" ? "" : "-" + s.map)) / ("seed" + std::to_string(seed));
+  };
+  // R2R's train split is about 4x the procedural one, and 600 iterations are a third of an epoch
+  // of it: on Matterport3D the agents still gain steadily at 1500 (see README, Results).
+  const int32_t iterations = o.iterations > 0 ? o.iterations : (procedural ? 600 : 1500);
+  for (int32_t k = 0; k < o.seeds; ++k) {  // before any work, so a mismatch costs nothing
+    for (const AgentSpec& s : specs) requireSameIterations(runDir(s, o.seed + static_cast<uint64_t>(k)), iterations);
+  }
   auto stage = [&](const std::string& what) {
     std::fprintf(stderr, "\n== %s  (%.0f s so far)\n", what.c_str(), secondsSince(t0));
   };
@@ -277,27 +310,18 @@ void demo(const DemoOptions& o) {
     lc.seed = o.seed;
     train::trainLocalityPredictor(root, features, locality, lc, resume, log);
   }
-  struct AgentSpec {
-    std::string agent, map, label;
-  };
-  const std::vector<AgentSpec> specs = {{"vlnbert", "predicted", "VLN-BERT"},
-                                        {"win-vlnbert", "predicted", "WIN + VLN-BERT"},
-                                        {"tdstp", "predicted", "TD-STP"},
-                                        {"win-stp", "predicted", "WIN + STP"},
-                                        {"win-stp", "gt", "WIN + STP (gt map)"}};
   std::vector<ResultRow> rows;
   rows.push_back({"random walk", {}});
   for (const auto& s : specs) rows.push_back({s.label, {}});
   io::Json runs = io::Json::array();
   std::vector<TrainJob> jobs;
-  const int32_t iterations = o.iterations > 0 ? o.iterations : 600;
   for (int32_t k = 0; k < o.seeds; ++k) {
     const uint64_t seed = o.seed + static_cast<uint64_t>(k);
     for (const std::string split : {"val_seen", "val_unseen"}) rows[0].add(scoreRandom(root, split, seed));
     // The slowest (STP) runs first, so the short ones fill the cores at the end.
     for (const size_t i : {size_t{3}, size_t{4}, size_t{2}, size_t{0}, size_t{1}}) {
       const AgentSpec& s = specs[i];
-      const fs::path run = out / "runs" / (s.agent + (s.map == "predicted" ? "" : "-" + s.map)) / ("seed" + std::to_string(seed));
+      const fs::path run = runDir(s, seed);
       if (fs::exists(run / "report.json")) continue;  // finished earlier
       TrainJob j{s.label + " seed " + std::to_string(seed), run,
                  {"train", "--data", root, "--features", features.string(), "--agent", s.agent, "--map", s.map,
@@ -317,7 +341,7 @@ void demo(const DemoOptions& o) {
     const uint64_t seed = o.seed + static_cast<uint64_t>(k);
     for (size_t i = 0; i < specs.size(); ++i) {
       const AgentSpec& s = specs[i];
-      const fs::path run = out / "runs" / (s.agent + (s.map == "predicted" ? "" : "-" + s.map)) / ("seed" + std::to_string(seed));
+      const fs::path run = runDir(s, seed);
       const fs::path file = run / "report.json";
       const io::Json r = io::readJsonFile(file);
       const io::JsonWhere where(file.string());
