@@ -118,9 +118,14 @@ check "eval keys of a trained agent" json_keys "$T/agent_eval.json" tl ne sr osr
 check "train --resume past the end" bash -c "'$W' train --data '$T/world' --out '$T/agent' --resume > /dev/null 2>&1"
 check "train win-stp without a predictor" one_error_line "--locality" "$W" train --data "$T/world" --features sem --agent win-stp --vocab "$T/agentvocab.txt" --out "$T/x"
 check "train missing features" one_error_line "nope.hdf5" "$W" train --data "$T/world" --features nope --vocab "$T/agentvocab.txt" --out "$T/x"
-mkdir -p "$T/demo/runs/tdstp/seed0" && cp "$T/agent/config.json" "$T/demo/runs/tdstp/seed0/"
+# The demo checks earlier runs in --out before any work; the error also shows its default
+# budget: 1500 iterations with --data, 600 on the procedural world.
+mkdir -p "$T/demo/runs/tdstp/seed0" "$T/demop/runs/tdstp/seed0"
+cp "$T/agent/config.json" "$T/demo/runs/tdstp/seed0/" && cp "$T/agent/config.json" "$T/demop/runs/tdstp/seed0/"
 check "demo refuses a run of another length" one_error_line "train.iterations is 2 but this demo trains 3" \
   "$W" demo --data "$T/world" --out "$T/demo" --iterations 3
+check "demo trains 1500 iterations with --data" one_error_line "this demo trains 1500" "$W" demo --data "$T/world" --out "$T/demo"
+check "demo trains 600 iterations on the procedural world" one_error_line "this demo trains 600" "$W" demo --out "$T/demop"
 check "agent run without a run" one_error_line "config.json" "$W" agent run --run "$T/none" --data "$T/world" --split val_seen --out "$T/x.json"
 
 # The tokenizer on a toy vocabulary: one instruction, standard input, a missing vocabulary.
