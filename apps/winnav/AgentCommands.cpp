@@ -224,7 +224,8 @@ void trainAgent(const TrainOptions& o) {
   c.seed = o.seed;
   const train::AgentTrainReport r = train::trainAgent(o.data, o.out, c, o.resume, log);
   std::printf("best model: %s/best.pt (iteration %d, %.0f s)\n", o.out.c_str(), r.bestIteration, r.seconds);
-  ResultRow row{o.agent, {}};
+  const bool otherMap = r.config.agent.rfind("win-", 0) == 0 && r.config.map != "predicted";  // WIN agents only
+  ResultRow row{r.config.agent + (otherMap ? " (" + r.config.map + " map)" : ""), {}};
   row.add(r.valSeen);
   row.add(r.valUnseen);
   printResults({row}, {"val_seen", "val_unseen"}, nullptr);
@@ -266,6 +267,9 @@ void demo(const DemoOptions& o) {
   // R2R's train split is about 4x the procedural one, and 600 iterations are a third of an epoch
   // of it: on Matterport3D the agents still gain steadily at 1500 (see README, Results).
   const int32_t iterations = o.iterations > 0 ? o.iterations : (procedural ? 600 : 1500);
+  // Every 750 iterations (twice in short runs): a longer run validates where its first 1500 did,
+  // so extending a finished run with train --resume equals training it at the longer length.
+  const int32_t validateEvery = std::clamp(iterations / 2, 1, 750);
   for (int32_t k = 0; k < o.seeds; ++k) {  // before any work, so a mismatch costs nothing
     for (const AgentSpec& s : specs) requireSameIterations(runDir(s, o.seed + static_cast<uint64_t>(k)), iterations);
   }
@@ -326,7 +330,7 @@ void demo(const DemoOptions& o) {
       TrainJob j{s.label + " seed " + std::to_string(seed), run,
                  {"train", "--data", root, "--features", features.string(), "--agent", s.agent, "--map", s.map,
                   "--locality", locality.string(), "--seed", std::to_string(seed), "--iterations",
-                  std::to_string(iterations), "--validate-every", std::to_string(std::max(1, iterations / 2)), "--out",
+                  std::to_string(iterations), "--validate-every", std::to_string(validateEvery), "--out",
                   run.string()}};
       if (fs::exists(run / "last.json")) j.args.push_back("--resume");
       jobs.push_back(j);

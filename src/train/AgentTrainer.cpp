@@ -957,8 +957,9 @@ AgentTrainReport trainAgent(const fs::path& root, const fs::path& runDir, const 
   int32_t firstIteration = 1, bestIteration = 0;
   double bestSpl = -1;
   if (resume) {
-    config = readRunConfig(runDir).config;
-    config.iterations = std::max(config.iterations, requested.iterations);
+    const AgentTrainConfig stored = readRunConfig(runDir).config;
+    config = stored;
+    config.iterations = std::max(stored.iterations, requested.iterations);
     const fs::path lastFile = runDir / "last.json";
     WINNAV_CHECK(fs::exists(lastFile), lastFile.string(), ": missing (nothing to resume: the run never checkpointed)");
     const io::Json last = io::readJsonFile(lastFile);
@@ -966,6 +967,11 @@ AgentTrainReport trainAgent(const fs::path& root, const fs::path& runDir, const 
     firstIteration = static_cast<int32_t>(io::asInt(io::requireField(last, "iteration", where), where.field("iteration"))) + 1;
     bestSpl = io::asFiniteNumber(io::requireField(last, "best_spl", where), where.field("best_spl"));
     bestIteration = static_cast<int32_t>(io::asInt(io::requireField(last, "best_iteration", where), where.field("best_iteration")));
+    if (config.iterations > stored.iterations) {  // an extended run: its record says how long it now trains
+      io::Json j = io::readJsonFile(runDir / "config.json");
+      j["train"]["iterations"] = config.iterations;
+      atomicWriteText(runDir / "config.json", j.dump(1) + "\n");
+    }
   }
   detail::setThreads(config.threads);
   Context c = loadContext(root, config, progress);
@@ -1093,6 +1099,7 @@ AgentTrainReport trainAgent(const fs::path& root, const fs::path& runDir, const 
     }
   }
   AgentTrainReport report;
+  report.config = config;
   report.bestIteration = bestIteration;
   models::NavAgent best = loadModel(c, runDir / "best.pt");
   report.valSeen = scoreSplit(c, best, valSeen);

@@ -126,6 +126,7 @@ check "demo refuses a run of another length" one_error_line "train.iterations is
   "$W" demo --data "$T/world" --out "$T/demo" --iterations 3
 check "demo trains 1500 iterations with --data" one_error_line "this demo trains 1500" "$W" demo --data "$T/world" --out "$T/demo"
 check "demo trains 600 iterations on the procedural world" one_error_line "this demo trains 600" "$W" demo --out "$T/demop"
+check "train --resume --iterations extends the run" bash -c "'$W' train --data '$T/world' --out '$T/agent' --resume --iterations 3 > '$T/train3.txt' 2>&1 && grep -q '\"iterations\": *3' '$T/agent/config.json' && grep -q '\"iteration\": *3' '$T/agent/last.json' && grep -q '^tdstp ' '$T/train3.txt'"
 check "agent run without a run" one_error_line "config.json" "$W" agent run --run "$T/none" --data "$T/world" --split val_seen --out "$T/x.json"
 
 # The tokenizer on a toy vocabulary: one instruction, standard input, a missing vocabulary.

@@ -123,7 +123,13 @@ TEST_F(AgentTrainerFiles, ResumedRunRepeatsAnUninterruptedOne) {
   trainAgent(root(), parts, first, false);
   // A kill while a checkpoint was being written leaves a temporary file behind; it is ignored.
   std::ofstream(parts / "last.pt.tmp") << "partial";
-  trainAgent(root(), parts, c, true);
+  AgentTrainConfig more = c;
+  more.agent = "vlnbert";  // ignored: the run's own config.json wins
+  const AgentTrainReport r = trainAgent(root(), parts, more, true);
+  EXPECT_EQ(r.config.agent, "tdstp");
+  EXPECT_EQ(r.config.iterations, 6);
+  // The extended run's record says how long it trained.
+  EXPECT_EQ(io::readJsonFile(parts / "config.json").at("train").at("iterations").get<int64_t>(), 6);
   const auto a = logLines(whole), b = logLines(parts);
   ASSERT_EQ(a.size(), 2u);
   ASSERT_EQ(b.size(), 2u);

@@ -88,6 +88,7 @@ struct AgentScores {
 };
 
 struct AgentTrainReport {
+  AgentTrainConfig config;  ///< the run's own (its config.json on a resume)
   int32_t bestIteration = 0;
   AgentScores valSeen, valUnseen;  ///< of best.pt
   double seconds = 0;
@@ -96,7 +97,8 @@ struct AgentTrainReport {
 using AgentProgressFn = std::function<void(const std::string&)>;
 
 /// Trains into `runDir` (created). With `resume`, continues the run there from last.pt (its
-/// config.json wins, except that a larger config.iterations extends the run). Throws Error for
+/// config.json wins, except that a larger config.iterations extends the run, and config.json then
+/// records the new length). Throws Error for
 /// bad input, naming the file.
 AgentTrainReport trainAgent(const std::filesystem::path& root, const std::filesystem::path& runDir,
                             const AgentTrainConfig& config, bool resume, const AgentProgressFn& progress = {});
