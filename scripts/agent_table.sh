@@ -3,8 +3,8 @@
 # seeds (mean ± std), the same on real Matterport3D R2R with semantic features, and the
 # test-time map-type ablation of WIN + STP (the predicted-map model run with each map source).
 # Usage: scripts/agent_table.sh [OUT (default build/agents)] [MP3D_ROOT] [MP3D_SEEDS (default 3)]
-# Times measured on 2 cores: about 45 min for the procedural part (15 runs), 25 to 55 min per
-# Matterport3D seed (5 runs of 600 iterations) after the predictor.
+# Times measured on 2 cores: about 45 min for the procedural part (15 runs), about 75 min per
+# Matterport3D seed (5 runs of 3000 iterations) after the predictor.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 W=./build/release/winnav
@@ -21,6 +21,6 @@ ablation() {  # ablation ROOT RUN: the predicted-map WIN + STP with every map so
 $W demo --out "$out/procedural" --seeds 3
 ablation "$out/procedural/world" "$out/procedural/runs/win-stp/seed0"
 if [ -d "$mp3d/connectivity" ]; then
-  $W demo --data "$mp3d" --out "$out/mp3d" --seeds "$seeds"  # 1500 iterations, the default with --data
+  $W demo --data "$mp3d" --out "$out/mp3d" --seeds "$seeds"  # 3000 iterations, the default with --data
   ablation "$mp3d" "$out/mp3d/runs/win-stp/seed0"
 fi

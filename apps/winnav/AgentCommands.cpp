@@ -265,8 +265,8 @@ void demo(const DemoOptions& o) {
     return out / "runs" / (s.agent + (s.map == "predicted" ? "" : "-" + s.map)) / ("seed" + std::to_string(seed));
   };
   // R2R's train split is about 4x the procedural one, and 600 iterations are a third of an epoch
-  // of it: on Matterport3D the agents still gain steadily at 1500 (see README, Results).
-  const int32_t iterations = o.iterations > 0 ? o.iterations : (procedural ? 600 : 1500);
+  // of it: on Matterport3D the STP agents still gain 7 SR points from 1500 to 3000 (README, Results).
+  const int32_t iterations = o.iterations > 0 ? o.iterations : (procedural ? 600 : 3000);
   // Every 750 iterations (twice in short runs): a longer run validates where its first 1500 did,
   // so extending a finished run with train --resume equals training it at the longer length.
   const int32_t validateEvery = std::clamp(iterations / 2, 1, 750);

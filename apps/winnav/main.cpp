@@ -261,7 +261,7 @@ int main(int argc, char** argv) {
       "demo", "The main job: world, features, knowledge, predictor, the four agents and the results table");
   demoCmd->add_option("--data", dm.data, "dataset root (default: generate the procedural world)");
   demoCmd->add_option("--out", dm.out, "output folder (world, runs, results.md)");
-  demoCmd->add_option("--iterations", dm.iterations, "training iterations per agent (default: 600 on the procedural world, 1500 with --data)")->check(CLI::PositiveNumber);
+  demoCmd->add_option("--iterations", dm.iterations, "training iterations per agent (default: 600 on the procedural world, 3000 with --data)")->check(CLI::PositiveNumber);
   demoCmd->add_option("--seeds", dm.seeds, "seeds per agent (mean +- std)")->check(CLI::Range(1, 10));
   demoCmd->add_option("--seed", dm.seed, "first seed")->check(CLI::NonNegativeNumber);
   demoCmd->add_option("--jobs", dm.jobs, "training runs at a time (default: the number of cores)")->check(CLI::Range(1, 64));

@@ -119,12 +119,12 @@ check "train --resume past the end" bash -c "'$W' train --data '$T/world' --out 
 check "train win-stp without a predictor" one_error_line "--locality" "$W" train --data "$T/world" --features sem --agent win-stp --vocab "$T/agentvocab.txt" --out "$T/x"
 check "train missing features" one_error_line "nope.hdf5" "$W" train --data "$T/world" --features nope --vocab "$T/agentvocab.txt" --out "$T/x"
 # The demo checks earlier runs in --out before any work; the error also shows its default
-# budget: 1500 iterations with --data, 600 on the procedural world.
+# budget: 3000 iterations with --data, 600 on the procedural world.
 mkdir -p "$T/demo/runs/tdstp/seed0" "$T/demop/runs/tdstp/seed0"
 cp "$T/agent/config.json" "$T/demo/runs/tdstp/seed0/" && cp "$T/agent/config.json" "$T/demop/runs/tdstp/seed0/"
 check "demo refuses a run of another length" one_error_line "train.iterations is 2 but this demo trains 3" \
   "$W" demo --data "$T/world" --out "$T/demo" --iterations 3
-check "demo trains 1500 iterations with --data" one_error_line "this demo trains 1500" "$W" demo --data "$T/world" --out "$T/demo"
+check "demo trains 3000 iterations with --data" one_error_line "this demo trains 3000" "$W" demo --data "$T/world" --out "$T/demo"
 check "demo trains 600 iterations on the procedural world" one_error_line "this demo trains 600" "$W" demo --out "$T/demop"
 check "train --resume --iterations extends the run" bash -c "'$W' train --data '$T/world' --out '$T/agent' --resume --iterations 3 > '$T/train3.txt' 2>&1 && grep -q '\"iterations\": *3' '$T/agent/config.json' && grep -q '\"iteration\": *3' '$T/agent/last.json' && grep -q '^tdstp ' '$T/train3.txt'"
 check "agent run without a run" one_error_line "config.json" "$W" agent run --run "$T/none" --data "$T/world" --split val_seen --out "$T/x.json"
