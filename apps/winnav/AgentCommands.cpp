@@ -224,7 +224,7 @@ void trainAgent(const TrainOptions& o) {
   c.seed = o.seed;
   const train::AgentTrainReport r = train::trainAgent(o.data, o.out, c, o.resume, log);
   std::printf("best model: %s/best.pt (iteration %d, %.0f s)\n", o.out.c_str(), r.bestIteration, r.seconds);
-  const bool otherMap = r.config.agent.rfind("win-", 0) == 0 && r.config.map != "predicted";  // WIN agents only
+  const bool otherMap = models::usesLocality(models::parseAgentKind(r.config.agent)) && r.config.map != "predicted";
   ResultRow row{r.config.agent + (otherMap ? " (" + r.config.map + " map)" : ""), {}};
   row.add(r.valSeen);
   row.add(r.valUnseen);

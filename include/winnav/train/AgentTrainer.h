@@ -98,8 +98,7 @@ using AgentProgressFn = std::function<void(const std::string&)>;
 
 /// Trains into `runDir` (created). With `resume`, continues the run there from last.pt (its
 /// config.json wins, except that a larger config.iterations extends the run, and config.json then
-/// records the new length). Throws Error for
-/// bad input, naming the file.
+/// records the new length). Throws Error for bad input, naming the file.
 AgentTrainReport trainAgent(const std::filesystem::path& root, const std::filesystem::path& runDir,
                             const AgentTrainConfig& config, bool resume, const AgentProgressFn& progress = {});
 
