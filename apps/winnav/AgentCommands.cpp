@@ -11,6 +11,7 @@
 #include <fstream>
 #include <iostream>
 #include <map>
+#include <optional>
 #include <thread>
 
 #include <nlohmann/json.hpp>
@@ -233,16 +234,32 @@ void trainAgent(const TrainOptions& o) {
 
 namespace {
 
+/// The "train" object of the config.json an earlier demo left in `run`, or nothing where there is none.
+template <class Config>
+std::optional<Config> earlierConfig(const fs::path& run) {
+  const fs::path file = run / "config.json";
+  if (!fs::exists(file)) return std::nullopt;
+  const io::Json j = io::readJsonFile(file);
+  return Config::fromJson(io::requireField(j, "train", io::JsonWhere(file.string())), file.string());
+}
+
 /// An earlier demo's run in `run` is reused (finished) or resumed: refuse one trained for another
 /// number of iterations, which would otherwise enter the table under this demo's budget.
 void requireSameIterations(const fs::path& run, int32_t iterations) {
-  const fs::path file = run / "config.json";
-  if (!fs::exists(file)) return;
-  const io::Json j = io::readJsonFile(file);
-  const int32_t had =
-      train::AgentTrainConfig::fromJson(io::requireField(j, "train", io::JsonWhere(file.string())), file.string()).iterations;
-  WINNAV_CHECK(had == iterations, file.string(), ": train.iterations is ", had, " but this demo trains ", iterations,
-               " (pass --iterations ", had, " to reuse it, or another --out)");
+  if (const auto had = earlierConfig<train::AgentTrainConfig>(run)) {
+    WINNAV_CHECK(had->iterations == iterations, (run / "config.json").string(), ": train.iterations is ",
+                 had->iterations, " but this demo trains ", iterations, " (pass --iterations ", had->iterations,
+                 " to reuse it, or another --out)");
+  }
+}
+
+/// The WIN runs in an earlier demo's --out were trained on the predictor in `locality`: refuse one
+/// of another grid size rather than mix two map sizes in one table.
+void requireSameGrid(const fs::path& locality, int32_t grid) {
+  if (const auto had = earlierConfig<train::LocalityTrainConfig>(locality)) {
+    WINNAV_CHECK(had->grid == grid, (locality / "config.json").string(), ": train.grid is ", had->grid,
+                 " but this demo maps ", grid, "x", grid, " (pass --grid ", had->grid, " to reuse it, or another --out)");
+  }
 }
 
 }  // namespace
@@ -270,7 +287,15 @@ void demo(const DemoOptions& o) {
   // Every 750 iterations (twice in short runs): a longer run validates where its first 1500 did,
   // so extending a finished run with train --resume equals training it at the longer length.
   const int32_t validateEvery = std::clamp(iterations / 2, 1, 750);
-  for (int32_t k = 0; k < o.seeds; ++k) {  // before any work, so a mismatch costs nothing
+  // Matterport3D: R2R's viewpoints are 2.25 m apart, so a 5x5 map of 0.5 m cells (+-1.25 m) rarely
+  // reaches the next viewpoint's room, and the GT-map WIN + STP only draws level with TD-STP at
+  // 3000 iterations; 9x9 (+-2.25 m, the odd size nearest the paper's final g = 10) beats it
+  // (README, Results). The procedural houses keep SPEC's default 5x5.
+  const int32_t grid = o.grid > 0 ? o.grid : (procedural ? 5 : 9);
+  WINNAV_CHECK(grid % 2 == 1, "--grid: ", grid, " is not odd (the agent sits in the centre cell)");
+  const fs::path locality = out / "runs" / "locality";
+  requireSameGrid(locality, grid);  // before any work, so a mismatch costs nothing
+  for (int32_t k = 0; k < o.seeds; ++k) {
     for (const AgentSpec& s : specs) requireSameIterations(runDir(s, o.seed + static_cast<uint64_t>(k)), iterations);
   }
   auto stage = [&](const std::string& what) {
@@ -304,12 +329,12 @@ void demo(const DemoOptions& o) {
     k.data = root;
     knowledgeBuild(k);
   }
-  const fs::path locality = out / "runs" / "locality";
   {
     const bool resume = fs::exists(locality / "last.json");  // an earlier demo's run, finished or not
-    stage(std::string("locality predictor: ") + (resume ? "resuming" : "training") + " (5x5, 0.5 m) -> " +
-          locality.string());
     train::LocalityTrainConfig lc;
+    lc.grid = grid;
+    stage(std::string("locality predictor: ") + (resume ? "resuming" : "training") + " (" + std::to_string(grid) + "x" +
+          std::to_string(grid) + ", " + fixed(lc.cellM, 1) + " m) -> " + locality.string());
     lc.epochs = procedural ? 4 : 3;
     lc.seed = o.seed;
     train::trainLocalityPredictor(root, features, locality, lc, resume, log);
@@ -359,11 +384,15 @@ void demo(const DemoOptions& o) {
   std::ofstream md(out / "results.md");
   md << "# winnav demo: " << (procedural ? "procedural world" : root) << "\n\n"
      << "R2R metrics (TL, NE in metres; SR, SPL, nDTW in percent) of best.pt (model selection on val_unseen SPL), "
-     << o.seeds << " seed(s)" << (o.seeds > 1 ? ", mean ± std" : "") << ".\n\n";
-  std::printf("\nR2R on %s, %d seed(s) (TL/NE metres, SR/SPL/nDTW percent)\n", procedural ? "the procedural world" : root.c_str(),
-              o.seeds);
+     << o.seeds << " seed(s)" << (o.seeds > 1 ? ", mean ± std" : "") << ", " << iterations
+     << " iterations, locality map " << grid << "x" << grid << ".\n\n";
+  std::printf("\nR2R on %s, %d seed(s), %d iterations, locality map %dx%d (TL/NE metres, SR/SPL/nDTW percent)\n",
+              procedural ? "the procedural world" : root.c_str(), o.seeds, iterations, grid, grid);
   printResults(rows, {"val_seen", "val_unseen"}, &md);
-  std::ofstream(out / "results.json") << io::Json{{"data", root}, {"seeds", o.seeds}, {"runs", runs}}.dump(1) << "\n";
+  std::ofstream(out / "results.json") << io::Json{{"data", root}, {"seeds", o.seeds}, {"iterations", iterations},
+                                                  {"grid", grid}, {"runs", runs}}
+                                                     .dump(1)
+                                              << "\n";
   std::printf("wrote %s/results.md and results.json (%.0f s in all)\n", out.string().c_str(), secondsSince(t0));
 }
 

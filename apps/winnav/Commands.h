@@ -195,6 +195,7 @@ struct DemoOptions {
   int32_t iterations = 0;        ///< per agent; 0: the demo's default
   int32_t seeds = 1;
   int32_t jobs = 0;              ///< training runs at a time; 0: the number of cores (at most 5)
+  int32_t grid = 0;              ///< locality map cells per side; 0: 5 on the procedural world, 9 with --data
   uint64_t seed = 0;
 };
 /// The main job: world, features, knowledge, predictor, the four agents, one results table.

@@ -264,6 +264,8 @@ int main(int argc, char** argv) {
   demoCmd->add_option("--iterations", dm.iterations, "training iterations per agent (default: 600 on the procedural world, 3000 with --data)")->check(CLI::PositiveNumber);
   demoCmd->add_option("--seeds", dm.seeds, "seeds per agent (mean +- std)")->check(CLI::Range(1, 10));
   demoCmd->add_option("--seed", dm.seed, "first seed")->check(CLI::NonNegativeNumber);
+  demoCmd->add_option("--grid", dm.grid, "locality map cells per side, odd (default: 5 on the procedural world, 9 with --data)")
+      ->check(CLI::Range(1, 63));
   demoCmd->add_option("--jobs", dm.jobs, "training runs at a time (default: the number of cores)")->check(CLI::Range(1, 64));
   demoCmd->callback([&] { demo(dm); });
 

@@ -126,6 +126,11 @@ check "demo refuses a run of another length" one_error_line "train.iterations is
   "$W" demo --data "$T/world" --out "$T/demo" --iterations 3
 check "demo trains 3000 iterations with --data" one_error_line "this demo trains 3000" "$W" demo --data "$T/world" --out "$T/demo"
 check "demo trains 600 iterations on the procedural world" one_error_line "this demo trains 600" "$W" demo --out "$T/demop"
+# ... and the locality predictor's grid: 9x9 with --data, --grid otherwise ($T/loc is 5x5).
+mkdir -p "$T/demog/runs/locality" && cp "$T/loc/config.json" "$T/demog/runs/locality/"
+check "demo maps 9x9 with --data" one_error_line "train.grid is 5 but this demo maps 9x9" "$W" demo --data "$T/world" --out "$T/demog"
+check "demo --grid refuses a predictor of another grid" one_error_line "this demo maps 7x7" "$W" demo --out "$T/demog" --grid 7
+check "demo --grid even" one_error_line "not odd" "$W" demo --out "$T/demog" --grid 4
 check "train --resume --iterations extends the run" bash -c "'$W' train --data '$T/world' --out '$T/agent' --resume --iterations 3 > '$T/train3.txt' 2>&1 && grep -q '\"iterations\": *3' '$T/agent/config.json' && grep -q '\"iteration\": *3' '$T/agent/last.json' && grep -q '^tdstp ' '$T/train3.txt'"
 check "agent run without a run" one_error_line "config.json" "$W" agent run --run "$T/none" --data "$T/world" --split val_seen --out "$T/x.json"
 
