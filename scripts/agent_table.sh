@@ -4,7 +4,7 @@
 # test-time map-type ablation of WIN + STP (the predicted-map model run with each map source).
 # Usage: scripts/agent_table.sh [OUT (default build/agents)] [MP3D_ROOT] [MP3D_SEEDS (default 3)]
 # Times measured on 2 cores: about 45 min for the procedural part (15 runs), about 75 min per
-# Matterport3D seed (5 runs of 3000 iterations) after the predictor.
+# Matterport3D seed (5 runs of 3000 iterations, 9x9 locality map: the defaults with --data).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 W=./build/release/winnav
