@@ -293,6 +293,7 @@ void demo(const DemoOptions& o) {
   // (README, Results). The procedural houses keep SPEC's default 5x5.
   const int32_t grid = o.grid > 0 ? o.grid : (procedural ? 5 : 9);
   WINNAV_CHECK(grid % 2 == 1, "--grid: ", grid, " is not odd (the agent sits in the centre cell)");
+  const std::string mapSize = std::to_string(grid) + "x" + std::to_string(grid);
   const fs::path locality = out / "runs" / "locality";
   requireSameGrid(locality, grid);  // before any work, so a mismatch costs nothing
   for (int32_t k = 0; k < o.seeds; ++k) {
@@ -333,8 +334,8 @@ void demo(const DemoOptions& o) {
     const bool resume = fs::exists(locality / "last.json");  // an earlier demo's run, finished or not
     train::LocalityTrainConfig lc;
     lc.grid = grid;
-    stage(std::string("locality predictor: ") + (resume ? "resuming" : "training") + " (" + std::to_string(grid) + "x" +
-          std::to_string(grid) + ", " + fixed(lc.cellM, 1) + " m) -> " + locality.string());
+    stage(std::string("locality predictor: ") + (resume ? "resuming" : "training") + " (" + mapSize + ", " +
+          fixed(lc.cellM, 1) + " m) -> " + locality.string());
     lc.epochs = procedural ? 4 : 3;
     lc.seed = o.seed;
     train::trainLocalityPredictor(root, features, locality, lc, resume, log);
@@ -385,14 +386,12 @@ void demo(const DemoOptions& o) {
   md << "# winnav demo: " << (procedural ? "procedural world" : root) << "\n\n"
      << "R2R metrics (TL, NE in metres; SR, SPL, nDTW in percent) of best.pt (model selection on val_unseen SPL), "
      << o.seeds << " seed(s)" << (o.seeds > 1 ? ", mean ± std" : "") << ", " << iterations
-     << " iterations, locality map " << grid << "x" << grid << ".\n\n";
-  std::printf("\nR2R on %s, %d seed(s), %d iterations, locality map %dx%d (TL/NE metres, SR/SPL/nDTW percent)\n",
-              procedural ? "the procedural world" : root.c_str(), o.seeds, iterations, grid, grid);
+     << " iterations, locality map " << mapSize << ".\n\n";
+  std::printf("\nR2R on %s, %d seed(s), %d iterations, locality map %s (TL/NE metres, SR/SPL/nDTW percent)\n",
+              procedural ? "the procedural world" : root.c_str(), o.seeds, iterations, mapSize.c_str());
   printResults(rows, {"val_seen", "val_unseen"}, &md);
-  std::ofstream(out / "results.json") << io::Json{{"data", root}, {"seeds", o.seeds}, {"iterations", iterations},
-                                                  {"grid", grid}, {"runs", runs}}
-                                                     .dump(1)
-                                              << "\n";
+  const io::Json results{{"data", root}, {"seeds", o.seeds}, {"iterations", iterations}, {"grid", grid}, {"runs", runs}};
+  std::ofstream(out / "results.json") << results.dump(1) << "\n";
   std::printf("wrote %s/results.md and results.json (%.0f s in all)\n", out.string().c_str(), secondsSince(t0));
 }
 
