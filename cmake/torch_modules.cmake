@@ -1,5 +1,6 @@
-# Targets that use LibTorch: models/ (tensors only: core + LibTorch) and train/ (joins the models
-# to the procedural world and the feature stores), with one test binary each. Included from the
+# Targets that use LibTorch: models/ (tensors only: core + LibTorch), train/ (joins the models
+# to the procedural world and the feature stores) and experiments/ (the demo, its child-process
+# job pool and the result tables, on top of train), with one test binary each. Included from the
 # top-level CMakeLists.txt after src/ and tests/, so winnav_add_module and winnav_add_test exist;
 # package targets are directory-scoped, hence found again here.
 find_package(Torch REQUIRED)
@@ -19,6 +20,15 @@ winnav_add_module(train SOURCES ${CMAKE_SOURCE_DIR}/src/train/CnnTrainer.cpp
                   winnav_text)
 target_include_directories(winnav_train SYSTEM PRIVATE ${OpenCV_INCLUDE_DIRS})
 target_link_libraries(winnav_train PRIVATE ${OpenCV_LIBS})
+winnav_add_module(experiments SOURCES ${CMAKE_SOURCE_DIR}/src/experiments/Table.cpp
+                  ${CMAKE_SOURCE_DIR}/src/experiments/ResultsTable.cpp
+                  ${CMAKE_SOURCE_DIR}/src/experiments/Scores.cpp
+                  ${CMAKE_SOURCE_DIR}/src/experiments/Baselines.cpp
+                  ${CMAKE_SOURCE_DIR}/src/experiments/LocalityTables.cpp
+                  ${CMAKE_SOURCE_DIR}/src/experiments/BenchTables.cpp
+                  ${CMAKE_SOURCE_DIR}/src/experiments/TrainJobs.cpp
+                  ${CMAKE_SOURCE_DIR}/src/experiments/Demo.cpp
+                  DEPS winnav_train winnav_agents winnav_eval)
 
 if(WINNAV_BUILD_TESTS)
   find_package(GTest REQUIRED)
@@ -31,4 +41,5 @@ if(WINNAV_BUILD_TESTS)
   winnav_add_test(train winnav_train ${CMAKE_SOURCE_DIR}/tests/train/test_cnn_trainer.cpp
                   ${CMAKE_SOURCE_DIR}/tests/train/test_locality_trainer.cpp
                   ${CMAKE_SOURCE_DIR}/tests/train/test_agent_trainer.cpp)
+  winnav_add_test(experiments winnav_experiments ${CMAKE_SOURCE_DIR}/tests/experiments/test_experiments.cpp)
 endif()

@@ -1,0 +1,181 @@
+#include "winnav/experiments/Demo.h"
+
+#include <algorithm>
+#include <fstream>
+#include <optional>
+#include <thread>
+#include <vector>
+
+#include "winnav/core/Error.h"
+#include "winnav/core/Timer.h"
+#include "winnav/experiments/ResultsTable.h"
+#include "winnav/experiments/Scores.h"
+#include "winnav/io/JsonReader.h"
+#include "winnav/train/AgentTrainer.h"
+#include "winnav/train/LocalityTrainer.h"
+
+namespace winnav::experiments {
+namespace {
+
+namespace fs = std::filesystem;
+
+/// The "train" object of the config.json an earlier demo left in `run`, or nothing where there is none.
+template <class Config>
+std::optional<Config> earlierConfig(const fs::path& run) {
+  const fs::path file = run / "config.json";
+  if (!fs::exists(file)) return std::nullopt;
+  const io::Json j = io::readJsonFile(file);
+  return Config::fromJson(io::requireField(j, "train", io::JsonWhere(file.string())), file.string());
+}
+
+/// An earlier demo's run in `run` is reused (finished) or resumed: refuse one trained for another
+/// number of iterations, which would otherwise enter the table under this demo's budget.
+void requireSameIterations(const fs::path& run, int32_t iterations) {
+  if (const auto had = earlierConfig<train::AgentTrainConfig>(run)) {
+    WINNAV_CHECK(had->iterations == iterations, (run / "config.json").string(), ": train.iterations is ",
+                 had->iterations, " but this demo trains ", iterations, " (pass --iterations ", had->iterations,
+                 " to reuse it, or another --out)");
+  }
+}
+
+/// The WIN runs in an earlier demo's --out were trained on the predictor in `locality`: refuse one
+/// of another grid size rather than mix two map sizes in one table.
+void requireSameGrid(const fs::path& locality, int32_t grid) {
+  if (const auto had = earlierConfig<train::LocalityTrainConfig>(locality)) {
+    WINNAV_CHECK(had->grid == grid, (locality / "config.json").string(), ": train.grid is ", had->grid,
+                 " but this demo maps ", grid, "x", grid, " (pass --grid ", had->grid, " to reuse it, or another --out)");
+  }
+}
+
+}  // namespace
+
+DemoResult runDemo(const DemoOptions& o, const DemoSteps& steps, const fs::path& winnav, const ProgressFn& progress) {
+  const Timer timer;
+  auto log = [&](const std::string& line) {
+    if (progress) progress(line);
+  };
+  const fs::path out = o.out;
+  fs::create_directories(out);
+  const bool procedural = o.data.empty();
+  const std::string root = procedural ? (out / "world").string() : o.data;
+  struct AgentSpec {
+    std::string agent, map, label;
+  };
+  const std::vector<AgentSpec> specs = {{"vlnbert", "predicted", "VLN-BERT"},
+                                        {"win-vlnbert", "predicted", "WIN + VLN-BERT"},
+                                        {"tdstp", "predicted", "TD-STP"},
+                                        {"win-stp", "predicted", "WIN + STP"},
+                                        {"win-stp", "gt", "WIN + STP (gt map)"}};
+  auto runDir = [&](const AgentSpec& s, uint64_t seed) {
+    return out / "runs" / (s.agent + (s.map == "predicted" ? "" : "-" + s.map)) / ("seed" + std::to_string(seed));
+  };
+  // R2R's train split is about 4x the procedural one, and 600 iterations are a third of an epoch
+  // of it: on Matterport3D the STP agents still gain 7 SR points from 1500 to 3000 (README, Results).
+  const int32_t iterations = o.iterations > 0 ? o.iterations : (procedural ? 600 : 3000);
+  // Every 750 iterations (twice in short runs): a longer run validates where its first 1500 did,
+  // so extending a finished run with train --resume equals training it at the longer length.
+  const int32_t validateEvery = std::clamp(iterations / 2, 1, 750);
+  // Matterport3D: R2R's viewpoints are 2.25 m apart, so a 5x5 map of 0.5 m cells (+-1.25 m) rarely
+  // reaches the next viewpoint's room, and the GT-map WIN + STP only draws level with TD-STP at
+  // 3000 iterations; 9x9 (+-2.25 m, the odd size nearest the paper's final g = 10) beats it
+  // (README, Results). The procedural houses keep SPEC's default 5x5.
+  const int32_t grid = o.grid > 0 ? o.grid : (procedural ? 5 : 9);
+  WINNAV_CHECK(grid % 2 == 1, "--grid: ", grid, " is not odd (the agent sits in the centre cell)");
+  const std::string mapSize = std::to_string(grid) + "x" + std::to_string(grid);
+  const fs::path locality = out / "runs" / "locality";
+  requireSameGrid(locality, grid);  // before any work, so a mismatch costs nothing
+  for (int32_t k = 0; k < o.seeds; ++k) {
+    for (const AgentSpec& s : specs) requireSameIterations(runDir(s, o.seed + static_cast<uint64_t>(k)), iterations);
+  }
+  auto stage = [&](const std::string& what) { log("\n== " + what + "  (" + fixed(timer.seconds(), 0) + " s so far)"); };
+  if (procedural) {
+    if (fs::exists(fs::path(root) / "world.json")) {
+      stage("world: reusing " + root);
+    } else {
+      stage("world: generating the default procedural world into " + root);
+      steps.generateWorld(root, o.seed);
+    }
+  }
+  const fs::path features = procedural ? fs::path(root) / "features" / "sem.hdf5" : out / "features" / "sem.hdf5";
+  if (fs::exists(features)) {
+    stage("features: reusing " + features.string());
+  } else {
+    stage("features: semantic view features (default noise) -> " + features.string());
+    fs::create_directories(features.parent_path());
+    steps.buildFeatures(root, features);
+  }
+  if (procedural) {
+    stage("knowledge: Locality Knowledge from the labelled graphs");
+    steps.buildKnowledge(root);
+  }
+  {
+    const bool resume = fs::exists(locality / "last.json");  // an earlier demo's run, finished or not
+    train::LocalityTrainConfig lc;
+    lc.grid = grid;
+    stage(std::string("locality predictor: ") + (resume ? "resuming" : "training") + " (" + mapSize + ", " +
+          fixed(lc.cellM, 1) + " m) -> " + locality.string());
+    lc.epochs = procedural ? 4 : 3;
+    lc.seed = o.seed;
+    train::trainLocalityPredictor(root, features, locality, lc, resume, log);
+  }
+  std::vector<ResultRow> rows;
+  rows.push_back({"random walk", {}});
+  for (const auto& s : specs) rows.push_back({s.label, {}});
+  io::Json runs = io::Json::array();
+  std::vector<TrainJob> jobs;
+  for (int32_t k = 0; k < o.seeds; ++k) {
+    const uint64_t seed = o.seed + static_cast<uint64_t>(k);
+    for (const std::string split : {"val_seen", "val_unseen"}) rows[0].add(scoreRandom(root, split, seed));
+    // The slowest (STP) runs first, so the short ones fill the cores at the end.
+    for (const size_t i : {size_t{3}, size_t{4}, size_t{2}, size_t{0}, size_t{1}}) {
+      const AgentSpec& s = specs[i];
+      const fs::path run = runDir(s, seed);
+      if (fs::exists(run / "report.json")) continue;  // finished earlier
+      TrainJob j{s.label + " seed " + std::to_string(seed), run,
+                 {"train", "--data", root, "--features", features.string(), "--agent", s.agent, "--map", s.map,
+                  "--locality", locality.string(), "--seed", std::to_string(seed), "--iterations",
+                  std::to_string(iterations), "--validate-every", std::to_string(validateEvery), "--out",
+                  run.string()}};
+      if (fs::exists(run / "last.json")) j.args.push_back("--resume");
+      jobs.push_back(j);
+    }
+  }
+  const int32_t parallel = o.jobs > 0 ? o.jobs
+                                      : std::clamp(static_cast<int32_t>(std::thread::hardware_concurrency()), 1, 5);
+  stage("agents: " + std::to_string(jobs.size()) + " training runs of " + std::to_string(iterations) +
+        " iterations, " + std::to_string(parallel) + " at a time");
+  runTrainJobs(jobs, parallel, winnav, log);
+  for (int32_t k = 0; k < o.seeds; ++k) {
+    const uint64_t seed = o.seed + static_cast<uint64_t>(k);
+    for (size_t i = 0; i < specs.size(); ++i) {
+      const AgentSpec& s = specs[i];
+      const fs::path run = runDir(s, seed);
+      const fs::path file = run / "report.json";
+      const io::Json r = io::readJsonFile(file);
+      const io::JsonWhere where(file.string());
+      const train::AgentScores seen = scoresFromJson(io::requireField(r, "val_seen", where), file.string());
+      const train::AgentScores unseen = scoresFromJson(io::requireField(r, "val_unseen", where), file.string());
+      rows[i + 1].add(seen);
+      rows[i + 1].add(unseen);
+      runs.push_back({{"agent", s.agent}, {"map", s.map}, {"seed", seed}, {"run", run.string()}, {"report", r}});
+    }
+  }
+  DemoResult result;
+  result.caption = "R2R on " + (procedural ? std::string("the procedural world") : root) + ", " +
+                   std::to_string(o.seeds) + " seed(s), " + std::to_string(iterations) + " iterations, locality map " +
+                   mapSize + " (TL/NE metres, SR/SPL/nDTW percent)";
+  result.table = resultsTable(rows, {"val_seen", "val_unseen"});
+  std::ofstream md(out / "results.md");
+  md << "# winnav demo: " << (procedural ? "procedural world" : root) << "\n\n"
+     << "R2R metrics (TL, NE in metres; SR, SPL, nDTW in percent) of best.pt (model selection on val_unseen SPL), "
+     << o.seeds << " seed(s)" << (o.seeds > 1 ? ", mean ± std" : "") << ", " << iterations
+     << " iterations, locality map " << mapSize << ".\n\n"
+     << result.table.markdown();
+  md.close();
+  const io::Json results{{"data", root}, {"seeds", o.seeds}, {"iterations", iterations}, {"grid", grid}, {"runs", runs}};
+  std::ofstream(out / "results.json") << results.dump(1) << "\n";
+  result.seconds = timer.seconds();
+  return result;
+}
+
+}  // namespace winnav::experiments
