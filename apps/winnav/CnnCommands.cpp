@@ -1,29 +1,23 @@
 // The CNN parts of `winnav features` (LibTorch lives behind winnav_train).
-#include <chrono>
+#include <CLI/CLI.hpp>
 #include <cstdio>
 
 #include "Commands.h"
+#include "winnav/core/Timer.h"
 #include "winnav/train/CnnTrainer.h"
 
 namespace winnav::cli {
 namespace {
-using Clock = std::chrono::steady_clock;
-double secondsSince(Clock::time_point t0) {
-  return std::chrono::duration<double>(Clock::now() - t0).count();
-}
-}  // namespace
 
-std::unique_ptr<features::InMemoryStore> buildCnnStore(const std::string& data, const std::string& model) {
-  return train::buildCnnFeatures(data, model, [](const std::string& line) {
-    std::fprintf(stderr, "%s\n", line.c_str());
-  });
-}
+struct FeaturesTrainOptions {
+  std::string data, out;
+  int32_t epochs = 0;  ///< 0: the trainer's default
+  uint64_t seed = 0;
+};
 
-void benchCnnExtraction(const std::string& data, const std::string& model, int32_t batchSize) {
-  const double vps = train::benchCnnViewsPerSecond(data, model, batchSize);
-  std::printf("CNN feature extraction: %.0f views/s (batch %d, 2 threads, rendering excluded)\n", vps,
-              batchSize);
-}
+struct FeaturesEvalOptions {
+  std::string data, model, split = "val_unseen";
+};
 
 void featuresTrainCnn(const FeaturesTrainOptions& o) {
   train::CnnTrainConfig config;
@@ -32,11 +26,9 @@ void featuresTrainCnn(const FeaturesTrainOptions& o) {
   const std::filesystem::path out(o.out);
   std::error_code ec;
   if (out.has_parent_path()) std::filesystem::create_directories(out.parent_path(), ec);
-  const auto t0 = Clock::now();
-  const auto report = train::trainViewCnn(o.data, config, o.out, [](const std::string& line) {
-    std::fprintf(stderr, "%s\n", line.c_str());
-  });
-  std::printf("trained in %.0f s; model %s, learning curve %s.curve.csv / .png\n", secondsSince(t0),
+  const Timer timer;
+  const auto report = train::trainViewCnn(o.data, config, o.out, logLine);
+  std::printf("trained in %.0f s; model %s, learning curve %s.curve.csv / .png\n", timer.seconds(),
               o.out.c_str(), o.out.c_str());
   std::printf("val_unseen: room-type accuracy %.1f %% per view (%lld views), %.1f %% per panorama "
               "(%lld panoramas); object-presence mAP %.1f %%\n",
@@ -46,13 +38,41 @@ void featuresTrainCnn(const FeaturesTrainOptions& o) {
 }
 
 void featuresEvalCnn(const FeaturesEvalOptions& o) {
-  const auto t0 = Clock::now();
+  const Timer timer;
   const auto report = train::evaluateViewCnn(o.data, o.model, o.split);
   std::printf("%s (%.0f s): room-type accuracy %.1f %% per view (%lld views, most frequent class %.1f %%), "
               "%.1f %% per panorama (%lld panoramas); object-presence mAP %.1f %%\n",
-              o.split.c_str(), secondsSince(t0), 100 * report.viewRoomAccuracy, static_cast<long long>(report.views),
+              o.split.c_str(), timer.seconds(), 100 * report.viewRoomAccuracy, static_cast<long long>(report.views),
               100 * report.viewRoomMajorityRate, 100 * report.panoramaRoomAccuracy,
               static_cast<long long>(report.panoramas), 100 * report.objectMap);
+}
+
+}  // namespace
+
+std::unique_ptr<features::InMemoryStore> buildCnnStore(const std::string& data, const std::string& model) {
+  return train::buildCnnFeatures(data, model, logLine);
+}
+
+void benchCnnExtraction(const std::string& data, const std::string& model, int32_t batchSize) {
+  const double vps = train::benchCnnViewsPerSecond(data, model, batchSize);
+  std::printf("CNN feature extraction: %.0f views/s (batch %d, 2 threads, rendering excluded)\n", vps,
+              batchSize);
+}
+
+void registerCnnCommands(CLI::App& features) {
+  auto ft = std::make_shared<FeaturesTrainOptions>();
+  auto* ftCmd = features.add_subcommand("train-cnn", "Train the CNN view encoder on a procedural world's train houses");
+  ftCmd->add_option("--data", ft->data, "procedural dataset root")->required();
+  ftCmd->add_option("--out", ft->out, "model file (MODEL.pt)")->required();
+  ftCmd->add_option("--epochs", ft->epochs, "epochs (default: the trainer's)")->check(CLI::Range(1, 1000));
+  ftCmd->add_option("--seed", ft->seed, "seed")->check(CLI::NonNegativeNumber);
+  ftCmd->callback([ft] { featuresTrainCnn(*ft); });
+  auto fe = std::make_shared<FeaturesEvalOptions>();
+  auto* feCmd = features.add_subcommand("eval-cnn", "Room-type accuracy (views, panoramas) and object mAP of a CNN");
+  feCmd->add_option("--data", fe->data, "procedural dataset root")->required();
+  feCmd->add_option("--model", fe->model, "model file (MODEL.pt)")->required();
+  feCmd->add_option("--split", fe->split, "split whose houses are evaluated");
+  feCmd->callback([fe] { featuresEvalCnn(*fe); });
 }
 
 }  // namespace winnav::cli

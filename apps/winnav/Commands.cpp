@@ -1,6 +1,8 @@
+// `winnav sim inspect`, `agent run`, `eval`, `baselines`, `bench env` and `bench eval`: the
+// Matterport3D-exact benchmark, its agents and its metrics; and what every command group shares.
 #include "Commands.h"
-#include "winnav/train/AgentTrainer.h"
 
+#include <CLI/CLI.hpp>
 #include <algorithm>
 #include <cstdio>
 #include <fstream>
@@ -12,52 +14,22 @@
 #include "winnav/core/Error.h"
 #include "winnav/core/Paths.h"
 #include "winnav/eval/Evaluator.h"
+#include "winnav/experiments/Baselines.h"
+#include "winnav/experiments/Table.h"
 #include "winnav/graph/GraphSet.h"
 #include "winnav/io/Connectivity.h"
 #include "winnav/io/DatasetPaths.h"
 #include "winnav/sim/CandidateTable.h"
+#include "winnav/train/AgentTrainer.h"
 
 namespace winnav::cli {
 
 void printTable(const std::vector<std::string>& header,
                 const std::vector<std::vector<std::string>>& rows) {
-  std::vector<size_t> width(header.size());
-  for (size_t c = 0; c < header.size(); ++c) width[c] = header[c].size();
-  for (const auto& row : rows) {
-    for (size_t c = 0; c < row.size(); ++c) width[c] = std::max(width[c], row[c].size());
-  }
-  auto line = [&](const std::vector<std::string>& cells) {
-    std::string out;
-    for (size_t c = 0; c < cells.size(); ++c) {
-      const std::string pad(width[c] - cells[c].size(), ' ');
-      out += (c == 0 ? cells[c] + pad : pad + cells[c]) + (c + 1 < cells.size() ? "  " : "");
-    }
-    std::cout << out << '\n';
-  };
-  line(header);
-  size_t total = 0;
-  for (size_t w : width) total += w + 2;
-  std::cout << std::string(total - 2, '-') << '\n';
-  for (const auto& row : rows) line(row);
+  std::cout << experiments::Table{header, rows}.text();
 }
 
-std::string fixed(double value, int digits) {
-  char buffer[64];
-  std::snprintf(buffer, sizeof buffer, "%.*f", digits, value);
-  return buffer;
-}
-
-namespace {
-
-using Json = nlohmann::ordered_json;  // keys print in the documented order
-
-Json summaryJson(const eval::EvalReport& report) {
-  Json out = Json::object();
-  for (const auto& [key, value] : report.summary()) out[key] = value;
-  return out;
-}
-
-}  // namespace
+void logLine(const std::string& line) { std::fprintf(stderr, "%s\n", line.c_str()); }
 
 std::string resolveDataRoot(const std::string& given) {
   if (!given.empty()) return given;
@@ -66,6 +38,51 @@ std::string resolveDataRoot(const std::string& given) {
                "no --data given and no shared Matterport3D data at ../shared/data/mp3d");
   return (*shared / "mp3d").string();
 }
+
+std::filesystem::path resolveFeatures(const std::string& root, const std::string& name) {
+  const std::filesystem::path p(name);
+  if (name.empty() || p.has_parent_path() || p.has_extension()) return p;
+  return std::filesystem::path(root) / "features" / (name + ".hdf5");
+}
+
+namespace {
+
+using Json = nlohmann::ordered_json;  // keys print in the documented order
+
+Json summaryJson(const std::vector<std::pair<std::string, double>>& summary) {
+  Json out = Json::object();
+  for (const auto& [key, value] : summary) out[key] = value;
+  return out;
+}
+
+using experiments::fixed;
+
+struct InspectOptions {
+  std::string data, scan, viewpoint;
+  double headingRad = 0, elevationRad = 0;
+};
+
+struct AgentRunOptions {
+  std::string agent = "shortest", data, task = "r2r", split = "val_unseen", out;
+  std::string run, map;  ///< a trained agent's run folder (then --agent is ignored); map override
+  uint64_t seed = 0;
+};
+
+struct EvalOptions {
+  std::string data, task = "r2r", split = "val_unseen", preds, perEpisode;
+  bool json = false;
+};
+
+struct BaselinesOptions {
+  std::string data, split = "val_unseen";
+  uint64_t seed = 0;
+  bool json = false;
+};
+
+struct BenchOptions {
+  std::string data, split = "val_unseen";
+  int32_t batchSize = 64, repeats = 3;
+};
 
 void simInspect(const InspectOptions& o) {
   const io::DatasetPaths paths = io::DatasetPaths::open(resolveDataRoot(o.data));
@@ -139,7 +156,7 @@ void evaluate(const EvalOptions& o) {
     }
   }
   if (o.json) {
-    std::cout << summaryJson(report).dump() << '\n';
+    std::cout << summaryJson(report.summary()).dump() << '\n';
     return;
   }
   std::vector<std::string> header{"split"};
@@ -151,6 +168,7 @@ void evaluate(const EvalOptions& o) {
   printTable(header, {row});
 }
 
+/// The main job until the procedural world exists: every rule-based agent on R2R and REVERIE.
 void baselines(const BaselinesOptions& o) {
   const std::string root = resolveDataRoot(o.data);
   io::DatasetPaths::open(root);  // a bad root is reported before any progress output
@@ -158,29 +176,9 @@ void baselines(const BaselinesOptions& o) {
   for (const io::Task task : {io::Task::kR2R, io::Task::kReverie}) {
     std::cerr << "loading " << io::taskName(task) << " " << o.split << " from " << root << " ...\n";
     const eval::TaskData data = eval::TaskData::load(root, task, o.split);
-    std::vector<std::string> header{"agent"};
-    std::vector<std::vector<std::string>> rows;
-    for (const auto agent :
-         {agents::RuleAgent::kShortest, agents::RuleAgent::kRandom, agents::RuleAgent::kStop}) {
-      const auto preds = agents::runRuleAgent(agent, data, o.seed);
-      const auto report =
-          eval::evaluate(data.episodes, data.graphs, preds, data.objects ? &*data.objects : nullptr,
-                         agents::ruleAgentName(agent));
-      all[io::taskName(task)][agents::ruleAgentName(agent)] = summaryJson(report);
-      std::vector<std::string> row{agents::ruleAgentName(agent)};
-      for (const auto& [key, value] : report.summary()) {
-        if (rows.empty() && header.size() <= report.summary().size()) header.push_back(key);
-        row.push_back(fixed(value));
-      }
-      rows.push_back(row);
-    }
-    if (!o.json) {
-      std::cout << "\n"
-                << (task == io::Task::kR2R ? "R2R" : "REVERIE") << " " << o.split << ": "
-                << data.episodes.size() << " instructions in " << data.graphs.numScans()
-                << " scans (rates in %, lengths in m)\n";
-      printTable(header, rows);
-    }
+    const experiments::BaselinesTable b = experiments::runBaselines(data, o.seed);
+    for (const auto& [agent, summary] : b.summaries) all[io::taskName(task)][agent] = summaryJson(summary);
+    if (!o.json) std::cout << "\n" << b.caption << "\n" << b.table.text();
   }
   if (o.json) std::cout << all.dump(2) << '\n';
 }
@@ -212,6 +210,73 @@ void benchEval(const BenchOptions& o) {
             << " MB; process peak RSS " << fixed(r.allScansPeakRssMb, 1) << " MB\n";
   WINNAV_CHECK(r.maxMetricDiff < 1e-6, "bench eval: winnav and python metrics disagree by ",
                r.maxMetricDiff);
+}
+
+}  // namespace
+
+void registerSimCommands(CLI::App& app) {
+  auto* sim = app.add_subcommand("sim", "Matterport3D-exact simulator tools");
+  sim->require_subcommand(1);
+  auto inspect = std::make_shared<InspectOptions>();
+  auto* inspectCmd = sim->add_subcommand(
+      "inspect", "Print the navigable locations and candidates of a state as JSON");
+  inspectCmd->add_option("--data", inspect->data, "dataset root (default ../shared/data/mp3d)");
+  inspectCmd->add_option("--scan", inspect->scan, "scan id")->required();
+  inspectCmd->add_option("--viewpoint", inspect->viewpoint, "viewpoint id")->required();
+  inspectCmd->add_option("--heading", inspect->headingRad, "heading, radians")->required();
+  inspectCmd->add_option("--elevation", inspect->elevationRad, "elevation, radians")->required();
+  inspectCmd->callback([inspect] { simInspect(*inspect); });
+
+  auto* agent = app.add_subcommand("agent", "Run agents");
+  agent->require_subcommand(1);
+  auto run = std::make_shared<AgentRunOptions>();
+  auto* runCmd = agent->add_subcommand("run", "Run a rule-based or trained agent and write a submission");
+  runCmd->add_option("--run", run->run, "run folder of winnav train: run its best.pt (instead of --agent)");
+  runCmd->add_option("--map", run->map, "override the run's map source: predicted | gt | random | random-dir")
+      ->check(CLI::IsMember({"predicted", "gt", "random", "random-dir"}));
+  runCmd->add_option("--agent", run->agent, "shortest | random | stop")
+      ->check(CLI::IsMember({"shortest", "random", "stop"}));
+  runCmd->add_option("--data", run->data, "dataset root (default ../shared/data/mp3d)");
+  runCmd->add_option("--task", run->task, "r2r | reverie")->check(CLI::IsMember({"r2r", "reverie"}));
+  runCmd->add_option("--split", run->split, "split name");
+  runCmd->add_option("--seed", run->seed, "random seed")->check(CLI::NonNegativeNumber);
+  runCmd->add_option("--out", run->out, "submission file to write")->required();
+  runCmd->callback([run] { agentRun(*run); });
+
+  auto ev = std::make_shared<EvalOptions>();
+  auto* evalCmd = app.add_subcommand("eval", "Score a submission with the official metrics");
+  evalCmd->add_option("--data", ev->data, "dataset root (default ../shared/data/mp3d)");
+  evalCmd->add_option("--task", ev->task, "r2r | reverie")->check(CLI::IsMember({"r2r", "reverie"}));
+  evalCmd->add_option("--split", ev->split, "split name");
+  evalCmd->add_option("--preds", ev->preds, "submission file")->required();
+  evalCmd->add_flag("--json", ev->json, "print one JSON object instead of a table");
+  evalCmd->add_option("--per-episode", ev->perEpisode, "write per-instruction metrics (JSONL)");
+  evalCmd->callback([ev] { evaluate(*ev); });
+
+  auto base = std::make_shared<BaselinesOptions>();
+  auto* baseCmd = app.add_subcommand(
+      "baselines", "Run every rule-based agent on R2R and REVERIE and print the metric tables");
+  baseCmd->add_option("--data", base->data, "dataset root (default ../shared/data/mp3d)");
+  baseCmd->add_option("--split", base->split, "split name");
+  baseCmd->add_option("--seed", base->seed, "random seed")->check(CLI::NonNegativeNumber);
+  baseCmd->add_flag("--json", base->json, "print JSON instead of tables");
+  baseCmd->callback([base] { baselines(*base); });
+}
+
+void registerSimBenches(CLI::App& bench) {
+  auto benchOpts = std::make_shared<BenchOptions>();  // one set of flags for both benchmarks
+  for (const char* name : {"env", "eval"}) {
+    auto* cmd = bench.add_subcommand(
+        name, std::string(name) == "env"
+                  ? "Batched environment steps/s against a naive environment"
+                  : "Evaluator time against Python/networkx, and memory of all 90 scans");
+    cmd->add_option("--data", benchOpts->data, "dataset root (default ../shared/data/mp3d)");
+    cmd->add_option("--split", benchOpts->split, "R2R split");
+    cmd->add_option("--repeats", benchOpts->repeats, "timed passes")->check(CLI::PositiveNumber);
+    cmd->add_option("--batch", benchOpts->batchSize, "batch size (env)")->check(CLI::PositiveNumber);
+    const std::string which = name;
+    cmd->callback([benchOpts, which] { which == "env" ? benchEnv(*benchOpts) : benchEval(*benchOpts); });
+  }
 }
 
 }  // namespace winnav::cli

@@ -1,26 +1,35 @@
 // `winnav features ...` and `winnav bench features`.
 #include <unistd.h>
 
+#include <CLI/CLI.hpp>
 #include <algorithm>
-#include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <iostream>
 #include <set>
 
 #include "Commands.h"
+#include "winnav/bench/FeatureStoreBench.h"
 #include "winnav/core/Error.h"
-#include "winnav/core/Rng.h"
+#include "winnav/core/Timer.h"
 #include "winnav/features/FeatureStore.h"
 #include "winnav/features/SemanticSensor.h"
 
 namespace winnav::cli {
 namespace {
 
-using Clock = std::chrono::steady_clock;
-double secondsSince(Clock::time_point t0) {
-  return std::chrono::duration<double>(Clock::now() - t0).count();
-}
+struct FeaturesInfoOptions {
+  std::string file;
+};
+
+struct FeaturesConvertOptions {
+  std::string in, out;
+};
+
+struct BenchFeaturesOptions {
+  std::string file, data, model;
+  int32_t batchSize = 64;
+};
 
 void progressLine(const std::string& what, int32_t done, int32_t total) {
   if (isatty(fileno(stderr))) {
@@ -35,7 +44,7 @@ void progressLine(const std::string& what, int32_t done, int32_t total) {
 
 void featuresBuild(const FeaturesBuildOptions& o) {
   features::checkStoreExtension(o.out);  // before a build that may take minutes
-  const auto t0 = Clock::now();
+  const Timer timer;
   std::unique_ptr<features::InMemoryStore> store;
   if (o.kind == "semantic") {
     features::SemanticConfig config;
@@ -54,7 +63,7 @@ void featuresBuild(const FeaturesBuildOptions& o) {
                  " --out ", model.string());
     store = buildCnnStore(o.data, model.string());
   }
-  const double buildS = secondsSince(t0);
+  const double buildS = timer.seconds();
   std::error_code ec;
   if (o.out.has_parent_path()) std::filesystem::create_directories(o.out.parent_path(), ec);
   features::writeStore(*store, o.out);
@@ -62,10 +71,12 @@ void featuresBuild(const FeaturesBuildOptions& o) {
             << "] each, built in " << buildS << " s, written to " << o.out.string() << '\n';
 }
 
+namespace {
+
 void featuresInfo(const FeaturesInfoOptions& o) {
-  const auto t0 = Clock::now();
+  const Timer timer;
   const auto store = features::loadStore(o.file);
-  const double loadS = secondsSince(t0);
+  const double loadS = timer.seconds();
   const auto keys = store->keys();
   std::set<std::string> scans;
   size_t withDepth = 0;
@@ -107,19 +118,46 @@ void featuresConvert(const FeaturesConvertOptions& o) {
 }
 
 void benchFeatures(const BenchFeaturesOptions& o) {
-  const auto store = features::loadStore(o.file);
-  const auto keys = store->keys();
-  WINNAV_CHECK(!keys.empty(), o.file, ": no keys");
-  Rng rng(1);
-  std::vector<size_t> order(200000);
-  for (auto& i : order) i = static_cast<size_t>(rng.uniformInt(0, static_cast<int64_t>(keys.size()) - 1));
-  double sink = 0;
-  const auto t0 = Clock::now();
-  for (const size_t i : order) sink += store->features(keys[i])[0];
-  const double ns = 1e9 * secondsSince(t0) / static_cast<double>(order.size());
+  const bench::FeatureStoreBenchResult r = bench::runFeatureStoreBench(o.file);
   std::printf("feature store %s: %zu keys, lookup latency %.0f ns (random keys, 200k lookups; checksum %.3g)\n",
-              o.file.c_str(), keys.size(), ns, sink);
+              o.file.c_str(), r.keys, r.lookupNs, r.checksum);
   if (!o.model.empty()) benchCnnExtraction(o.data, o.model, o.batchSize);
+}
+
+}  // namespace
+
+void registerFeatureCommands(CLI::App& app) {
+  auto* feat = app.add_subcommand("features", "View features: build, train the CNN, inspect, convert");
+  feat->require_subcommand(1);
+  auto fb = std::make_shared<FeaturesBuildOptions>();
+  auto* fbCmd = feat->add_subcommand("build", "Build view features for every viewpoint of a dataset root");
+  fbCmd->add_option("--data", fb->data, "dataset root")->required();
+  fbCmd->add_option("--kind", fb->kind, "semantic | cnn")->check(CLI::IsMember({"semantic", "cnn"}));
+  fbCmd->add_option("--model", fb->model, "CNN model for --kind cnn (default ROOT/models/cnn.pt, from features train-cnn)");
+  fbCmd->add_option("--noise", fb->noise, "semantic sensor noise in [0, 1] (0 = oracle)")->check(CLI::Range(0.0, 1.0));
+  fbCmd->add_option("--seed", fb->seed, "noise seed")->check(CLI::NonNegativeNumber);
+  fbCmd->add_option("--out", fb->out, "output .hdf5 (or .tsv)")->required();
+  fbCmd->callback([fb] { featuresBuild(*fb); });
+  registerCnnCommands(*feat);
+  auto fi = std::make_shared<FeaturesInfoOptions>();
+  auto* fiCmd = feat->add_subcommand("info", "Keys, shape, dtype and value statistics of a feature file");
+  fiCmd->add_option("file", fi->file, "feature file (.hdf5/.h5/.tsv)")->required();
+  fiCmd->callback([fi] { featuresInfo(*fi); });
+  auto fc = std::make_shared<FeaturesConvertOptions>();
+  auto* fcCmd = feat->add_subcommand("convert", "Convert between HDF5 and TSV feature files");
+  fcCmd->add_option("in", fc->in, "input file")->required();
+  fcCmd->add_option("out", fc->out, "output file")->required();
+  fcCmd->callback([fc] { featuresConvert(*fc); });
+}
+
+void registerFeatureBench(CLI::App& bench) {
+  auto o = std::make_shared<BenchFeaturesOptions>();
+  auto* cmd = bench.add_subcommand("features", "Feature store lookup latency and CNN extraction views/s");
+  cmd->add_option("--features", o->file, "feature file")->required();
+  cmd->add_option("--data", o->data, "procedural dataset root (for --model)");
+  cmd->add_option("--model", o->model, "CNN model: also measure extraction views/s");
+  cmd->add_option("--batch", o->batchSize, "batch size")->check(CLI::Range(1, 4096));
+  cmd->callback([o] { benchFeatures(*o); });
 }
 
 }  // namespace winnav::cli

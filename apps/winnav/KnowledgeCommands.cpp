@@ -2,7 +2,7 @@
 // locality maps and the image builder's scores.
 #include <unistd.h>
 
-#include <chrono>
+#include <CLI/CLI.hpp>
 #include <cmath>
 #include <cstdio>
 #include <fstream>
@@ -10,6 +10,7 @@
 
 #include "Commands.h"
 #include "winnav/core/Error.h"
+#include "winnav/core/Timer.h"
 #include "winnav/io/Connectivity.h"
 #include "winnav/io/DatasetPaths.h"
 #include "winnav/io/Episodes.h"
@@ -24,10 +25,20 @@
 namespace winnav::cli {
 namespace {
 
-using Clock = std::chrono::steady_clock;
-double secondsSince(Clock::time_point t0) {
-  return std::chrono::duration<double>(Clock::now() - t0).count();
-}
+struct KnowledgeAdjacencyOptions {
+  std::string data, out, compare;
+};
+
+struct KnowledgeMapOptions {
+  std::string data, scan, viewpoint, out;
+  double headingRad = 0;
+  int32_t grid = 5;
+  double cellM = 0.5;
+};
+
+struct KnowledgeScoreOptions {
+  std::string data, model, split = "val_unseen", check = "depth";
+};
 
 knowledge::LocalityMapConfig mapConfig(int32_t grid, double cellM) {
   knowledge::LocalityMapConfig c;
@@ -58,10 +69,9 @@ knowledge::KnowledgeSet imageKnowledge(const std::string& root, const std::strin
   const auto classifier = train::RoomClassifier::load(model);
   knowledge::ImageBuilderConfig config;
   config.geometricCheck = knowledge::parseGeometricCheck(check);
-  const auto log = [](const std::string& line) { std::fprintf(stderr, "%s\n", line.c_str()); };
   if (sweep) {
     std::vector<knowledge::SweepPoint> points;
-    config = knowledge::sweepThresholds(root, splitScans(root, "train"), config, {}, &points, log);
+    config = knowledge::sweepThresholds(root, splitScans(root, "train"), config, {}, &points, logLine);
     const auto best = std::max_element(points.begin(), points.end(), [](const auto& a, const auto& b) {
       return a.objective < b.objective;
     });
@@ -102,7 +112,7 @@ knowledge::KnowledgeSet imageKnowledge(const std::string& root, const std::strin
                  100 * best->score.onePerRoomPrecision, best->score.adjacencyF1);
   }
   return knowledge::buildFromImages(
-      root, config, [&](const std::vector<world::ViewImage>& v) { return classifier.classify(v); }, scans, log,
+      root, config, [&](const std::vector<world::ViewImage>& v) { return classifier.classify(v); }, scans, logLine,
       [&](const std::vector<std::vector<world::ViewImage>>& p) { return classifier.classifyBatch(p); });
 }
 
@@ -119,7 +129,7 @@ void printScore(const std::string& what, const knowledge::KnowledgeScore& s) {
 }  // namespace
 
 void knowledgeBuild(const KnowledgeBuildOptions& o) {
-  const auto t0 = Clock::now();
+  const Timer timer;
   const std::filesystem::path out =
       o.out.empty() ? std::filesystem::path(o.data) / "knowledge" : std::filesystem::path(o.out);
   knowledge::KnowledgeSet set = o.from == "labels" ? knowledge::buildFromLabels(o.data)
@@ -139,9 +149,11 @@ void knowledgeBuild(const KnowledgeBuildOptions& o) {
   const auto maps = knowledge::LocalityMapTable::build(o.data, cfg);
   maps.save(out / "locality_maps.bin");
   std::cout << "locality maps " << cfg.grid << "x" << cfg.grid << " at " << cfg.cellM << " m for " << maps.size()
-            << " viewpoints x 12 headings -> " << (out / "locality_maps.bin").string() << " (" << secondsSince(t0)
+            << " viewpoints x 12 headings -> " << (out / "locality_maps.bin").string() << " (" << timer.seconds()
             << " s in all)\n";
 }
+
+namespace {
 
 void knowledgeAdjacency(const KnowledgeAdjacencyOptions& o) {
   const auto a = knowledge::adjacencyFromKnowledge(knowledge::buildFromLabels(o.data), knowledge::trainScans(o.data));
@@ -198,11 +210,11 @@ void knowledgeMap(const KnowledgeMapOptions& o) {
 }
 
 void knowledgeScore(const KnowledgeScoreOptions& o) {
-  const auto t0 = Clock::now();
+  const Timer timer;
   const auto scans = splitScans(o.data, o.split);
   const auto set = imageKnowledge(o.data, o.model, false, scans, o.check);
   printScore("image-based builder on " + o.split + " (" + std::to_string(scans.size()) + " houses, " +
-                 std::to_string(static_cast<int>(secondsSince(t0))) + " s)",
+                 std::to_string(static_cast<int>(timer.seconds())) + " s)",
              knowledge::scoreKnowledgeSet(set, o.data));
   // What limits the room scores: how far apart the verified match counts of candidate pairs in
   // one room and in different rooms are.
@@ -218,6 +230,49 @@ void knowledgeScore(const KnowledgeScoreOptions& o) {
               o.check.c_str());
   std::printf("    same room   %6zu pairs   %s\n", evidence.sameRoom.size(), quantiles(evidence.sameRoom).c_str());
   std::printf("    other rooms %6zu pairs   %s\n", evidence.otherRoom.size(), quantiles(evidence.otherRoom).c_str());
+}
+
+}  // namespace
+
+void registerKnowledgeCommands(CLI::App& app) {
+  auto* know = app.add_subcommand("knowledge", "Locality Knowledge: rooms, adjacency, locality maps");
+  know->require_subcommand(1);
+  auto kb = std::make_shared<KnowledgeBuildOptions>();
+  auto* kbCmd = know->add_subcommand("build", "Build the Locality Knowledge of a dataset root");
+  kbCmd->add_option("--data", kb->data, "dataset root")->required();
+  kbCmd->add_option("--from", kb->from, "labels | images")->check(CLI::IsMember({"labels", "images"}));
+  kbCmd->add_option("--model", kb->model, "room classifier for --from images (default ROOT/models/cnn.pt)");
+  kbCmd->add_option("--check", kb->check, "image builder's match verification: depth | homography")
+      ->check(CLI::IsMember({"depth", "homography"}));
+  kbCmd->add_flag("--sweep", kb->sweep, "choose the image builder's thresholds by a sweep on the train houses");
+  kbCmd->add_option("--grid", kb->grid, "locality map cells per side (odd)")->check(CLI::Range(1, 63));
+  kbCmd->add_option("--cell", kb->cellM, "locality map cell side, metres")->check(CLI::Range(0.05, 10.0));
+  kbCmd->add_option("--out", kb->out, "output folder (default ROOT/knowledge)");
+  kbCmd->callback([kb] { knowledgeBuild(*kb); });
+  auto ka = std::make_shared<KnowledgeAdjacencyOptions>();
+  auto* kaCmd = know->add_subcommand("adjacency", "Room adjacency heat maps of the train scans (Fig. 2)");
+  kaCmd->add_option("--data", ka->data, "dataset root")->required();
+  kaCmd->add_option("--compare", ka->compare, "a second dataset root to draw side by side");
+  kaCmd->add_option("--out", ka->out, "PNG file")->required();
+  kaCmd->callback([ka] { knowledgeAdjacency(*ka); });
+  auto km = std::make_shared<KnowledgeMapOptions>();
+  auto* kmCmd = know->add_subcommand("map", "Draw the locality map of a viewpoint and heading");
+  kmCmd->add_option("--data", km->data, "dataset root")->required();
+  kmCmd->add_option("--scan", km->scan, "scan id")->required();
+  kmCmd->add_option("--viewpoint", km->viewpoint, "viewpoint id")->required();
+  kmCmd->add_option("--heading", km->headingRad, "heading, radians")->required();
+  kmCmd->add_option("--grid", km->grid, "cells per side (odd)")->check(CLI::Range(1, 63));
+  kmCmd->add_option("--cell", km->cellM, "cell side, metres")->check(CLI::Range(0.05, 10.0));
+  kmCmd->add_option("--out", km->out, "PNG file")->required();
+  kmCmd->callback([km] { knowledgeMap(*km); });
+  auto ks = std::make_shared<KnowledgeScoreOptions>();
+  auto* ksCmd = know->add_subcommand("score", "Score the image-based builder against the generator's ground truth");
+  ksCmd->add_option("--data", ks->data, "procedural dataset root")->required();
+  ksCmd->add_option("--model", ks->model, "room classifier (default ROOT/models/cnn.pt)");
+  ksCmd->add_option("--split", ks->split, "split whose houses are scored");
+  ksCmd->add_option("--check", ks->check, "match verification: depth | homography")
+      ->check(CLI::IsMember({"depth", "homography"}));
+  ksCmd->callback([ks] { knowledgeScore(*ks); });
 }
 
 }  // namespace winnav::cli

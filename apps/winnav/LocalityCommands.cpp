@@ -1,6 +1,6 @@
 // `winnav locality ...` and `winnav bench locality`: train, evaluate and look at the Locality
 // Predictor.
-#include <chrono>
+#include <CLI/CLI.hpp>
 #include <cstdio>
 #include <iostream>
 #include <sstream>
@@ -9,6 +9,9 @@
 
 #include "Commands.h"
 #include "winnav/core/Error.h"
+#include "winnav/core/Timer.h"
+#include "winnav/experiments/BenchTables.h"
+#include "winnav/experiments/LocalityTables.h"
 #include "winnav/train/LocalityTrainer.h"
 
 namespace winnav::cli {
@@ -16,26 +19,33 @@ namespace {
 
 namespace fs = std::filesystem;
 
-// A features argument: a file path as given, or a bare NAME for ROOT/features/NAME.hdf5.
-fs::path resolveFeatures(const std::string& root, const std::string& name) {
-  if (name.empty()) return {};
-  const fs::path p(name);
-  if (p.has_parent_path() || p.has_extension()) return p;
-  return fs::path(root) / "features" / (name + ".hdf5");
-}
+struct LocalityTrainOptions {
+  std::string data, features, out, grids;
+  int32_t grid = 5, epochs = 0, maxTrainPaths = 0;
+  int64_t hidden = 0;  ///< LSTM state size; 0 = the trainer's default
+  double cellM = 0.5;
+  uint64_t seed = 0;
+  bool resume = false;
+};
 
-void log(const std::string& line) { std::fprintf(stderr, "%s\n", line.c_str()); }
+struct LocalityEvalOptions {
+  std::string data, run, split = "val_unseen", features;
+  bool json = false;
+};
 
-std::vector<std::string> metricRow(const std::string& name, const train::LocalityMetrics& m) {
-  return {name, fixed(100 * m.accuracy, 1), fixed(100 * m.hiddenAccuracy, 1), fixed(100 * m.meanIoU, 1)};
-}
+struct LocalityShowOptions {
+  std::string data, run, scan, viewpoint, out, features;
+  double headingRad = 0;
+};
+
+struct BenchLocalityOptions {
+  int32_t grid = 5, threads = 2;
+  int64_t dim = 128;
+};
 
 void printReport(const train::LocalityEvalReport& r) {
-  std::printf("%s: %lld trajectories, %lld steps (percent; hidden = cells not visible from the viewpoint)\n",
-              r.split.c_str(), static_cast<long long>(r.trajectories), static_cast<long long>(r.steps));
-  printTable({"method", "accuracy", "hidden acc", "mIoU"},
-             {metricRow("predictor", r.predictor), metricRow("prior-only", r.priorOnly),
-              metricRow("visible-only", r.visibleOnly), metricRow("(prior-only, true room)", r.priorTrueRoom)});
+  std::printf("%s\n", experiments::localityCaption(r).c_str());
+  std::cout << experiments::localityTable(r).text();
 }
 
 std::vector<int32_t> parseGrids(const std::string& text) {
@@ -58,8 +68,6 @@ std::vector<int32_t> parseGrids(const std::string& text) {
   return out;
 }
 
-}  // namespace
-
 void localityTrain(const LocalityTrainOptions& o) {
   const fs::path features = resolveFeatures(o.data, o.features);
   WINNAV_CHECK(o.resume || !features.empty(), "--features is required (a file or a NAME in ROOT/features/)");
@@ -72,30 +80,21 @@ void localityTrain(const LocalityTrainOptions& o) {
   c.maxTrainPaths = o.maxTrainPaths;
   c.seed = o.seed;
   if (o.grids.empty()) {
-    const auto t0 = std::chrono::steady_clock::now();
-    const auto best = train::trainLocalityPredictor(o.data, features, o.out, c, o.resume, log);
-    std::printf("best model: %s/best.pt (%.0f s)\n", o.out.c_str(),
-                std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
+    const Timer timer;
+    const auto best = train::trainLocalityPredictor(o.data, features, o.out, c, o.resume, logLine);
+    std::printf("best model: %s/best.pt (%.0f s)\n", o.out.c_str(), timer.seconds());
     printReport(best);
     return;
   }
   WINNAV_CHECK(!o.resume, "--grids trains one fresh run per grid; resume each with --grid G --out RUN_DIR/gG");
-  std::vector<std::vector<std::string>> rows;
+  std::vector<std::pair<int32_t, train::LocalityEvalReport>> byGrid;
   for (int32_t g : parseGrids(o.grids)) {
     c.grid = g;
     const fs::path run = fs::path(o.out) / ("g" + std::to_string(g));
-    const auto r = train::trainLocalityPredictor(o.data, features, run, c, false, log);
-    for (const auto& [name, m] : {std::pair<std::string, train::LocalityMetrics>{"predictor", r.predictor},
-                                  {"prior-only", r.priorOnly},
-                                  {"visible-only", r.visibleOnly},
-                                  {"(prior-only, true room)", r.priorTrueRoom}}) {
-      auto row = metricRow(name, m);
-      row.insert(row.begin(), std::to_string(g) + "x" + std::to_string(g));
-      rows.push_back(row);
-    }
+    byGrid.emplace_back(g, train::trainLocalityPredictor(o.data, features, run, c, false, logLine));
   }
   std::printf("val_unseen by grid size, cell %.2f m (percent), runs in %s/gG\n", o.cellM, o.out.c_str());
-  printTable({"grid", "method", "accuracy", "hidden acc", "mIoU"}, rows);
+  std::cout << experiments::localityGridTable(byGrid).text();
 }
 
 void localityEval(const LocalityEvalOptions& o) {
@@ -135,10 +134,56 @@ void benchLocality(const BenchLocalityOptions& o) {
   const auto b = train::benchLocalityPredictor(o.grid, o.dim, o.threads);
   std::printf("Locality Predictor step (grid %d, D=%lld, %lld parameters, %d threads, CPU)\n", o.grid,
               static_cast<long long>(o.dim), static_cast<long long>(b.parameters), o.threads);
-  printTable({"case", "ms/step", "steps/s", "vs batch 1"},
-             {{"batch 1 (robot)", fixed(b.batch1Ms, 3), fixed(b.batch1StepsPerS, 0), "1.0x"},
-              {"batch 32 (training/eval)", fixed(32000.0 / b.batch32StepsPerS, 3), fixed(b.batch32StepsPerS, 0),
-               fixed(b.batch32StepsPerS / b.batch1StepsPerS, 1) + "x"}});
+  std::cout << experiments::localityBenchTable(b).text();
+}
+
+}  // namespace
+
+void registerLocalityCommands(CLI::App& app) {
+  auto* loc = app.add_subcommand("locality", "The Locality Predictor: train, evaluate, show");
+  loc->require_subcommand(1);
+  auto lt = std::make_shared<LocalityTrainOptions>();
+  auto* ltCmd = loc->add_subcommand("train", "Train the Locality Predictor on R2R train trajectories");
+  ltCmd->add_option("--data", lt->data, "dataset root")->required();
+  ltCmd->add_option("--features", lt->features, "feature file, or NAME for ROOT/features/NAME.hdf5");
+  ltCmd->add_option("--grid", lt->grid, "locality map cells per side (odd)")->check(CLI::Range(1, 63));
+  ltCmd->add_option("--cell", lt->cellM, "cell side, metres")->check(CLI::Range(0.05, 10.0));
+  ltCmd->add_option("--grids", lt->grids, "comma-separated grid sizes: one run each into RUN_DIR/gG and one table");
+  ltCmd->add_option("--epochs", lt->epochs, "epochs (default: the trainer's)")->check(CLI::Range(1, 1000));
+  ltCmd->add_option("--hidden", lt->hidden, "LSTM state size (default: the trainer's)")->check(CLI::Range(1, 8192));
+  ltCmd->add_option("--max-train-paths", lt->maxTrainPaths, "use only the first N train paths")
+      ->check(CLI::Range(1, 1000000));
+  ltCmd->add_option("--seed", lt->seed, "seed")->check(CLI::NonNegativeNumber);
+  ltCmd->add_option("--out", lt->out, "run folder")->required();
+  ltCmd->add_flag("--resume", lt->resume, "continue the run in --out after its last finished epoch");
+  ltCmd->callback([lt] { localityTrain(*lt); });
+  auto le = std::make_shared<LocalityEvalOptions>();
+  auto* leCmd = loc->add_subcommand("eval", "Accuracy, hidden-cell accuracy and mIoU against the two references");
+  leCmd->add_option("--data", le->data, "dataset root")->required();
+  leCmd->add_option("--run", le->run, "run folder of locality train")->required();
+  leCmd->add_option("--split", le->split, "split")->check(CLI::IsMember({"train", "val_seen", "val_unseen"}));
+  leCmd->add_option("--features", le->features, "feature file (default: the run's)");
+  leCmd->add_flag("--json", le->json, "one JSON object");
+  leCmd->callback([le] { localityEval(*le); });
+  auto ls = std::make_shared<LocalityShowOptions>();
+  auto* lsCmd = loc->add_subcommand("show", "Draw a predicted locality map next to its ground truth");
+  lsCmd->add_option("--data", ls->data, "dataset root")->required();
+  lsCmd->add_option("--run", ls->run, "run folder of locality train")->required();
+  lsCmd->add_option("--scan", ls->scan, "scan")->required();
+  lsCmd->add_option("--viewpoint", ls->viewpoint, "viewpoint id")->required();
+  lsCmd->add_option("--heading", ls->headingRad, "agent heading, radians (rounded to 30 degrees)");
+  lsCmd->add_option("--features", ls->features, "feature file (default: the run's)");
+  lsCmd->add_option("--out", ls->out, "output PNG")->required();
+  lsCmd->callback([ls] { localityShow(*ls); });
+}
+
+void registerLocalityBench(CLI::App& bench) {
+  auto o = std::make_shared<BenchLocalityOptions>();
+  auto* cmd = bench.add_subcommand("locality", "Locality Predictor step latency (batch 1) and throughput (batch 32)");
+  cmd->add_option("--grid", o->grid, "grid size (odd)")->check(CLI::Range(1, 63));
+  cmd->add_option("--dim", o->dim, "feature size D")->check(CLI::Range(1, 4096));
+  cmd->add_option("--threads", o->threads, "threads")->check(CLI::Range(1, 64));
+  cmd->callback([o] { benchLocality(*o); });
 }
 
 }  // namespace winnav::cli

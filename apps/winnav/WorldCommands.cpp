@@ -1,16 +1,18 @@
 // `winnav world ...` and `winnav bench world`: the procedural world from the command line.
 #include <unistd.h>
 
+#include <CLI/CLI.hpp>
 #include <algorithm>
-#include <chrono>
 #include <cstdio>
 #include <iostream>
 #include <map>
 #include <set>
 
 #include "Commands.h"
+#include "winnav/bench/WorldBench.h"
 #include "winnav/core/Error.h"
 #include "winnav/core/Paths.h"
+#include "winnav/core/Timer.h"
 #include "winnav/io/Connectivity.h"
 #include "winnav/io/DatasetPaths.h"
 #include "winnav/io/Episodes.h"
@@ -22,10 +24,29 @@
 namespace winnav::cli {
 namespace {
 
-using Clock = std::chrono::steady_clock;
-double secondsSince(Clock::time_point t0) {
-  return std::chrono::duration<double>(Clock::now() - t0).count();
-}
+struct WorldRenderOptions {
+  std::string data, scan, viewpoint, out;
+  int32_t view = -1;  ///< -1: the whole panorama (3 rows of 12 views)
+  int32_t widthPx = 160, heightPx = 120;
+};
+
+struct WorldPlanOptions {
+  std::string data, scan, out;
+  int64_t pathId = -1;
+};
+
+struct WorldCalibrateOptions {
+  std::string data, out;
+};
+
+struct WorldStatsOptions {
+  std::string data, compare;
+};
+
+struct BenchWorldOptions {
+  int32_t houses = 10;
+  uint64_t seed = 0;
+};
 
 struct LoadedScan {
   world::House house;
@@ -74,11 +95,11 @@ void worldGenerate(const WorldGenerateOptions& o) {
                                            : world::WorldConfig{};
   config.seed = o.seed;
   config.render = o.render;
-  const auto t0 = Clock::now();
+  const Timer timer;
   const auto summary = world::generateWorld(o.out, config, [](int32_t done, int32_t total) {
     progressBar("generating houses", done, total);
   });
-  std::cout << "world written to " << o.out << " in " << secondsSince(t0) << " s: "
+  std::cout << "world written to " << o.out << " in " << timer.seconds() << " s: "
             << summary.numHouses << " houses (" << config.numTrain << " train, "
             << config.numValUnseen << " val_unseen, " << config.numTest << " test), "
             << summary.numRooms << " rooms, " << summary.numViewpoints << " viewpoints, "
@@ -88,6 +109,8 @@ void worldGenerate(const WorldGenerateOptions& o) {
               << " instructions), " << c.reverieItems << " REVERIE items\n";
   }
 }
+
+namespace {
 
 void worldRender(const WorldRenderOptions& o) {
   const LoadedScan s = loadScan(o.data, o.scan);
@@ -199,49 +222,69 @@ void worldStats(const WorldStatsOptions& o) {
 }
 
 void benchWorld(const BenchWorldOptions& o) {
-  world::WorldConfig config;
-  config.seed = o.seed;
-  // Houses per second: generation + viewpoints + connectivity, one thread.
-  const auto t0 = Clock::now();
-  int64_t viewpoints = 0;
-  std::vector<std::pair<world::House, world::Scene>> houses;
-  for (int32_t i = 0; i < o.houses; ++i) {
-    houses.push_back(world::generateValidHouse(config, i));
-    viewpoints += static_cast<int64_t>(houses.back().second.viewpoints.size());
-  }
-  const double genS = secondsSince(t0);
+  const bench::WorldBenchResult r = bench::runWorldBench(o.houses, o.seed);
   std::printf("houses: %d generated with viewpoints and connectivity in %.2f s: %.1f houses/s (1 thread)\n",
-              o.houses, genS, o.houses / genS);
-  // Views per second at 160x120 on 1 and 2 threads.
-  std::vector<world::ViewImage> views;
-  {  // warm-up: first-touch of buffers and textures is not rendering speed
-    const world::Renderer renderer(houses.front().first, world::RenderConfig{});
-    const auto& vp = houses.front().second.viewpoints.front();
-    for (int k = 0; k < 3; ++k) renderer.renderPanorama(vp.x, vp.y, vp.z, views);
-  }
-  double perThread[3] = {0, 0, 0};
-  for (const int32_t threads : {1, 2}) {
-    world::RenderConfig rc;
-    rc.threads = threads;
-    int64_t rendered = 0;
-    const auto t1 = Clock::now();
-    for (const auto& [house, scene] : houses) {
-      const world::Renderer renderer(house, rc);
-      for (size_t v = 0; v < scene.viewpoints.size() && v < 8; ++v) {
-        const auto& vp = scene.viewpoints[v];
-        renderer.renderPanorama(vp.x, vp.y, vp.z, views);
-        rendered += 36;
-      }
-    }
-    perThread[threads] = static_cast<double>(rendered) / secondsSince(t1);
-  }
+              o.houses, r.generateS, o.houses / r.generateS);
   std::printf("renderer 160x120 RGB-D: %.0f views/s on 1 thread, %.0f views/s on 2 threads "
               "(%.0f per core, %.2fx)\n",
-              perThread[1], perThread[2], perThread[2] / 2, perThread[2] / perThread[1]);
-  const double perHouse = static_cast<double>(viewpoints) / o.houses;
+              r.viewsPerS1, r.viewsPerS2, r.viewsPerS2 / 2, r.viewsPerS2 / r.viewsPerS1);
+  const double perHouse = static_cast<double>(r.viewpoints) / o.houses;
   const double all = perHouse * 80 * 36;
   std::printf("default benchmark (80 houses, ~%.0f viewpoints each): %.0f views -> %.0f s to render on 2 threads\n",
-              perHouse, all, all / perThread[2]);
+              perHouse, all, all / r.viewsPerS2);
+}
+
+}  // namespace
+
+void registerWorldCommands(CLI::App& app) {
+  auto* worldCmd = app.add_subcommand("world", "The procedural world: generate, render, draw, compare");
+  worldCmd->require_subcommand(1);
+  auto gen = std::make_shared<WorldGenerateOptions>();
+  auto* genCmd = worldCmd->add_subcommand("generate", "Generate a procedural world as a dataset root");
+  genCmd->add_option("--out", gen->out, "dataset root to write")->required();
+  genCmd->add_option("--houses", gen->houses, "number of houses (default: 60 train / 10 val_unseen / 10 test)")
+      ->check(CLI::Range(3, 999));
+  genCmd->add_option("--seed", gen->seed, "world seed")->check(CLI::NonNegativeNumber);
+  genCmd->add_flag("--render", gen->render, "also render every viewpoint's panorama to renders/");
+  genCmd->callback([gen] { worldGenerate(*gen); });
+  auto ren = std::make_shared<WorldRenderOptions>();
+  auto* renCmd = worldCmd->add_subcommand("render", "Render a viewpoint's panorama or one view to PNG");
+  renCmd->add_option("--data", ren->data, "procedural dataset root")->required();
+  renCmd->add_option("--scan", ren->scan, "scan id")->required();
+  renCmd->add_option("--viewpoint", ren->viewpoint, "viewpoint id")->required();
+  renCmd->add_option("--out", ren->out, "PNG file")->required();
+  renCmd->add_option("--view", ren->view, "view index 0..35 (default: all 36 as a panorama)");
+  renCmd->add_option("--width", ren->widthPx, "pixels")->check(CLI::Range(8, 4096));
+  renCmd->add_option("--height", ren->heightPx, "pixels")->check(CLI::Range(6, 4096));
+  renCmd->callback([ren] { worldRender(*ren); });
+  auto plan = std::make_shared<WorldPlanOptions>();
+  auto* planCmd = worldCmd->add_subcommand("plan", "Draw the top-down plan of a house to PNG");
+  planCmd->add_option("--data", plan->data, "procedural dataset root")->required();
+  planCmd->add_option("--scan", plan->scan, "scan id")->required();
+  planCmd->add_option("--out", plan->out, "PNG file")->required();
+  planCmd->add_option("--path-id", plan->pathId, "draw this R2R path");
+  planCmd->callback([plan] { worldPlan(*plan); });
+  auto cal = std::make_shared<WorldCalibrateOptions>();
+  auto* calCmd = worldCmd->add_subcommand(
+      "calibrate", "Compute the room-type statistics of Matterport3D train scans (the generator's asset)");
+  calCmd->add_option("--data", cal->data, "Matterport3D dataset root (default ../shared/data/mp3d)");
+  calCmd->add_option("--out", cal->out, "JSON file to write")->required();
+  calCmd->callback([cal] { worldCalibrate(*cal); });
+  auto stats = std::make_shared<WorldStatsOptions>();
+  auto* statsCmd = worldCmd->add_subcommand(
+      "stats", "Room types and adjacency of a world's train houses next to Matterport3D");
+  statsCmd->add_option("--data", stats->data, "dataset root")->required();
+  statsCmd->add_option("--compare", stats->compare,
+                       "reference dataset root (default: the embedded Matterport3D calibration)");
+  statsCmd->callback([stats] { worldStats(*stats); });
+}
+
+void registerWorldBench(CLI::App& bench) {
+  auto o = std::make_shared<BenchWorldOptions>();
+  auto* cmd = bench.add_subcommand("world", "Houses generated per second and views rendered per second");
+  cmd->add_option("--houses", o->houses, "houses to generate")->check(CLI::Range(1, 200));
+  cmd->add_option("--seed", o->seed, "world seed")->check(CLI::NonNegativeNumber);
+  cmd->callback([o] { benchWorld(*o); });
 }
 
 }  // namespace winnav::cli
