@@ -12,10 +12,18 @@ winnav_add_module(models SOURCES ${CMAKE_SOURCE_DIR}/src/models/ViewCnn.cpp
                   ${CMAKE_SOURCE_DIR}/src/models/CrossModal.cpp
                   ${CMAKE_SOURCE_DIR}/src/models/NavAgent.cpp
                   DEPS winnav_core ${TORCH_LIBRARIES})
-winnav_add_module(train SOURCES ${CMAKE_SOURCE_DIR}/src/train/CnnTrainer.cpp
-                  ${CMAKE_SOURCE_DIR}/src/train/RoomClassifier.cpp
-                  ${CMAKE_SOURCE_DIR}/src/train/LocalityTrainer.cpp
-                  ${CMAKE_SOURCE_DIR}/src/train/AgentTrainer.cpp
+set(WINNAV_TRAIN_SOURCES
+    # the view CNN and its room classifier
+    CnnTrainer.cpp RoomClassifier.cpp
+    # the Locality Predictor: data, scoring, run folder, fit loop
+    LocalityTrainConfig.cpp LocalityData.cpp LocalityScoring.cpp LocalityRun.cpp LocalityTrainer.cpp
+    # the navigation agents: context, map source, step input, rollout, losses, evaluation, fit loop
+    AgentTrainConfig.cpp AgentContext.cpp EgoMaps.cpp StepInput.cpp Rollout.cpp AgentLosses.cpp AgentEval.cpp
+    AgentTrainer.cpp
+    # shared by the three trainers
+    RunFolder.cpp)
+list(TRANSFORM WINNAV_TRAIN_SOURCES PREPEND ${CMAKE_SOURCE_DIR}/src/train/)
+winnav_add_module(train SOURCES ${WINNAV_TRAIN_SOURCES}
                   DEPS winnav_models winnav_features winnav_world winnav_knowledge winnav_eval winnav_agents
                   winnav_text)
 target_include_directories(winnav_train SYSTEM PRIVATE ${OpenCV_INCLUDE_DIRS})
@@ -28,7 +36,14 @@ winnav_add_module(experiments SOURCES ${CMAKE_SOURCE_DIR}/src/experiments/Table.
                   ${CMAKE_SOURCE_DIR}/src/experiments/BenchTables.cpp
                   ${CMAKE_SOURCE_DIR}/src/experiments/TrainJobs.cpp
                   ${CMAKE_SOURCE_DIR}/src/experiments/Demo.cpp
-                  DEPS winnav_train winnav_agents winnav_eval)
+                  DEPS winnav_train winnav_bench winnav_agents winnav_eval)
+
+# Every benchmark in one module: the simulator and metrics against their references, and the
+# LibTorch models on synthetic inputs.
+winnav_add_module(bench SOURCES ${CMAKE_SOURCE_DIR}/src/bench/NaiveEnv.cpp ${CMAKE_SOURCE_DIR}/src/bench/EnvBench.cpp
+                  ${CMAKE_SOURCE_DIR}/src/bench/EvalBench.cpp ${CMAKE_SOURCE_DIR}/src/bench/WorldBench.cpp
+                  ${CMAKE_SOURCE_DIR}/src/bench/FeatureStoreBench.cpp ${CMAKE_SOURCE_DIR}/src/bench/ModelBench.cpp
+                  DEPS winnav_agents winnav_features winnav_train)
 
 if(WINNAV_BUILD_TESTS)
   find_package(GTest REQUIRED)
@@ -40,6 +55,9 @@ if(WINNAV_BUILD_TESTS)
                   ${CMAKE_SOURCE_DIR}/tests/models/test_nav_agent.cpp)
   winnav_add_test(train winnav_train ${CMAKE_SOURCE_DIR}/tests/train/test_cnn_trainer.cpp
                   ${CMAKE_SOURCE_DIR}/tests/train/test_locality_trainer.cpp
-                  ${CMAKE_SOURCE_DIR}/tests/train/test_agent_trainer.cpp)
+                  ${CMAKE_SOURCE_DIR}/tests/train/test_agent_trainer.cpp
+                  ${CMAKE_SOURCE_DIR}/tests/train/test_step_input.cpp)
+  # The trainer's internal units (the step-input adapter, the losses) are tested directly.
+  target_include_directories(test_train PRIVATE ${CMAKE_SOURCE_DIR}/src/train)
   winnav_add_test(experiments winnav_experiments ${CMAKE_SOURCE_DIR}/tests/experiments/test_experiments.cpp)
 endif()

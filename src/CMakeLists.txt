@@ -9,8 +9,6 @@ winnav_add_module(sim SOURCES sim/Views.cpp sim/Navigation.cpp sim/CandidateTabl
 winnav_add_module(eval SOURCES eval/Metrics.cpp eval/Submission.cpp eval/Evaluator.cpp eval/TaskData.cpp eval/Reward.cpp
                   DEPS winnav_sim)
 winnav_add_module(agents SOURCES agents/RuleAgents.cpp agents/ExploredGraph.cpp DEPS winnav_eval)
-winnav_add_module(bench SOURCES bench/NaiveEnv.cpp bench/EnvBench.cpp bench/EvalBench.cpp bench/WorldBench.cpp
-                  bench/FeatureStoreBench.cpp DEPS winnav_agents winnav_features)
 target_compile_definitions(winnav_core PRIVATE
   WINNAV_DEFAULT_DATA_DIR="${WINNAV_DEFAULT_DATA_DIR}"
   WINNAV_SOURCE_DIR="${CMAKE_SOURCE_DIR}")

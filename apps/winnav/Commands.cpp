@@ -132,7 +132,8 @@ void agentRun(const AgentRunOptions& o) {
   std::vector<eval::Prediction> predictions;
   if (!o.run.empty()) {
     WINNAV_CHECK(task == io::Task::kR2R, "agent run --run: trained agents navigate R2R instructions (--task r2r)");
-    predictions = train::runTrainedAgent(root, o.run, o.split, o.map);
+    predictions = train::runTrainedAgent(root, o.run, o.split,
+                                          o.map.empty() ? std::nullopt : std::optional(train::parseMapSource(o.map)));
   } else {
     predictions = agents::runRuleAgent(agents::parseRuleAgent(o.agent), data, o.seed);
   }

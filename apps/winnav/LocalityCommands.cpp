@@ -8,6 +8,8 @@
 #include <nlohmann/json.hpp>
 
 #include "Commands.h"
+#include "ConfigFlags.h"
+#include "winnav/bench/ModelBenchmarks.h"
 #include "winnav/core/Error.h"
 #include "winnav/core/Timer.h"
 #include "winnav/experiments/BenchTables.h"
@@ -21,11 +23,9 @@ namespace fs = std::filesystem;
 
 struct LocalityTrainOptions {
   std::string data, features, out, grids;
-  int32_t grid = 5, epochs = 0, maxTrainPaths = 0;
-  int64_t hidden = 0;  ///< LSTM state size; 0 = the trainer's default
-  double cellM = 0.5;
-  uint64_t seed = 0;
   bool resume = false;
+  train::LocalityTrainConfig config;  ///< every other flag (ConfigFlags.h)
+  bool epochsGiven = false;
 };
 
 struct LocalityEvalOptions {
@@ -71,14 +71,8 @@ std::vector<int32_t> parseGrids(const std::string& text) {
 void localityTrain(const LocalityTrainOptions& o) {
   const fs::path features = resolveFeatures(o.data, o.features);
   WINNAV_CHECK(o.resume || !features.empty(), "--features is required (a file or a NAME in ROOT/features/)");
-  train::LocalityTrainConfig c;
-  c.grid = o.grid;
-  c.cellM = o.cellM;
-  if (o.epochs > 0) c.epochs = o.epochs;
-  if (o.resume && o.epochs <= 0) c.epochs = 0;  // a resume without --epochs keeps the run's count
-  if (o.hidden > 0) c.hiddenDim = o.hidden;
-  c.maxTrainPaths = o.maxTrainPaths;
-  c.seed = o.seed;
+  train::LocalityTrainConfig c = o.config;
+  if (o.resume && !o.epochsGiven) c.epochs = 0;  // a resume without --epochs keeps the run's count
   if (o.grids.empty()) {
     const Timer timer;
     const auto best = train::trainLocalityPredictor(o.data, features, o.out, c, o.resume, logLine);
@@ -93,7 +87,7 @@ void localityTrain(const LocalityTrainOptions& o) {
     const fs::path run = fs::path(o.out) / ("g" + std::to_string(g));
     byGrid.emplace_back(g, train::trainLocalityPredictor(o.data, features, run, c, false, logLine));
   }
-  std::printf("val_unseen by grid size, cell %.2f m (percent), runs in %s/gG\n", o.cellM, o.out.c_str());
+  std::printf("val_unseen by grid size, cell %.2f m (percent), runs in %s/gG\n", c.cellM, o.out.c_str());
   std::cout << experiments::localityGridTable(byGrid).text();
 }
 
@@ -131,7 +125,7 @@ void localityShow(const LocalityShowOptions& o) {
 }
 
 void benchLocality(const BenchLocalityOptions& o) {
-  const auto b = train::benchLocalityPredictor(o.grid, o.dim, o.threads);
+  const auto b = bench::benchLocalityPredictor(o.grid, o.dim, o.threads);
   std::printf("Locality Predictor step (grid %d, D=%lld, %lld parameters, %d threads, CPU)\n", o.grid,
               static_cast<long long>(o.dim), static_cast<long long>(b.parameters), o.threads);
   std::cout << experiments::localityBenchTable(b).text();
@@ -146,17 +140,15 @@ void registerLocalityCommands(CLI::App& app) {
   auto* ltCmd = loc->add_subcommand("train", "Train the Locality Predictor on R2R train trajectories");
   ltCmd->add_option("--data", lt->data, "dataset root")->required();
   ltCmd->add_option("--features", lt->features, "feature file, or NAME for ROOT/features/NAME.hdf5");
-  ltCmd->add_option("--grid", lt->grid, "locality map cells per side (odd)")->check(CLI::Range(1, 63));
-  ltCmd->add_option("--cell", lt->cellM, "cell side, metres")->check(CLI::Range(0.05, 10.0));
   ltCmd->add_option("--grids", lt->grids, "comma-separated grid sizes: one run each into RUN_DIR/gG and one table");
-  ltCmd->add_option("--epochs", lt->epochs, "epochs (default: the trainer's)")->check(CLI::Range(1, 1000));
-  ltCmd->add_option("--hidden", lt->hidden, "LSTM state size (default: the trainer's)")->check(CLI::Range(1, 8192));
-  ltCmd->add_option("--max-train-paths", lt->maxTrainPaths, "use only the first N train paths")
-      ->check(CLI::Range(1, 1000000));
-  ltCmd->add_option("--seed", lt->seed, "seed")->check(CLI::NonNegativeNumber);
+  // Every field of the run's config, with its default and range (train/LocalityTrainConfig.h).
+  addConfigFlags(ltCmd, lt->config);
   ltCmd->add_option("--out", lt->out, "run folder")->required();
   ltCmd->add_flag("--resume", lt->resume, "continue the run in --out after its last finished epoch");
-  ltCmd->callback([lt] { localityTrain(*lt); });
+  ltCmd->callback([lt, ltCmd] {
+    lt->epochsGiven = ltCmd->count("--epochs") > 0;
+    localityTrain(*lt);
+  });
   auto le = std::make_shared<LocalityEvalOptions>();
   auto* leCmd = loc->add_subcommand("eval", "Accuracy, hidden-cell accuracy and mIoU against the two references");
   leCmd->add_option("--data", le->data, "dataset root")->required();

@@ -4,7 +4,7 @@
 
 namespace winnav::experiments {
 
-Table agentBenchTable(const std::vector<train::AgentBenchRow>& rows) {
+Table agentBenchTable(const std::vector<bench::AgentBenchRow>& rows) {
   double ref = 0;
   for (const auto& r : rows) {
     if (r.agent == "tdstp") ref = r.stepMs;
@@ -17,7 +17,7 @@ Table agentBenchTable(const std::vector<train::AgentBenchRow>& rows) {
   return table;
 }
 
-Table localityBenchTable(const train::LocalityBench& b) {
+Table localityBenchTable(const bench::LocalityBench& b) {
   return {{"case", "ms/step", "steps/s", "vs batch 1"},
           {{"batch 1 (robot)", fixed(b.batch1Ms, 3), fixed(b.batch1StepsPerS, 0), "1.0x"},
            {"batch 32 (training/eval)", fixed(32000.0 / b.batch32StepsPerS, 3), fixed(b.batch32StepsPerS, 0),

@@ -22,37 +22,6 @@ void checkShape(const torch::Tensor& t, std::initializer_list<int64_t> shape, co
 
 }  // namespace
 
-AgentKind parseAgentKind(const std::string& name) {
-  if (name == "vlnbert") return AgentKind::kVlnBert;
-  if (name == "win-vlnbert") return AgentKind::kWinVlnBert;
-  if (name == "tdstp") return AgentKind::kTdStp;
-  if (name == "win-stp") return AgentKind::kWinStp;
-  throw Error("agent: unknown kind '" + name + "' (expected vlnbert, win-vlnbert, tdstp or win-stp)");
-}
-
-const char* agentKindName(AgentKind kind) {
-  switch (kind) {
-    case AgentKind::kVlnBert: return "vlnbert";
-    case AgentKind::kWinVlnBert: return "win-vlnbert";
-    case AgentKind::kTdStp: return "tdstp";
-    case AgentKind::kWinStp: return "win-stp";
-  }
-  return "?";
-}
-
-const char* agentKindLabel(AgentKind kind) {
-  switch (kind) {
-    case AgentKind::kVlnBert: return "VLN-BERT";
-    case AgentKind::kWinVlnBert: return "WIN + VLN-BERT";
-    case AgentKind::kTdStp: return "TD-STP";
-    case AgentKind::kWinStp: return "WIN + STP";
-  }
-  return "?";
-}
-
-bool usesLocality(AgentKind kind) { return kind == AgentKind::kWinVlnBert || kind == AgentKind::kWinStp; }
-bool usesStp(AgentKind kind) { return kind == AgentKind::kTdStp || kind == AgentKind::kWinStp; }
-
 NavAgentOptions NavAgentOptions::small(AgentKind kind, int64_t featureDim) {
   NavAgentOptions o;
   o.kind = kind;

@@ -1,6 +1,6 @@
 #include "winnav/train/CnnTrainer.h"
 
-#include "Threads.h"
+#include "winnav/train/Threads.h"
 #include "ModelIo.h"
 
 #include <torch/nn/functional/loss.h>
@@ -9,7 +9,6 @@
 #include <torch/torch.h>
 
 #include <algorithm>
-#include <chrono>
 #include <cmath>
 #include <fstream>
 #include <nlohmann/json.hpp>
@@ -20,7 +19,12 @@
 #include <unordered_map>
 
 #include "winnav/core/Error.h"
+#include "winnav/core/ProgressBar.h"
+#include "winnav/core/RoomTypes.h"
+#include "winnav/core/Timer.h"
+#include "winnav/core/ViewGrid.h"
 #include "winnav/core/Parallel.h"
+#include "winnav/io/ConfigJson.h"
 #include "winnav/io/Connectivity.h"
 #include "winnav/io/DatasetPaths.h"
 #include "winnav/io/Episodes.h"
@@ -32,50 +36,13 @@ namespace winnav::train {
 namespace fs = std::filesystem;
 using Json = nlohmann::json;
 
-const std::array<const char*, kNumRoomClasses>& roomClassCodes() {
-  static const std::array<const char*, kNumRoomClasses> kCodes{
-      "a", "b", "c", "d", "e", "f", "g", "h", "i", "j", "k", "l", "m", "n", "o",
-      "p", "r", "s", "t", "u", "v", "w", "x", "y", "z", "B", "C", "D", "S", "Z"};
-  return kCodes;
-}
-
-const std::array<const char*, kNumObjectClasses>& objectClassNames() {
-  static const std::array<const char*, kNumObjectClasses> kNames{
-      "void",          "wall",       "floor",      "chair",       "door",
-      "table",         "picture",    "cabinet",    "cushion",     "window",
-      "sofa",          "bed",        "curtain",    "chest_of_drawers", "plant",
-      "sink",          "stairs",     "ceiling",    "toilet",      "stool",
-      "towel",         "mirror",     "tv_monitor", "shower",      "column",
-      "bathtub",       "counter",    "fireplace",  "lighting",    "beam",
-      "railing",       "shelving",   "blinds",     "gym_equipment", "seating",
-      "board_panel",   "furniture",  "appliances", "clothes",     "objects",
-      "misc",          "unlabeled"};
-  return kNames;
-}
-
-int32_t roomClassIndex(const std::string& code) {
-  const auto& codes = roomClassCodes();
-  for (int32_t i = 0; i < kNumRoomClasses; ++i) {
-    if (code == codes[i]) return i;
-  }
-  return -1;
-}
-
-int32_t objectClassIndex(const std::string& category) {
-  const auto& names = objectClassNames();
-  for (int32_t i = 0; i < kNumObjectClasses; ++i) {
-    if (category == names[i]) return i;
-  }
-  return -1;
-}
-
 int32_t viewRoomClass(const world::House& house, const world::SceneViewpoint& vp,
                       int32_t viewIndex) {
   WINNAV_CHECK(viewIndex >= 0 && viewIndex < 36, "viewRoomClass: view index ", viewIndex,
                " is outside 0..35");
   int32_t room = house.roomAt(vp.x, vp.y, vp.floor);
   if (room < 0) return -1;
-  const double heading = (viewIndex % 12) * (M_PI / 6);
+  const double heading = viewHeadingRad(viewIndex);
   const double dx = std::sin(heading), dy = std::cos(heading);
   constexpr double kStepM = 0.05, kMaxM = 200.0;
   double px = vp.x, py = vp.y;
@@ -85,7 +52,7 @@ int32_t viewRoomClass(const world::House& house, const world::SceneViewpoint& vp
     px = x, py = y;
     room = house.roomAt(x, y, vp.floor);
   }
-  return roomClassIndex(house.rooms[room].type);
+  return roomTypeIndex(house.rooms[room].type);
 }
 
 ViewLabels labelViews(const world::House& house, const world::SceneViewpoint& vp,
@@ -96,7 +63,7 @@ ViewLabels labelViews(const world::House& house, const world::SceneViewpoint& vp
     labels.roomClass[ix] = ix < 12 ? viewRoomClass(house, vp, ix) : labels.roomClass[ix % 12];
   }
   std::unordered_map<int64_t, int32_t> classOf;
-  for (const world::Object& o : house.objects) classOf[o.objId] = objectClassIndex(o.category);
+  for (const world::Object& o : house.objects) classOf[o.objId] = mpcat40Index(o.category);
   constexpr double kMinAreaPx = 0.01 * 640 * 480;
   for (const io::BBoxObject& seen : world::objectsSeenFrom(house, vp, scene)) {
     const auto it = classOf.find(seen.objId);
@@ -111,43 +78,16 @@ ViewLabels labelViews(const world::House& house, const world::SceneViewpoint& vp
   return labels;
 }
 
-void CnnTrainConfig::validate() const {
-  WINNAV_CHECK(epochs >= 1 && epochs <= 10000, "cnn config: epochs must be in 1..10000, got ", epochs);
-  WINNAV_CHECK(batchSize >= 1 && batchSize <= 65536, "cnn config: batchSize must be in 1..65536, got ",
-               batchSize);
-  WINNAV_CHECK(std::isfinite(lr) && lr > 0 && lr < 1, "cnn config: lr must be in (0, 1), got ", lr);
-  WINNAV_CHECK(std::isfinite(weightDecay) && weightDecay >= 0,
-               "cnn config: weightDecay must be >= 0, got ", weightDecay);
-  WINNAV_CHECK(imageWidth >= 4 && imageWidth <= 1024 && imageHeight >= 4 && imageHeight <= 1024,
-               "cnn config: image size must be 4..1024 pixels, got ", imageWidth, "x", imageHeight);
-  WINNAV_CHECK(viewsPerViewpoint >= 1 && viewsPerViewpoint <= 12,
-               "cnn config: viewsPerViewpoint must be in 1..12, got ", viewsPerViewpoint);
-  WINNAV_CHECK(maxTrainHouses >= 0, "cnn config: maxTrainHouses must be >= 0, got ", maxTrainHouses);
-  WINNAV_CHECK(threads >= 1 && threads <= 256, "cnn config: threads must be in 1..256, got ", threads);
-  WINNAV_CHECK(width >= 1 && featureDim >= 1 && numBlocks >= 1 && numBlocks <= 8 && stemStride >= 1,
-               "cnn config: width, featureDim, stemStride must be >= 1 and numBlocks in 1..8");
-  WINNAV_CHECK(dropout >= 0 && dropout < 1, "cnn config: dropout must be in [0, 1), got ", dropout);
-}
+void CnnTrainConfig::validate() const { validateFields(*this, "cnn config"); }
 
 namespace {
-
-Json configJson(const CnnTrainConfig& c) {
-  return {{"epochs", c.epochs},         {"batchSize", c.batchSize},
-          {"lr", c.lr},                 {"weightDecay", c.weightDecay},
-          {"imageWidth", c.imageWidth}, {"imageHeight", c.imageHeight},
-          {"viewsPerViewpoint", c.viewsPerViewpoint}, {"maxTrainHouses", c.maxTrainHouses},
-          {"flipAugment", c.flipAugment}, {"seed", c.seed},
-          {"threads", c.threads},       {"width", c.width},
-          {"featureDim", c.featureDim}, {"numBlocks", c.numBlocks},
-          {"stemStride", c.stemStride}, {"dropout", c.dropout}};
-}
 
 models::ViewCnnOptions optionsOf(const CnnTrainConfig& c) {
   return models::ViewCnnOptions{}
       .inChannels(4)
       .featureDim(c.featureDim)
-      .numRoomTypes(kNumRoomClasses)
-      .numObjectClasses(kNumObjectClasses)
+      .numRoomTypes(kNumRoomTypes)
+      .numObjectClasses(kNumObjectCategories)
       .width(c.width)
       .numBlocks(c.numBlocks)
       .stemStride(c.stemStride)
@@ -192,8 +132,8 @@ LoadedModel loadModel(const fs::path& modelPath) {
                  sidecar.string(), ": config: imageWidth/imageHeight must be 4..1024, got ", m.imageWidth, "x",
                  m.imageHeight);
     WINNAV_CHECK(m.net->options().inChannels() == 4 &&
-                     m.net->options().numRoomTypes() == kNumRoomClasses &&
-                     m.net->options().numObjectClasses() == kNumObjectClasses,
+                     m.net->options().numRoomTypes() == kNumRoomTypes &&
+                     m.net->options().numObjectClasses() == kNumObjectCategories,
                  sidecar.string(), ": options: not a 4-channel, 30-room, 42-object ViewCnn");
     WINNAV_CHECK(fs::exists(modelPath), modelPath.string(), ": model file is missing");
     try {
@@ -250,7 +190,7 @@ HouseViews loadHouseViews(const io::DatasetPaths& paths, const io::RoomLabels* l
     vp.room = hv.house.roomAt(vp.x, vp.y, vp.floor);
     int32_t own = -1;
     if (labels != nullptr) {
-      if (const io::RoomLabel* l = labels->find(scan, r.id)) own = roomClassIndex(l->code);
+      if (const io::RoomLabel* l = labels->find(scan, r.id)) own = roomTypeIndex(l->code);
     }
     hv.viewpoints.push_back(vp);
     hv.ownRoomClass.push_back(own);
@@ -317,7 +257,7 @@ ViewSet renderViews(const std::vector<HouseViews>& houses, const std::vector<int
   const size_t viewBytes = static_cast<size_t>(width) * height * 4;
   set.pixels.assign(static_cast<size_t>(set.size) * viewBytes, 0);
   set.room.assign(set.size, -1);
-  set.objects.assign(static_cast<size_t>(set.size) * kNumObjectClasses, 0.0f);
+  set.objects.assign(static_cast<size_t>(set.size) * kNumObjectCategories, 0.0f);
   set.panorama.assign(set.size, 0);
   set.panoramaRoom.assign(numPanoramas, -1);
   set.centreDepthM.assign(set.size, 0.0f);
@@ -345,8 +285,8 @@ ViewSet renderViews(const std::vector<HouseViews>& houses, const std::vector<int
             set.panorama[n] = p;
             if (withLabels) {
               set.room[n] = labels.roomClass[ix];
-              for (int32_t c = 0; c < kNumObjectClasses; ++c) {
-                set.objects[static_cast<size_t>(n) * kNumObjectClasses + c] = labels.objects[ix][c];
+              for (int32_t c = 0; c < kNumObjectCategories; ++c) {
+                set.objects[static_cast<size_t>(n) * kNumObjectCategories + c] = labels.objects[ix][c];
               }
             }
           }
@@ -409,7 +349,7 @@ CnnEvalReport evaluateSet(models::ViewCnn& net, const ViewSet& set, int64_t batc
   const torch::Tensor predicted = prob.argmax(1).contiguous();
   const int64_t* pred = predicted.data_ptr<int64_t>();
   int64_t labelled = 0, correct = 0;
-  std::array<int64_t, kNumRoomClasses> counts{};
+  std::array<int64_t, kNumRoomTypes> counts{};
   for (int64_t n = 0; n < set.size; ++n) {
     if (set.room[n] < 0) continue;
     ++labelled;
@@ -446,11 +386,11 @@ CnnEvalReport evaluateSet(models::ViewCnn& net, const ViewSet& set, int64_t batc
   int32_t present = 0;
   std::vector<float> classScores(set.size);
   std::vector<uint8_t> classPositive(set.size);
-  for (int32_t c = 0; c < kNumObjectClasses; ++c) {
+  for (int32_t c = 0; c < kNumObjectCategories; ++c) {
     bool any = false;
     for (int64_t n = 0; n < set.size; ++n) {
-      classScores[n] = s[n * kNumObjectClasses + c];
-      classPositive[n] = set.objects[static_cast<size_t>(n) * kNumObjectClasses + c] > 0.5f;
+      classScores[n] = s[n * kNumObjectCategories + c];
+      classPositive[n] = set.objects[static_cast<size_t>(n) * kNumObjectCategories + c] > 0.5f;
       any = any || classPositive[n];
     }
     if (!any) continue;
@@ -510,9 +450,7 @@ void writeCurvePng(const std::vector<double>& loss, const std::vector<double>& a
 }
 
 std::string bar(double fraction) {
-  const int filled = static_cast<int>(std::lround(20 * fraction));
-  return "[" + std::string(filled, '#') + std::string(20 - filled, '-') + "] " +
-         std::to_string(static_cast<int>(std::lround(100 * fraction))) + "%";
+  return progressBar(fraction) + " " + std::to_string(static_cast<int>(std::lround(100 * fraction))) + "%";
 }
 
 std::vector<HouseViews> loadSplit(const io::DatasetPaths& paths, const io::RoomLabels& labels,
@@ -529,11 +467,9 @@ std::vector<HouseViews> loadSplit(const io::DatasetPaths& paths, const io::RoomL
 CnnEvalReport trainViewCnn(const fs::path& root, const CnnTrainConfig& config,
                            const fs::path& modelOut, const ProgressFn& progress) {
   config.validate();
-  const auto start = std::chrono::steady_clock::now();
-  auto seconds = [&] {
-    return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-  };
-  detail::setThreads(config.threads);
+  const Timer timer;
+  auto seconds = [&] { return timer.seconds(); };
+  setTorchThreads(config.threads);
   const io::DatasetPaths paths = io::DatasetPaths::open(root);
   const io::RoomLabels labels = io::loadRoomLabels(paths.roomLabels());
   const std::vector<HouseViews> trainHouses = loadSplit(paths, labels, "train", config.maxTrainHouses);
@@ -565,7 +501,7 @@ CnnEvalReport trainViewCnn(const fs::path& root, const CnnTrainConfig& config,
   const torch::Tensor roomAll = torch::from_blob(const_cast<int64_t*>(train.room.data()),
                                                  {train.size}, torch::kInt64);
   const torch::Tensor objectAll = torch::from_blob(const_cast<float*>(train.objects.data()),
-                                                   {train.size, kNumObjectClasses}, torch::kFloat32);
+                                                   {train.size, kNumObjectCategories}, torch::kFloat32);
   const int64_t numUsable = usableIndex.size(0);
   const int64_t batchesPerEpoch = (numUsable + config.batchSize - 1) / config.batchSize;
   const int64_t totalSteps = batchesPerEpoch * config.epochs;
@@ -579,7 +515,7 @@ CnnEvalReport trainViewCnn(const fs::path& root, const CnnTrainConfig& config,
     int64_t lastTenth = -1;
     for (int64_t b = 0; b < batchesPerEpoch; ++b, ++step) {
       // Cosine decay from lr to 5 % of it over the whole run.
-      const double lr = config.lr * (0.05 + 0.95 * 0.5 * (1 + std::cos(M_PI * static_cast<double>(step) /
+      const double lr = config.lr * (0.05 + 0.95 * 0.5 * (1 + std::cos(kPi * static_cast<double>(step) /
                                                                 static_cast<double>(totalSteps))));
       for (auto& group : optimizer.param_groups()) {
         static_cast<torch::optim::AdamWOptions&>(group.options()).lr(lr);
@@ -627,11 +563,11 @@ CnnEvalReport trainViewCnn(const fs::path& root, const CnnTrainConfig& config,
   net->eval();
   torch::save(net, modelOut.string());
   Json roomCodes = Json::array(), objectNames = Json::array();
-  for (const char* c : roomClassCodes()) roomCodes.push_back(c);
-  for (const char* c : objectClassNames()) objectNames.push_back(c);
+  for (const std::string& c : roomTypeCodes()) roomCodes.push_back(c);
+  for (const std::string& c : mpcat40Names()) objectNames.push_back(c);
   const Json sidecar = {{"model", "winnav ViewCnn"},
                         {"options", optionsJson(net->options())},
-                        {"config", configJson(config)},
+                        {"config", io::configToJson(config)},
                         {"roomClasses", roomCodes},
                         {"objectClasses", objectNames},
                         {"trainViews", numUsable},
@@ -664,7 +600,7 @@ CnnEvalReport trainViewCnn(const fs::path& root, const CnnTrainConfig& config,
 CnnEvalReport evaluateViewCnn(const fs::path& root, const fs::path& modelPath,
                               const std::string& split, int32_t threads) {
   WINNAV_CHECK(threads >= 1, "evaluateViewCnn: threads must be >= 1, got ", threads);
-  detail::setThreads(threads);
+  setTorchThreads(threads);
   LoadedModel model = loadModel(modelPath);
   const io::DatasetPaths paths = io::DatasetPaths::open(root);
   const io::RoomLabels labels = io::loadRoomLabels(paths.roomLabels());
@@ -679,7 +615,7 @@ std::unique_ptr<features::InMemoryStore> buildCnnFeatures(const fs::path& root,
                                                           const ProgressFn& progress,
                                                           int32_t threads) {
   WINNAV_CHECK(threads >= 1, "buildCnnFeatures: threads must be >= 1, got ", threads);
-  detail::setThreads(threads);
+  setTorchThreads(threads);
   LoadedModel model = loadModel(modelPath);
   const io::DatasetPaths paths = io::DatasetPaths::open(root);
   const int64_t dim = model.net->options().featureDim();
@@ -719,7 +655,7 @@ double benchCnnViewsPerSecond(const fs::path& root, const fs::path& modelPath, i
   WINNAV_CHECK(batch >= 1 && batch <= 4096, "benchCnnViewsPerSecond: batch must be in 1..4096, got ",
                batch);
   WINNAV_CHECK(threads >= 1, "benchCnnViewsPerSecond: threads must be >= 1, got ", threads);
-  detail::setThreads(threads);
+  setTorchThreads(threads);
   LoadedModel model = loadModel(modelPath);
   const io::DatasetPaths paths = io::DatasetPaths::open(root);
   const std::vector<std::string> scans = io::loadScanList(paths.scanList());
@@ -738,12 +674,12 @@ double benchCnnViewsPerSecond(const fs::path& root, const fs::path& modelPath, i
   torch::NoGradGuard noGrad;
   model.net->encode(batchInput(set, index));  // warm-up
   int64_t views = 0;
-  const auto start = std::chrono::steady_clock::now();
+  const Timer timer;
   double elapsed = 0;
   while (elapsed < 1.0 || views < 3 * batch) {
     model.net->encode(batchInput(set, index));
     views += batch;
-    elapsed = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    elapsed = timer.seconds();
   }
   return static_cast<double>(views) / elapsed;
 }

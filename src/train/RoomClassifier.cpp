@@ -1,5 +1,7 @@
 #include "winnav/train/RoomClassifier.h"
 
+#include "winnav/core/RoomTypes.h"
+
 #include "ModelIo.h"
 
 #include <torch/serialize.h>
@@ -83,14 +85,14 @@ std::vector<std::pair<std::string, double>> RoomClassifier::classifyBatch(
             .div_(255.0f);
     models::ViewCnn net = impl_->net;
     const torch::Tensor prob = torch::softmax(net->forward(input).roomLogits, 1)
-                                   .view({count, kHorizonViews, kNumRoomClasses})
+                                   .view({count, kHorizonViews, kNumRoomTypes})
                                    .mean(1)
                                    .contiguous();
     const float* pr = prob.data_ptr<float>();
     for (int64_t p = 0; p < count; ++p) {
-      const float* row = pr + p * kNumRoomClasses;
-      const int32_t best = static_cast<int32_t>(std::max_element(row, row + kNumRoomClasses) - row);
-      out.emplace_back(roomClassCodes()[best], static_cast<double>(row[best]));
+      const float* row = pr + p * kNumRoomTypes;
+      const int32_t best = static_cast<int32_t>(std::max_element(row, row + kNumRoomTypes) - row);
+      out.emplace_back(roomTypeCodes()[best], static_cast<double>(row[best]));
     }
   }
   return out;

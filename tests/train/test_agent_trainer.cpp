@@ -18,6 +18,7 @@
 #include "winnav/io/Episodes.h"
 #include "winnav/io/JsonReader.h"
 #include "winnav/text/Tokenizer.h"
+#include "AgentLosses.h"
 #include "winnav/train/AgentTrainer.h"
 #include "winnav/train/LocalityTrainer.h"
 #include "winnav/world/WorldDataset.h"
@@ -67,7 +68,7 @@ class AgentTrainerFiles : public ::testing::Test {
   static fs::path locality() { return dir_->path() / "loc"; }
   static AgentTrainConfig tiny(const std::string& agent) {
     AgentTrainConfig c;
-    c.agent = agent;
+    c.agent = models::parseAgentKind(agent);
     c.features = features();
     c.vocab = vocab();
     c.locality = locality();
@@ -124,9 +125,9 @@ TEST_F(AgentTrainerFiles, ResumedRunRepeatsAnUninterruptedOne) {
   // A kill while a checkpoint was being written leaves a temporary file behind; it is ignored.
   std::ofstream(parts / "last.pt.tmp") << "partial";
   AgentTrainConfig more = c;
-  more.agent = "vlnbert";  // ignored: the run's own config.json wins
+  more.agent = models::AgentKind::kVlnBert;  // ignored: the run's own config.json wins
   const AgentTrainReport r = trainAgent(root(), parts, more, true);
-  EXPECT_EQ(r.config.agent, "tdstp");
+  EXPECT_EQ(r.config.agent, models::AgentKind::kTdStp);
   EXPECT_EQ(r.config.iterations, 6);
   // The extended run's record says how long it trained.
   EXPECT_EQ(io::readJsonFile(parts / "config.json").at("train").at("iterations").get<int64_t>(), 6);
@@ -146,13 +147,14 @@ TEST_F(AgentTrainerFiles, ResumedRunRepeatsAnUninterruptedOne) {
 TEST_F(AgentTrainerFiles, WinAgentOnTheGroundTruthMapWritesAValidSubmission) {
   for (const char* agent : {"win-stp", "win-vlnbert"}) {
     AgentTrainConfig c = tiny(agent);
-    c.map = "gt";
+    c.map = MapSource::kGroundTruth;
     c.iterations = 3;
     c.rlWeight = 1.0;
     const fs::path run = dir_->path() / (std::string("win-") + agent);
     trainAgent(root(), run, c, false);
     for (const char* map : {"", "random", "random-dir", "predicted"}) {
-      const auto preds = runTrainedAgent(root(), run, "val_unseen", map);
+      const auto preds =
+          runTrainedAgent(root(), run, "val_unseen", *map ? std::optional(parseMapSource(map)) : std::nullopt);
       const eval::TaskData data = eval::TaskData::load(root(), io::Task::kR2R, "val_unseen");
       ASSERT_EQ(preds.size(), data.episodes.size());
       // Every consecutive pair of the trajectory is the same node or a graph edge.
@@ -168,17 +170,27 @@ TEST_F(AgentTrainerFiles, BadInputNamesTheField) {
   auto message = [&](AgentTrainConfig c) {
     return test::errorMessage([&] { trainAgent(root(), dir_->path() / "bad", c, false); });
   };
-  AgentTrainConfig c = tiny("seq2seq");
-  EXPECT_NE(message(c).find("seq2seq"), std::string::npos);
-  c = tiny("win-stp");
+  // Choices are parsed at the edge (CLI flags, config.json) and refused there, naming the value.
+  EXPECT_NE(test::errorMessage([] { models::parseAgentKind("seq2seq"); }).find("seq2seq"), std::string::npos);
+  io::Json stored = tiny("tdstp").toJson();
+  stored["agent"] = "seq2seq";
+  EXPECT_NE(test::errorMessage([&] { AgentTrainConfig::fromJson(stored, "config.json"); }).find("seq2seq"),
+            std::string::npos);
+  AgentTrainConfig c = tiny("win-stp");
   c.locality.clear();
   EXPECT_NE(message(c).find("--locality"), std::string::npos);
   c = tiny("tdstp");
   c.features = dir_->path() / "missing.hdf5";
   EXPECT_NE(message(c).find("missing.hdf5"), std::string::npos);
+  EXPECT_NE(test::errorMessage([] { parseMapSource("oracle"); }).find("oracle"), std::string::npos);
+  // A number out of its range is named with its value; one that does not fit its type too.
   c = tiny("tdstp");
-  c.map = "oracle";
-  EXPECT_NE(message(c).find("oracle"), std::string::npos);
+  c.maxActions = 0;
+  EXPECT_NE(message(c).find("maxActions"), std::string::npos);
+  stored = tiny("tdstp").toJson();
+  stored["batchSize"] = 4294967297LL;
+  EXPECT_NE(test::errorMessage([&] { AgentTrainConfig::fromJson(stored, "config.json"); }).find("batchSize"),
+            std::string::npos);
   // A corrupt checkpoint is refused with its file named.
   const fs::path run = dir_->path() / "corrupt";
   c = tiny("vlnbert");
@@ -190,6 +202,7 @@ TEST_F(AgentTrainerFiles, BadInputNamesTheField) {
 }
 
 TEST(HistoryTeacher, PrefersTheNodeFurthestAlongTheReferencePath) {
+  using detail::historyTeacherTarget;
   const std::vector<int32_t> path{7, 10, 11, 12};
   const auto distance = [](int32_t node) { return node == 99 ? 0.0 : 5.0; };
   // Stop at node 10 (path index 1), a jump back to 7 (index 0), a candidate 11 (index 2) and an
@@ -202,6 +215,7 @@ TEST(HistoryTeacher, PrefersTheNodeFurthestAlongTheReferencePath) {
 }
 
 TEST(HistoryTeacher, OffThePathTakesTheNodeNearestTheGoalAndStopOnTies) {
+  using detail::historyTeacherTarget;
   const std::vector<int32_t> path{1, 2, 3};
   const auto distance = [](int32_t node) { return node == 51 ? 1.0 : node == 52 ? 2.0 : 3.0; };
   EXPECT_EQ(historyTeacherTarget({{5, 50}, {6, 51}, {7, 52}}, path, distance), 6);

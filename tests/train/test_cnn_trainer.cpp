@@ -47,21 +47,21 @@ world::SceneViewpoint cameraAt(double x, double y) {
 }
 
 TEST(CnnLabels, ClassTablesFollowTheDatasetOrder) {
-  EXPECT_EQ(roomClassIndex("a"), 0);
-  EXPECT_EQ(roomClassIndex("r"), 16);  // no "q"
-  EXPECT_EQ(roomClassIndex("Z"), 29);
-  EXPECT_EQ(roomClassIndex("q"), -1);
-  EXPECT_EQ(objectClassIndex("void"), 0);
-  EXPECT_EQ(objectClassIndex("bed"), 11);
-  EXPECT_EQ(objectClassIndex("gym_equipment"), 33);
-  EXPECT_EQ(objectClassIndex("unlabeled"), 41);
-  EXPECT_EQ(objectClassIndex("spaceship"), -1);
+  EXPECT_EQ(roomTypeIndex("a"), 0);
+  EXPECT_EQ(roomTypeIndex("r"), 16);  // no "q"
+  EXPECT_EQ(roomTypeIndex("Z"), 29);
+  EXPECT_EQ(roomTypeIndex("q"), -1);
+  EXPECT_EQ(mpcat40Index("void"), 0);
+  EXPECT_EQ(mpcat40Index("bed"), 11);
+  EXPECT_EQ(mpcat40Index("gym_equipment"), 33);
+  EXPECT_EQ(mpcat40Index("unlabeled"), 41);
+  EXPECT_EQ(mpcat40Index("spaceship"), -1);
 }
 
 TEST(CnnLabels, OwnWallGivesOwnRoomAndOpenDoorGivesNextRoom) {
   const world::House h = twoRooms();
   const world::SceneViewpoint vp = cameraAt(2, 2);
-  const int32_t bedroom = roomClassIndex("b"), kitchen = roomClassIndex("k");
+  const int32_t bedroom = roomTypeIndex("b"), kitchen = roomTypeIndex("k");
   EXPECT_EQ(viewRoomClass(h, vp, 12 + 0), bedroom);  // heading 0: +y, own wall
   EXPECT_EQ(viewRoomClass(h, vp, 12 + 3), kitchen);  // heading 90°: +x through the door
   EXPECT_EQ(viewRoomClass(h, vp, 3), kitchen);       // same heading, looking down
@@ -78,18 +78,18 @@ TEST(CnnLabels, OwnWallGivesOwnRoomAndOpenDoorGivesNextRoom) {
 TEST(CnnLabels, ObjectsInViewAreMultiHot) {
   const world::House h = twoRooms();
   const ViewLabels labels = labelViews(h, cameraAt(2, 2));
-  const int32_t bed = objectClassIndex("bed");
+  const int32_t bed = mpcat40Index("bed");
   // The bed lies towards heading ~217° (between views 12+7 and 12+8), not behind the camera.
   EXPECT_TRUE(labels.objects[12 + 7][bed] == 1 || labels.objects[12 + 8][bed] == 1);
   EXPECT_EQ(labels.objects[12 + 1][bed], 0);
   EXPECT_EQ(labels.objects[12 + 3][bed], 0);
   int32_t others = 0;
   for (const auto& view : labels.objects) {
-    for (int32_t c = 0; c < kNumObjectClasses; ++c) others += c != bed && view[c];
+    for (int32_t c = 0; c < kNumObjectCategories; ++c) others += c != bed && view[c];
   }
   EXPECT_EQ(others, 0);
-  EXPECT_EQ(labels.roomClass[12 + 3], roomClassIndex("k"));
-  EXPECT_EQ(labels.roomClass[24 + 3], roomClassIndex("k"));
+  EXPECT_EQ(labels.roomClass[12 + 3], roomTypeIndex("k"));
+  EXPECT_EQ(labels.roomClass[24 + 3], roomTypeIndex("k"));
 }
 
 TEST(CnnTrainConfig, ValidateRejectsBadFields) {

@@ -33,21 +33,11 @@
 #include <string>
 #include <torch/torch.h>
 
+#include "winnav/models/AgentKind.h"
 #include "winnav/models/CrossModal.h"
 #include "winnav/models/TextEncoder.h"
 
 namespace winnav::models {
-
-enum class AgentKind { kVlnBert, kWinVlnBert, kTdStp, kWinStp };
-
-/// "vlnbert", "win-vlnbert", "tdstp", "win-stp"; throws Error naming the value otherwise.
-AgentKind parseAgentKind(const std::string& name);
-const char* agentKindName(AgentKind kind);
-/// The paper's row label: "VLN-BERT", "WIN + VLN-BERT", "TD-STP", "WIN + STP".
-const char* agentKindLabel(AgentKind kind);
-/// Whether the kind reads the Locality Predictor's map / uses the STP token layout.
-bool usesLocality(AgentKind kind);
-bool usesStp(AgentKind kind);
 
 constexpr double kMaskedLogit = -1e9;
 

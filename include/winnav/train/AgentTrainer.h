@@ -1,5 +1,5 @@
 #pragma once
-/// Training, running and benchmarking of the navigation agents (models/NavAgent.h; SPEC
+/// Training, running and scoring of the navigation agents (models/NavAgent.h; SPEC
 /// section 11) on R2R-format data of either world.
 ///
 /// One training iteration on a batch of train instructions (TD-STP's recipe, anchors 2.5):
@@ -31,51 +31,16 @@
 #include <cstdint>
 #include <filesystem>
 #include <functional>
+#include <optional>
 #include <string>
 #include <utility>
 #include <vector>
 
 #include "winnav/eval/Submission.h"
 #include "winnav/io/JsonReader.h"
+#include "winnav/train/AgentTrainConfig.h"
 
 namespace winnav::train {
-
-struct AgentTrainConfig {
-  std::string agent = "tdstp";    ///< vlnbert | win-vlnbert | tdstp | win-stp
-  std::string map = "predicted";  ///< predicted | gt | random | random-dir (WIN agents)
-  std::string profile = "small";  ///< small | paper
-  std::string device = "cpu";     ///< cpu | cuda
-  std::filesystem::path features;  ///< feature store file (.hdf5/.h5/.tsv)
-  std::filesystem::path locality;  ///< Locality Predictor run folder (WIN agents)
-  std::filesystem::path vocab;     ///< WordPiece vocabulary; empty: bert-base-uncased
-  std::filesystem::path textWeights;  ///< converted BERT weights for the text encoder; empty: none
-  int32_t iterations = 3000;
-  int32_t batchSize = 8;
-  int32_t validateEvery = 500;
-  int32_t maxActions = 15;
-  int32_t maxInstrTokens = 80;
-  double lr = 3e-4;
-  int32_t warmup = 0;                 ///< iterations of linear learning-rate warm-up
-  double weightDecay = 0.01;
-  double gradClip = 40.0;
-  double ilWeight = 1.0;              ///< λ_IL
-  double rlWeight = 0.0;              ///< weight of the A2C pass (0: imitation only)
-  double entropyWeight = 0.01;
-  double gamma = 0.9;
-  double historyTeacherWeight = 0.4;  ///< STP, sampled pass
-  double targetWeight = 0.1;          ///< STP target-cell loss
-  double dropout = 0.1;
-  double featureDropout = 0.3;
-  int32_t maxTrainEpisodes = 0;       ///< 0: all train instructions, else the first N
-  int32_t maxEvalEpisodes = 0;        ///< 0: all instructions of a validation split
-  uint64_t seed = 0;
-  int32_t threads = 1;
-  /// Throws Error naming the field and value.
-  void validate() const;
-  io::Json toJson() const;
-  /// Reads toJson()'s output; throws Error naming the file and field.
-  static AgentTrainConfig fromJson(const io::Json& j, const std::string& file);
-};
 
 /// Official R2R means of one split (keys as eval::EvalReport::summary: tl, ne, sr, osr, spl,
 /// ndtw, sdtw, cls), and the instruction count.
@@ -103,32 +68,13 @@ AgentTrainReport trainAgent(const std::filesystem::path& root, const std::filesy
                             const AgentTrainConfig& config, bool resume, const AgentProgressFn& progress = {});
 
 /// Runs best.pt of `runDir` greedily on `split` of `root`: one prediction per instruction in
-/// split order, every hop of a multi-hop move in the trajectory. `map` overrides the run's
-/// map source when not empty.
+/// split order, every hop of a multi-hop move in the trajectory. `map`, when given, overrides
+/// the run's map source.
 std::vector<eval::Prediction> runTrainedAgent(const std::filesystem::path& root, const std::filesystem::path& runDir,
-                                              const std::string& split, const std::string& map = {});
+                                              const std::string& split, std::optional<MapSource> map = {});
 
 /// runTrainedAgent followed by the official metrics.
 AgentScores scoreTrainedAgent(const std::filesystem::path& root, const std::filesystem::path& runDir,
-                              const std::string& split, const std::string& map = {});
-
-/// The history teacher's target during a sampled rollout (TD-STP): among the allowed actions
-/// `options` (logit slot, node the action leads to), the one whose node lies furthest along
-/// `referencePath`; when none is on it, the one with the smallest `distanceToGoal`. The
-/// earlier option wins ties, so put stop first.
-int64_t historyTeacherTarget(const std::vector<std::pair<int64_t, int32_t>>& options,
-                             const std::vector<int32_t>& referencePath,
-                             const std::function<double(int32_t)>& distanceToGoal);
-
-/// `winnav bench agent`: per agent kind, the mean decision latency at batch 1 and training
-/// throughput (teacher-forced episodes/s, forward + backward + AdamW) at batch 8 of the given
-/// profile on synthetic inputs of R2R size (60 instruction tokens, 6 decisions, 5 candidates,
-/// 36 views, features of `featureDim`), on `threads` threads.
-struct AgentBenchRow {
-  std::string agent;
-  double stepMs = 0, trainEpisodesPerS = 0;
-  int64_t parameters = 0;
-};
-std::vector<AgentBenchRow> benchAgents(const std::string& profile, int64_t featureDim, int32_t threads);
+                              const std::string& split, std::optional<MapSource> map = {});
 
 }  // namespace winnav::train

@@ -16,28 +16,20 @@
 #include <string>
 #include <vector>
 
+#include "winnav/core/Fields.h"
+#include "winnav/core/RoomTypes.h"
 #include "winnav/features/FeatureStore.h"
 #include "winnav/world/House.h"
 #include "winnav/world/SceneGraph.h"
 
 namespace winnav::train {
 
-constexpr int32_t kNumRoomClasses = 30;
-constexpr int32_t kNumObjectClasses = 42;
-
-/// Matterport3D region codes in label2index order of regions/vp2room_label.json:
-/// a, b, c, ..., z (no q), B, C, D, S, Z.
-const std::array<const char*, kNumRoomClasses>& roomClassCodes();
-/// mpcat40 names in mpcat40.tsv order: void, wall, floor, chair, door, ..., misc, unlabeled.
-const std::array<const char*, kNumObjectClasses>& objectClassNames();
-/// Index of a region code in roomClassCodes(), or −1 when unknown.
-int32_t roomClassIndex(const std::string& code);
-/// Index of an mpcat40 name in objectClassNames(), or −1 when unknown.
-int32_t objectClassIndex(const std::string& category);
+// The room head's classes are the room types of core/RoomTypes.h (roomTypeCodes() order), the
+// object head's the mpcat40 categories (mpcat40Names() order).
 
 /// Training targets of the 36 views of one viewpoint.
 struct ViewLabels {
-  /// Room class of view ix (index into roomClassCodes()), or −1 when the camera is outside
+  /// Room class of view ix (index into roomTypeCodes()), or −1 when the camera is outside
   /// every room. Rule: follow the view's horizontal centre ray (its heading, elevation ignored)
   /// from the camera in 5 cm steps through the floor plan; a step may only go from one room to
   /// another through a door opening joining them (world::segmentClear without furniture:
@@ -48,7 +40,7 @@ struct ViewLabels {
   std::array<int32_t, 36> roomClass{};
   /// [36][42] multi-hot: 1 where an object of that mpcat40 class is visible in the view
   /// (world::objectsSeenFrom) with a 640×480 box of at least 1 % of the image area.
-  std::array<std::array<uint8_t, kNumObjectClasses>, 36> objects{};
+  std::array<std::array<uint8_t, kNumObjectCategories>, 36> objects{};
 };
 
 /// Labels of the 36 views of `vp` (rule above). Objects whose category is not an mpcat40 name
@@ -80,6 +72,27 @@ struct CnnTrainConfig {
   /// houses as well as wider networks did (measured: width 24, 10 epochs: 84.5 % vs 85.0 %).
   int64_t width = 16, featureDim = 128, numBlocks = 4, stemStride = 2;
   double dropout = 0.0;
+
+  /// Every field once: its JSON name (the model sidecar's "train" object), help and range.
+  template <typename Self, typename Visit>
+  static void fields(Self& c, Visit&& visit) {
+    visit(Field("epochs", "epochs").in(1, 10000), c.epochs);
+    visit(Field("batchSize", "views per batch").in(1, 65536), c.batchSize);
+    visit(Field("lr", "AdamW peak learning rate").above(0).below(1), c.lr);
+    visit(Field("weightDecay", "AdamW weight decay").atLeast(0), c.weightDecay);
+    visit(Field("imageWidth", "network input width, pixels").in(4, 1024), c.imageWidth);
+    visit(Field("imageHeight", "network input height, pixels").in(4, 1024), c.imageHeight);
+    visit(Field("viewsPerViewpoint", "horizon views per training viewpoint").in(1, 12), c.viewsPerViewpoint);
+    visit(Field("maxTrainHouses", "use only the first N train houses (0: all)").atLeast(0), c.maxTrainHouses);
+    visit(Field("flipAugment", "mirror half of each batch"), c.flipAugment);
+    visit(Field("seed", "seed"), c.seed);
+    visit(Field("threads", "LibTorch and rendering threads").in(1, 256), c.threads);
+    visit(Field("width", "network width").atLeast(1), c.width);
+    visit(Field("featureDim", "feature size").atLeast(1), c.featureDim);
+    visit(Field("numBlocks", "residual blocks").in(1, 8), c.numBlocks);
+    visit(Field("stemStride", "stride of the first convolution").atLeast(1), c.stemStride);
+    visit(Field("dropout", "dropout before the heads").inOpen(0, 1), c.dropout);
+  }
   /// Throws Error naming the field for a value out of range.
   void validate() const;
 };

@@ -29,32 +29,13 @@
 #include <vector>
 
 #include "winnav/io/JsonReader.h"
+#include "winnav/train/LocalityTrainConfig.h"
+
+namespace winnav::models {
+struct LocalityPredictorOptions;
+}
 
 namespace winnav::train {
-
-struct LocalityTrainConfig {
-  int32_t grid = 5;
-  double cellM = 0.5;
-  int32_t epochs = 10;
-  int32_t batchSize = 32;        ///< trajectories per batch
-  double lr = 1e-3;              ///< AdamW
-  double weightDecay = 1e-4;
-  double gradClip = 5.0;         ///< max gradient norm
-  int32_t headingsPerPath = 2;   ///< start headings per train path and epoch (the first: R2R's)
-  double perturbProb = 0.25;     ///< per step of a perturbed trajectory: go to a random neighbour
-  int32_t patience = 3;          ///< epochs without a better val_unseen mIoU before stopping
-  int64_t mapChannels = 32, decoderDim = 256, hiddenDim = 256, actionDim = 16;
-  double dropout = 0.1;
-  int32_t maxTrainPaths = 0;     ///< 0: all R2R train paths, else the first N
-  int32_t maxEvalPaths = 0;      ///< 0: all paths of the evaluated split, else the first N
-  uint64_t seed = 0;
-  int32_t threads = 2;
-  /// Throws Error naming the field.
-  void validate() const;
-  io::Json toJson() const;
-  /// Reads toJson()'s output; throws Error naming the file and field.
-  static LocalityTrainConfig fromJson(const io::Json& j, const std::string& file);
-};
 
 /// Scores of one method on one split (cells with a known ground truth).
 struct LocalityMetrics {
@@ -97,12 +78,7 @@ void showLocalityPrediction(const std::filesystem::path& root, const std::filesy
                             const std::filesystem::path& png,
                             const std::filesystem::path& features = {});
 
-/// `winnav bench locality`: mean step time at batch 1 and steps/s at batch 32 of a predictor
-/// of the default shape on random inputs, on `threads` threads.
-struct LocalityBench {
-  double batch1Ms = 0, batch32StepsPerS = 0, batch1StepsPerS = 0;
-  int64_t parameters = 0;
-};
-LocalityBench benchLocalityPredictor(int32_t grid, int64_t featureDim, int32_t threads);
+/// The predictor's shape for a run of `config` on features of size `featureDim`.
+models::LocalityPredictorOptions localityPredictorOptions(const LocalityTrainConfig& config, int64_t featureDim);
 
 }  // namespace winnav::train

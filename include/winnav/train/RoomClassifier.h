@@ -21,7 +21,7 @@ class RoomClassifier {
   /// missing or is not a 4-channel, 30-room ViewCnn. `threads`: LibTorch intra-op threads.
   static RoomClassifier load(const std::filesystem::path& modelPath, int32_t threads = 2);
 
-  /// (region code of roomClassCodes(), mean softmax probability of that class in [0, 1]) of one
+  /// (region code of roomTypeCodes(), mean softmax probability of that class in [0, 1]) of one
   /// panorama of 36 views (view index order, all the same size: the model's size or a multiple
   /// of it). Throws Error for a count other than 36 or empty views.
   std::pair<std::string, double> classify(const std::vector<world::ViewImage>& views36) const;

@@ -1,0 +1,126 @@
+#pragma once
+/// The configuration of one agent training run (`winnav train`), declared once: fields()
+/// drives validation, config.json and the CLI flags. No LibTorch here.
+#include <cstdint>
+#include <filesystem>
+#include <string>
+
+#include "winnav/core/EnumNames.h"
+#include "winnav/core/Fields.h"
+#include "winnav/io/JsonReader.h"
+#include "winnav/models/AgentKind.h"
+
+namespace winnav::train {
+
+/// Where a WIN agent's locality map comes from: the frozen Locality Predictor along the
+/// agent's own trajectory, the Locality Map ground truth, random types at every cell, or the
+/// ground-truth cells in a random arrangement (the paper's map-type ablation).
+enum class MapSource { kPredicted, kGroundTruth, kRandom, kRandomDirection };
+inline const NameTable<MapSource, 4>& names(MapSource) {
+  static constexpr NameTable<MapSource, 4> kNames{{{MapSource::kPredicted, "predicted"},
+                                                   {MapSource::kGroundTruth, "gt"},
+                                                   {MapSource::kRandom, "random"},
+                                                   {MapSource::kRandomDirection, "random-dir"}}};
+  return kNames;
+}
+/// Throws Error "agent: unknown map source '<name>' (expected predicted, gt, random or random-dir)".
+inline MapSource parseMapSource(const std::string& name) { return parseEnum<MapSource>(name, "agent", "map source"); }
+
+/// Model size: the small profile trains on 2 CPU cores; paper is the paper's BERT-base shape.
+enum class Profile { kSmall, kPaper };
+inline const NameTable<Profile, 2>& names(Profile) {
+  static constexpr NameTable<Profile, 2> kNames{{{Profile::kSmall, "small"}, {Profile::kPaper, "paper"}}};
+  return kNames;
+}
+
+enum class Device { kCpu, kCuda };
+inline const NameTable<Device, 2>& names(Device) {
+  static constexpr NameTable<Device, 2> kNames{{{Device::kCpu, "cpu"}, {Device::kCuda, "cuda"}}};
+  return kNames;
+}
+
+struct AgentTrainConfig {
+  models::AgentKind agent = models::AgentKind::kTdStp;
+  MapSource map = MapSource::kPredicted;  ///< WIN agents
+  Profile profile = Profile::kSmall;
+  Device device = Device::kCpu;
+  std::filesystem::path features;     ///< feature store file (.hdf5/.h5/.tsv)
+  std::filesystem::path locality;     ///< Locality Predictor run folder (WIN agents)
+  std::filesystem::path vocab;        ///< WordPiece vocabulary; empty: bert-base-uncased
+  std::filesystem::path textWeights;  ///< converted BERT weights for the text encoder; empty: none
+  int32_t iterations = 3000;
+  int32_t batchSize = 8;
+  int32_t validateEvery = 500;
+  int32_t maxActions = 15;
+  int32_t maxInstrTokens = 80;
+  double lr = 3e-4;
+  int32_t warmup = 0;  ///< iterations of linear learning-rate warm-up
+  double weightDecay = 0.01;
+  double gradClip = 40.0;
+  double ilWeight = 1.0;  ///< λ_IL
+  double rlWeight = 0.0;  ///< weight of the A2C pass (0: imitation only)
+  double entropyWeight = 0.01;
+  double gamma = 0.9;
+  double historyTeacherWeight = 0.4;  ///< STP, sampled pass
+  double targetWeight = 0.1;          ///< STP target-cell loss
+  double dropout = 0.1;
+  double featureDropout = 0.3;
+  int32_t maxTrainEpisodes = 0;  ///< 0: all train instructions, else the first N (whole paths)
+  int32_t maxEvalEpisodes = 0;   ///< 0: all instructions of a validation split
+  uint64_t seed = 0;
+  int32_t threads = 1;
+
+  /// Every field once: its JSON name, help, CLI flag and range. `features` has no flag of its
+  /// own (the CLI resolves NAME to ROOT/features/NAME.hdf5).
+  template <typename Self, typename Visit>
+  static void fields(Self& c, Visit&& visit) {
+    visit(Field("agent", "vlnbert | win-vlnbert | tdstp | win-stp").flag("--agent"), c.agent);
+    visit(Field("map", "WIN map source: predicted | gt | random | random-dir").flag("--map"), c.map);
+    visit(Field("profile", "small | paper").flag("--profile"), c.profile);
+    visit(Field("device", "cpu | cuda").flag("--device"), c.device);
+    visit(Field("features", "feature file"), c.features);
+    visit(Field("locality", "Locality Predictor run folder (WIN agents)").flag("--locality"), c.locality);
+    visit(Field("vocab", "WordPiece vocabulary (default: bert-base-uncased)").flag("--vocab"), c.vocab);
+    visit(Field("textWeights", "converted BERT weights for the text encoder").flag("--text-weights"), c.textWeights);
+    visit(Field("iterations", "training iterations").flag("--iterations").atLeast(1), c.iterations);
+    visit(Field("batchSize", "instructions per iteration").flag("--batch").atLeast(1), c.batchSize);
+    visit(Field("validateEvery", "iterations between validations").flag("--validate-every").atLeast(1),
+          c.validateEvery);
+    visit(Field("maxActions", "decisions per episode").flag("--max-actions").in(1, 100), c.maxActions);
+    visit(Field("maxInstrTokens", "instruction tokens kept").flag("--max-instr-tokens").in(2, 512), c.maxInstrTokens);
+    visit(Field("lr", "AdamW learning rate").flag("--lr").above(0), c.lr);
+    visit(Field("warmup", "iterations of linear learning-rate warm-up").flag("--warmup").atLeast(0), c.warmup);
+    visit(Field("weightDecay", "AdamW weight decay").flag("--weight-decay").atLeast(0), c.weightDecay);
+    visit(Field("gradClip", "maximum gradient norm").flag("--grad-clip").above(0), c.gradClip);
+    visit(Field("ilWeight", "lambda_IL").flag("--il-weight").atLeast(0), c.ilWeight);
+    visit(Field("rlWeight", "weight of the A2C pass (0: imitation only)").flag("--rl-weight").atLeast(0), c.rlWeight);
+    visit(Field("entropyWeight", "A2C entropy bonus").flag("--entropy-weight").atLeast(0), c.entropyWeight);
+    visit(Field("gamma", "A2C discount").flag("--gamma").in(0, 1), c.gamma);
+    visit(Field("historyTeacherWeight", "history-teacher loss on sampled rollouts (with --il-weight 0: student forcing)")
+              .flag("--teacher-weight")
+              .atLeast(0),
+          c.historyTeacherWeight);
+    visit(Field("targetWeight", "STP target-cell loss").flag("--target-weight").atLeast(0), c.targetWeight);
+    visit(Field("dropout", "dropout in the model").flag("--dropout").inOpen(0, 1), c.dropout);
+    visit(Field("featureDropout", "dropout on the view features").flag("--feature-dropout").inOpen(0, 1),
+          c.featureDropout);
+    visit(Field("maxTrainEpisodes", "use the first train paths up to N instructions (whole paths: a few more)")
+              .flag("--max-train")
+              .atLeast(0),
+          c.maxTrainEpisodes);
+    visit(Field("maxEvalEpisodes", "validate on the first paths up to N instructions (whole paths)")
+              .flag("--max-eval")
+              .atLeast(0),
+          c.maxEvalEpisodes);
+    visit(Field("seed", "random seed").flag("--seed"), c.seed);
+    visit(Field("threads", "LibTorch threads").flag("--threads").atLeast(1), c.threads);
+  }
+
+  /// Throws Error naming the field and value.
+  void validate() const;
+  io::Json toJson() const;
+  /// Reads toJson()'s output; throws Error naming the file and field.
+  static AgentTrainConfig fromJson(const io::Json& j, const std::string& file);
+};
+
+}  // namespace winnav::train

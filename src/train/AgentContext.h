@@ -1,0 +1,61 @@
+#pragma once
+// Internal to winnav_train: everything an agent rollout reads, shared by training, running and
+// scoring — the run's config, the feature store, the tokenizer, the frozen Locality Predictor
+// and (gt / random-dir maps) the Locality Map ground truth — and one split with its tokenized
+// instructions and instructed room types.
+#include <torch/torch.h>
+
+#include <filesystem>
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "LocalityRun.h"
+#include "winnav/eval/TaskData.h"
+#include "winnav/features/FeatureStore.h"
+#include "winnav/knowledge/LocalityMap.h"
+#include "winnav/knowledge/LocalityMapTable.h"
+#include "winnav/models/NavAgent.h"
+#include "winnav/text/Tokenizer.h"
+#include "winnav/train/AgentTrainer.h"
+
+namespace winnav::train::detail {
+
+/// One split with what the rollouts need per instruction.
+struct AgentSplit {
+  eval::TaskData task;
+  std::vector<std::vector<int64_t>> ids;  ///< WordPiece ids with [CLS]/[SEP]
+  std::vector<int32_t> roomType;          ///< instructed room type, or a negative value for none
+};
+
+struct AgentContext {
+  AgentTrainConfig config;
+  std::filesystem::path root;
+  std::unique_ptr<features::InMemoryStore> store;
+  std::optional<text::WordPieceTokenizer> tokenizer;
+  mutable std::optional<FrozenPredictor> predictor;  ///< WIN agents; stepping a module is not const
+  std::optional<knowledge::LocalityMapTable> table;  ///< gt / random-dir maps
+  knowledge::LocalityMapConfig mapConfig;            ///< the predictor's grid
+  torch::Device device{torch::kCPU};
+};
+
+/// Validates `config` and loads what it names; throws Error naming the missing file or field.
+AgentContext loadAgentContext(const std::filesystem::path& root, const AgentTrainConfig& config,
+                              const AgentProgressFn& progress);
+/// The R2R split `split` of the context's root, tokenized; maxEpisodes > 0 keeps whole paths
+/// up to that many instructions.
+AgentSplit loadAgentSplit(const AgentContext& c, const std::string& split, int32_t maxEpisodes);
+/// The network shape the context's config and store call for.
+models::NavAgentOptions agentOptions(const AgentContext& c);
+/// A network of that shape with the weights of `file`, on the context's device.
+models::NavAgent loadAgentModel(const AgentContext& c, const std::filesystem::path& file);
+
+/// config.json of an agent run folder.
+struct AgentRunConfig {
+  AgentTrainConfig config;
+  std::filesystem::path data;
+};
+AgentRunConfig readAgentRunConfig(const std::filesystem::path& runDir);
+
+}  // namespace winnav::train::detail

@@ -1,0 +1,58 @@
+#include "LocalityRun.h"
+
+#include "MapClasses.h"
+#include "RunFolder.h"
+#include "winnav/train/LocalityTrainer.h"
+
+namespace winnav::train {
+namespace fs = std::filesystem;
+
+models::LocalityPredictorOptions localityPredictorOptions(const LocalityTrainConfig& c, int64_t dim) {
+  models::LocalityPredictorOptions o;
+  o.grid = c.grid;
+  o.cellM = c.cellM;
+  o.featureDim = dim;
+  o.mapChannels = c.mapChannels;
+  o.decoderDim = c.decoderDim;
+  o.hiddenDim = c.hiddenDim;
+  o.actionDim = c.actionDim;
+  o.numClasses = detail::kMapClasses;
+  o.dropout = c.dropout;
+  return o;
+}
+
+namespace detail {
+
+LocalityRunConfig readLocalityRun(const fs::path& runDir) {
+  const RunFolder run(runDir);
+  const io::Json j = run.readConfig("train a predictor with: winnav locality train");
+  const std::string file = run.file("config.json").string();
+  const io::JsonWhere where(file);
+  LocalityRunConfig r;
+  r.config = LocalityTrainConfig::fromJson(io::requireField(j, "train", where), file);
+  r.features = io::asString(io::requireField(j, "features", where), where.field("features"));
+  r.dim = io::asInt(io::requireField(j, "feature_dim", where), where.field("feature_dim"));
+  return r;
+}
+
+models::LocalityPredictor loadBestPredictor(const fs::path& runDir, const LocalityRunConfig& run) {
+  models::LocalityPredictor net(localityPredictorOptions(run.config, run.dim));
+  RunFolder(runDir).loadModel(net, "best.pt", "model", "the run has not finished an epoch");
+  net->eval();
+  return net;
+}
+
+FrozenPredictor loadFrozenPredictor(const fs::path& runDir) {
+  const LocalityRunConfig run = readLocalityRun(runDir);
+  FrozenPredictor p;
+  p.net = loadBestPredictor(runDir, run);
+  for (auto& param : p.net->parameters()) param.set_requires_grad(false);
+  p.grid = run.config.grid;
+  p.cellM = run.config.cellM;
+  p.featureDim = run.dim;
+  p.features = run.features;
+  return p;
+}
+
+}  // namespace detail
+}  // namespace winnav::train

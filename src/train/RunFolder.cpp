@@ -1,0 +1,45 @@
+#include "RunFolder.h"
+
+#include <fstream>
+
+namespace winnav::train::detail {
+namespace fs = std::filesystem;
+
+void atomicWriteText(const fs::path& file, const std::string& text) {
+  const fs::path tmp = file.string() + ".tmp";
+  {
+    std::ofstream out(tmp, std::ios::binary);
+    out << text;
+    WINNAV_CHECK(out.good(), tmp.string(), ": cannot write");
+  }
+  fs::rename(tmp, file);
+}
+
+void RunFolder::start(const io::Json& config) const {
+  fs::create_directories(dir_);
+  atomicWriteText(file("config.json"), config.dump(1) + "\n");
+  std::ofstream(file("log.jsonl"), std::ios::trunc);
+}
+
+io::Json RunFolder::readConfig(const std::string& hint) const {
+  const fs::path f = file("config.json");
+  WINNAV_CHECK(fs::exists(f), f.string(), ": missing (", hint, ")");
+  return io::readJsonFile(f);
+}
+
+void RunFolder::rewriteConfig(const io::Json& config) const {
+  atomicWriteText(file("config.json"), config.dump(1) + "\n");
+}
+
+io::Json RunFolder::readLast() const {
+  const fs::path f = file("last.json");
+  WINNAV_CHECK(fs::exists(f), f.string(), ": missing (nothing to resume: the run never checkpointed)");
+  return io::readJsonFile(f);
+}
+
+void RunFolder::appendLog(const io::Json& line) const {
+  std::ofstream log(file("log.jsonl"), std::ios::app);
+  log << line.dump() << "\n";
+}
+
+}  // namespace winnav::train::detail
