@@ -8,10 +8,9 @@
 #include <utility>
 #include <vector>
 
-namespace winnav::train::detail {
+#include "MapClasses.h"
 
-/// Target of a row that no loss reads.
-constexpr int64_t kIgnore = -100;
+namespace winnav::train::detail {
 
 /// Cross-entropy of `logits` [B, A] to `target` [B] (rows with kIgnore skipped), summed and
 /// divided by B.

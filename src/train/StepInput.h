@@ -12,17 +12,14 @@
 #include <cstdint>
 #include <vector>
 
+#include "MapClasses.h"
 #include "winnav/core/EgoGrid.h"
-#include "winnav/core/RoomTypes.h"
 #include "winnav/features/FeatureStore.h"
 #include "winnav/graph/NavGraph.h"
 #include "winnav/models/NavAgent.h"
 #include "winnav/sim/BatchEnv.h"
 
 namespace winnav::train::detail {
-
-/// Locality-map classes: the 30 room types and "none" (wall or outside).
-constexpr int64_t kMapClasses = kNumRoomTypes + 1;
 
 /// What the adapter needs of one item beyond the observation.
 struct ItemFrame {
