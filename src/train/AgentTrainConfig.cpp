@@ -13,13 +13,7 @@ void AgentTrainConfig::validate() const {
 io::Json AgentTrainConfig::toJson() const { return io::configToJson(*this); }
 
 AgentTrainConfig AgentTrainConfig::fromJson(const io::Json& j, const std::string& file) {
-  const AgentTrainConfig c = io::configFromJson<AgentTrainConfig>(j, io::JsonWhere(file + ": train"));
-  try {
-    c.validate();
-  } catch (const Error& e) {
-    throw Error(file + ": " + e.what());
-  }
-  return c;
+  return io::readValidatedConfig<AgentTrainConfig>(j, file);
 }
 
 }  // namespace winnav::train

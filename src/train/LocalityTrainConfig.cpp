@@ -12,13 +12,7 @@ void LocalityTrainConfig::validate() const {
 io::Json LocalityTrainConfig::toJson() const { return io::configToJson(*this); }
 
 LocalityTrainConfig LocalityTrainConfig::fromJson(const io::Json& j, const std::string& file) {
-  const LocalityTrainConfig c = io::configFromJson<LocalityTrainConfig>(j, io::JsonWhere(file + ": train"));
-  try {
-    c.validate();
-  } catch (const Error& e) {
-    throw Error(file + ": " + e.what());
-  }
-  return c;
+  return io::readValidatedConfig<LocalityTrainConfig>(j, file);
 }
 
 }  // namespace winnav::train

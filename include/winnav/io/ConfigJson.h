@@ -62,4 +62,17 @@ Config configFromJson(const Json& j, const JsonWhere& where) {
   return config;
 }
 
+/// A config's toJson() output read back from `file` and validated; every error is prefixed
+/// with the file's name.
+template <typename Config>
+Config readValidatedConfig(const Json& j, const std::string& file) {
+  const Config c = configFromJson<Config>(j, JsonWhere(file + ": train"));
+  try {
+    c.validate();
+  } catch (const Error& e) {
+    throw Error(file + ": " + e.what());
+  }
+  return c;
+}
+
 }  // namespace winnav::io
