@@ -11,6 +11,7 @@
 #include "winnav/experiments/ResultsTable.h"
 #include "winnav/experiments/Scores.h"
 #include "winnav/io/JsonReader.h"
+#include "winnav/models/AgentKind.h"
 #include "winnav/train/AgentTrainer.h"
 #include "winnav/train/LocalityTrainer.h"
 
@@ -58,16 +59,24 @@ DemoResult runDemo(const DemoOptions& o, const DemoSteps& steps, const fs::path&
   fs::create_directories(out);
   const bool procedural = o.data.empty();
   const std::string root = procedural ? (out / "world").string() : o.data;
+  // The paper's main table: each agent with the predicted map, and WIN + STP on the GT map.
   struct AgentSpec {
-    std::string agent, map, label;
+    train::MapSource mapSource;
+    std::string agent, map, label;  // names as the CLI and results.json spell them
+    AgentSpec(models::AgentKind k, train::MapSource m, std::string l)
+        : mapSource(m), agent(enumName(k)), map(enumName(m)), label(std::move(l)) {}
   };
-  const std::vector<AgentSpec> specs = {{"vlnbert", "predicted", "VLN-BERT"},
-                                        {"win-vlnbert", "predicted", "WIN + VLN-BERT"},
-                                        {"tdstp", "predicted", "TD-STP"},
-                                        {"win-stp", "predicted", "WIN + STP"},
-                                        {"win-stp", "gt", "WIN + STP (gt map)"}};
+  using models::AgentKind;
+  using train::MapSource;
+  const std::vector<AgentSpec> specs = {
+      {AgentKind::kVlnBert, MapSource::kPredicted, models::agentKindLabel(AgentKind::kVlnBert)},
+      {AgentKind::kWinVlnBert, MapSource::kPredicted, models::agentKindLabel(AgentKind::kWinVlnBert)},
+      {AgentKind::kTdStp, MapSource::kPredicted, models::agentKindLabel(AgentKind::kTdStp)},
+      {AgentKind::kWinStp, MapSource::kPredicted, models::agentKindLabel(AgentKind::kWinStp)},
+      {AgentKind::kWinStp, MapSource::kGroundTruth, std::string(models::agentKindLabel(AgentKind::kWinStp)) + " (gt map)"}};
   auto runDir = [&](const AgentSpec& s, uint64_t seed) {
-    return out / "runs" / (s.agent + (s.map == "predicted" ? "" : "-" + s.map)) / ("seed" + std::to_string(seed));
+    return out / "runs" / (s.agent + (s.mapSource == MapSource::kPredicted ? "" : "-" + s.map)) /
+           ("seed" + std::to_string(seed));
   };
   // R2R's train split is about 4x the procedural one, and 600 iterations are a third of an epoch
   // of it: on Matterport3D the STP agents still gain 7 SR points from 1500 to 3000 (README, Results).
