@@ -74,10 +74,10 @@ struct AgentTrainConfig {
   /// own (the CLI resolves NAME to ROOT/features/NAME.hdf5).
   template <typename Self, typename Visit>
   static void fields(Self& c, Visit&& visit) {
-    visit(Field("agent", "vlnbert | win-vlnbert | tdstp | win-stp").flag("--agent"), c.agent);
-    visit(Field("map", "WIN map source: predicted | gt | random | random-dir").flag("--map"), c.map);
-    visit(Field("profile", "small | paper").flag("--profile"), c.profile);
-    visit(Field("device", "cpu | cuda").flag("--device"), c.device);
+    visit(Field("agent", "agent kind").flag("--agent"), c.agent);
+    visit(Field("map", "where a WIN agent's locality map comes from").flag("--map"), c.map);
+    visit(Field("profile", "model size (paper: BERT-base text encoder)").flag("--profile"), c.profile);
+    visit(Field("device", "LibTorch device").flag("--device"), c.device);
     visit(Field("features", "feature file"), c.features);
     visit(Field("locality", "Locality Predictor run folder (WIN agents)").flag("--locality"), c.locality);
     visit(Field("vocab", "WordPiece vocabulary (default: bert-base-uncased)").flag("--vocab"), c.vocab);
