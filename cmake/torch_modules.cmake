@@ -25,7 +25,7 @@ set(WINNAV_TRAIN_SOURCES
 list(TRANSFORM WINNAV_TRAIN_SOURCES PREPEND ${CMAKE_SOURCE_DIR}/src/train/)
 winnav_add_module(train SOURCES ${WINNAV_TRAIN_SOURCES}
                   DEPS winnav_models winnav_features winnav_world winnav_knowledge winnav_eval winnav_agents
-                  winnav_text)
+                  winnav_text winnav_viz)
 target_include_directories(winnav_train SYSTEM PRIVATE ${OpenCV_INCLUDE_DIRS})
 target_link_libraries(winnav_train PRIVATE ${OpenCV_LIBS})
 winnav_add_module(experiments SOURCES ${CMAKE_SOURCE_DIR}/src/experiments/Table.cpp

@@ -21,7 +21,7 @@ set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS
 winnav_add_module(world SOURCES world/House.cpp world/Camera.cpp world/Calibration.cpp
                   world/HouseGenerator.cpp world/SceneGraph.cpp world/WorldDataset.cpp
                   ${CMAKE_CURRENT_BINARY_DIR}/CalibrationAsset.cpp world/Renderer.cpp
-                  world/PlanDrawing.cpp world/Instructions.cpp
+                  world/Instructions.cpp
                   DEPS winnav_graph ${OpenCV_LIBS})
 target_include_directories(winnav_world SYSTEM PRIVATE ${OpenCV_INCLUDE_DIRS})
 
@@ -31,4 +31,11 @@ target_include_directories(winnav_features SYSTEM PUBLIC ${HDF5_C_INCLUDE_DIRS})
 
 winnav_add_module(knowledge SOURCES knowledge/LocalityMap.cpp knowledge/LocalityMapTable.cpp knowledge/Knowledge.cpp
                   knowledge/LabelKnowledge.cpp knowledge/Adjacency.cpp knowledge/ImageKnowledge.cpp DEPS winnav_world)
+
+# Pictures for people (plans, heat maps, locality maps, learning curves); the algorithms only
+# compute what is drawn.
+winnav_add_module(viz SOURCES viz/Draw.cpp viz/RoomColours.cpp viz/PlanDrawing.cpp
+                  viz/AdjacencyDrawing.cpp viz/LocalityMapDrawing.cpp viz/Curves.cpp
+                  DEPS winnav_knowledge winnav_world ${OpenCV_LIBS})
+target_include_directories(winnav_viz SYSTEM PRIVATE ${OpenCV_INCLUDE_DIRS})
 winnav_add_module(text SOURCES text/Tokenizer.cpp DEPS winnav_core ICU::uc)

@@ -41,10 +41,10 @@ winnav_add_test(eval winnav_eval eval/test_metrics.cpp eval/test_submission.cpp 
 winnav_add_test(agents winnav_agents agents/test_agents.cpp agents/test_explored_graph.cpp)
 winnav_add_test(world winnav_world world/test_house.cpp world/test_renderer.cpp
                 world/test_instructions.cpp world/test_world_dataset.cpp)
-target_link_libraries(test_world PRIVATE winnav_agents)
+target_link_libraries(test_world PRIVATE winnav_agents winnav_viz)
 winnav_add_test(knowledge winnav_knowledge knowledge/test_locality_map.cpp knowledge/test_label_knowledge.cpp
                 knowledge/test_image_knowledge.cpp)
-target_link_libraries(test_knowledge PRIVATE winnav_world)
+target_link_libraries(test_knowledge PRIVATE winnav_world winnav_viz)
 winnav_add_test(text winnav_text text/test_tokenizer.cpp)
 winnav_add_test(features winnav_features features/test_feature_store.cpp features/test_semantic.cpp)
 target_include_directories(test_features SYSTEM PRIVATE ${HDF5_C_INCLUDE_DIRS})

@@ -20,7 +20,9 @@
 #include "winnav/knowledge/LabelKnowledge.h"
 #include "winnav/knowledge/LocalityMapTable.h"
 #include "winnav/train/RoomClassifier.h"
-#include "winnav/world/PlanDrawing.h"
+#include "winnav/viz/AdjacencyDrawing.h"
+#include "winnav/viz/LocalityMapDrawing.h"
+#include "winnav/viz/PlanDrawing.h"
 
 namespace winnav::cli {
 namespace {
@@ -141,8 +143,8 @@ void knowledgeBuild(const KnowledgeBuildOptions& o) {
             << relations << " relations -> " << (out / "knowledge.json").string() << '\n';
   const auto adjacency = knowledge::adjacencyFromKnowledge(set, knowledge::trainScans(o.data));
   knowledge::writeAdjacency(adjacency, out / "adjacency.json");
-  knowledge::drawAdjacencyHeatmap(adjacency, "Room adjacency (" + o.from + "), train scans of " + o.data,
-                                  out / "adjacency.png");
+  viz::drawAdjacencyHeatmap(adjacency, "Room adjacency (" + o.from + "), train scans of " + o.data,
+                            out / "adjacency.png");
   std::cout << "adjacency over " << adjacency.numScans << " train scans -> " << (out / "adjacency.json").string()
             << ", " << (out / "adjacency.png").string() << '\n';
   const auto cfg = mapConfig(o.grid, o.cellM);
@@ -158,11 +160,11 @@ namespace {
 void knowledgeAdjacency(const KnowledgeAdjacencyOptions& o) {
   const auto a = knowledge::adjacencyFromKnowledge(knowledge::buildFromLabels(o.data), knowledge::trainScans(o.data));
   if (o.compare.empty()) {
-    knowledge::drawAdjacencyHeatmap(a, "Room adjacency, train scans of " + o.data, o.out);
+    viz::drawAdjacencyHeatmap(a, "Room adjacency, train scans of " + o.data, o.out);
   } else {
     const auto b =
         knowledge::adjacencyFromKnowledge(knowledge::buildFromLabels(o.compare), knowledge::trainScans(o.compare));
-    knowledge::drawAdjacencyComparison(a, o.data, b, o.compare, o.out);
+    viz::drawAdjacencyComparison(a, o.data, b, o.compare, o.out);
   }
   std::cout << "wrote " << o.out << '\n';
 }
@@ -186,11 +188,11 @@ void knowledgeMap(const KnowledgeMapOptions& o) {
     const world::House house = world::readHouse(houseFile);
     const int32_t floor = static_cast<int32_t>(std::floor(vp.pose[11] / house.floorHeightM));
     cells = knowledge::localityMapFromPlan(house, floor, vp.pose[3], vp.pose[7], o.headingRad, cfg);
-    world::PlanOverlay overlay;
+    viz::PlanOverlay overlay;
     for (const auto& v : conn.viewpoints) overlay.viewpoints.push_back({v.pose[3], v.pose[7], v.pose[11]});
     overlay.path = {index};
     planPng = std::filesystem::temp_directory_path() / ("winnav_plan_" + std::to_string(getpid()) + ".png");
-    world::drawPlan(house, overlay, planPng, 30);
+    viz::drawPlan(house, overlay, planPng, 30);
   } else {
     const io::RoomLabels labels = io::loadRoomLabels(paths.roomLabels());
     std::vector<knowledge::LabelledPoint> points;
@@ -202,9 +204,9 @@ void knowledgeMap(const KnowledgeMapOptions& o) {
     }
     cells = knowledge::localityMapFromLabels(points, vp.pose[3], vp.pose[7], vp.pose[11], o.headingRad, cfg);
   }
-  knowledge::drawLocalityMap(cells, cfg, o.scan + " / " + o.viewpoint.substr(0, 8) + "  heading " +
-                                             std::to_string(o.headingRad).substr(0, 5) + " rad",
-                             o.out, planPng);
+  viz::drawLocalityMap(cells, cfg, o.scan + " / " + o.viewpoint.substr(0, 8) + "  heading " +
+                                       std::to_string(o.headingRad).substr(0, 5) + " rad",
+                       o.out, planPng);
   if (!planPng.empty()) std::filesystem::remove(planPng, ec);
   std::cout << "wrote " << o.out << '\n';
 }

@@ -16,8 +16,8 @@
 #include "winnav/io/Connectivity.h"
 #include "winnav/io/DatasetPaths.h"
 #include "winnav/io/Episodes.h"
+#include "winnav/viz/PlanDrawing.h"
 #include "winnav/world/Calibration.h"
-#include "winnav/world/PlanDrawing.h"
 #include "winnav/world/Renderer.h"
 #include "winnav/world/WorldDataset.h"
 
@@ -132,7 +132,7 @@ void worldRender(const WorldRenderOptions& o) {
 
 void worldPlan(const WorldPlanOptions& o) {
   const LoadedScan s = loadScan(o.data, o.scan);
-  world::PlanOverlay overlay;
+  viz::PlanOverlay overlay;
   const auto& vps = s.connectivity.viewpoints;
   for (const auto& vp : vps) overlay.viewpoints.push_back({vp.pose[3], vp.pose[7], vp.pose[11]});
   for (size_t i = 0; i < vps.size(); ++i) {
@@ -158,7 +158,7 @@ void worldPlan(const WorldPlanOptions& o) {
     }
     WINNAV_CHECK(found, "--path-id: no R2R path ", o.pathId, " in scan '", o.scan, "'");
   }
-  world::drawPlan(s.house, overlay, o.out);
+  viz::drawPlan(s.house, overlay, o.out);
   std::cerr << "wrote " << o.out << '\n';
 }
 

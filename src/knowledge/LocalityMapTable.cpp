@@ -1,8 +1,5 @@
 #include "winnav/knowledge/LocalityMapTable.h"
 
-#include <opencv2/imgcodecs.hpp>
-#include <opencv2/imgproc.hpp>
-
 #include <cmath>
 #include <cstring>
 #include <fstream>
@@ -179,64 +176,6 @@ LocalityMapTable LocalityMapTable::load(const std::filesystem::path& path) {
     WINNAV_CHECK(c >= kCellUnknown && c < 30, file, ": cell value ", static_cast<int>(c), " out of range");
   }
   return t;
-}
-
-void drawLocalityMap(const std::vector<int8_t>& cells, const LocalityMapConfig& config, const std::string& title,
-                     const std::filesystem::path& png, const std::filesystem::path& planPng) {
-  const int32_t g = config.grid;
-  WINNAV_CHECK(cells.size() == static_cast<size_t>(g) * g, "locality map: expected ", g * g, " cells, got ",
-               cells.size());
-  const int cell = std::max(24, 360 / g);
-  const int gridPx = cell * g;
-  const int legendW = 220, top = 40;
-  cv::Mat img(top + gridPx + 30, gridPx + legendW + 40, CV_8UC3, cv::Scalar(250, 250, 248));
-  auto colourOf = [](int8_t t) {
-    if (t == kCellNone) return cv::Scalar(60, 60, 60);
-    if (t == kCellUnknown) return cv::Scalar(205, 205, 205);
-    cv::Mat hsv(1, 1, CV_8UC3, cv::Scalar((t * 37) % 180, 140 + (t % 3) * 40, 230)), bgr;
-    cv::cvtColor(hsv, bgr, cv::COLOR_HSV2BGR);
-    const auto v = bgr.at<cv::Vec3b>(0, 0);
-    return cv::Scalar(v[0], v[1], v[2]);
-  };
-  static const char* kCodes = "abcdefghijklmnoprstuvwxyzBCDSZ";
-  cv::putText(img, title, {10, 26}, cv::FONT_HERSHEY_SIMPLEX, 0.6, cv::Scalar(30, 30, 30), 1, cv::LINE_AA);
-  std::vector<int8_t> present;
-  for (int32_t r = 0; r < g; ++r) {
-    for (int32_t c = 0; c < g; ++c) {
-      const int8_t t = cells[static_cast<size_t>(r) * g + c];
-      const cv::Rect box(20 + c * cell, top + r * cell, cell, cell);
-      cv::rectangle(img, box, colourOf(t), cv::FILLED);
-      cv::rectangle(img, box, cv::Scalar(255, 255, 255), 1);
-      if (std::find(present.begin(), present.end(), t) == present.end()) present.push_back(t);
-    }
-  }
-  // The agent: a triangle pointing up in the centre cell.
-  const cv::Point centre(20 + (g / 2) * cell + cell / 2, top + (g / 2) * cell + cell / 2);
-  std::vector<cv::Point> arrow{{centre.x, centre.y - cell / 3}, {centre.x - cell / 4, centre.y + cell / 4},
-                               {centre.x + cell / 4, centre.y + cell / 4}};
-  cv::fillConvexPoly(img, arrow, cv::Scalar(20, 20, 200), cv::LINE_AA);
-  std::sort(present.begin(), present.end());
-  int y = top + 10;
-  for (const int8_t t : present) {
-    cv::rectangle(img, cv::Rect(gridPx + 40, y, 16, 16), colourOf(t), cv::FILLED);
-    const std::string name = t == kCellNone ? "none (wall/outside)" : t == kCellUnknown ? "unknown"
-                                                                                          : world::roomTypeName(std::string(1, kCodes[t]));
-    cv::putText(img, name, {gridPx + 62, y + 13}, cv::FONT_HERSHEY_SIMPLEX, 0.45, cv::Scalar(30, 30, 30), 1, cv::LINE_AA);
-    y += 24;
-  }
-  cv::putText(img, "agent at the centre, facing up; cell " + std::to_string(config.cellM).substr(0, 4) + " m",
-              {10, top + gridPx + 22}, cv::FONT_HERSHEY_SIMPLEX, 0.42, cv::Scalar(80, 80, 80), 1, cv::LINE_AA);
-  cv::Mat out = img;
-  if (!planPng.empty()) {
-    cv::Mat plan = cv::imread(planPng.string(), cv::IMREAD_COLOR);
-    WINNAV_CHECK(!plan.empty(), planPng.string(), ": cannot read the plan image");
-    const int h = std::max(plan.rows, img.rows);
-    cv::Mat left(h, plan.cols, CV_8UC3, cv::Scalar(250, 250, 248)), right(h, img.cols, CV_8UC3, cv::Scalar(250, 250, 248));
-    plan.copyTo(left(cv::Rect(0, 0, plan.cols, plan.rows)));
-    img.copyTo(right(cv::Rect(0, 0, img.cols, img.rows)));
-    cv::hconcat(left, right, out);
-  }
-  WINNAV_CHECK(cv::imwrite(png.string(), out), png.string(), ": cannot write PNG");
 }
 
 }  // namespace winnav::knowledge

@@ -13,7 +13,6 @@
 #include <fstream>
 #include <nlohmann/json.hpp>
 #include <numeric>
-#include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 #include <set>
 #include <unordered_map>
@@ -30,6 +29,7 @@
 #include "winnav/io/Episodes.h"
 #include "winnav/io/RoomLabels.h"
 #include "winnav/models/ViewCnn.h"
+#include "winnav/viz/Curves.h"
 #include "winnav/world/Renderer.h"
 
 namespace winnav::train {
@@ -403,50 +403,8 @@ CnnEvalReport evaluateSet(models::ViewCnn& net, const ViewSet& set, int64_t batc
 
 void writeCurvePng(const std::vector<double>& loss, const std::vector<double>& accuracy,
                    const fs::path& file) {
-  const int W = 640, H = 400, left = 70, right = 70, top = 40, bottom = 60;
-  cv::Mat img(H, W, CV_8UC3, cv::Scalar(255, 255, 255));
-  const int pw = W - left - right, ph = H - top - bottom;
-  const cv::Scalar black(0, 0, 0), blue(200, 80, 20), red(30, 30, 200), grey(220, 220, 220);
-  const double maxLoss = std::max(1e-9, *std::max_element(loss.begin(), loss.end())) * 1.1;
-  const size_t n = loss.size();
-  auto xAt = [&](size_t i) {
-    return left + (n <= 1 ? pw / 2 : static_cast<int>(std::lround(pw * static_cast<double>(i) / static_cast<double>(n - 1))));
-  };
-  auto yAt = [&](double v, double vmax) {
-    return top + ph - static_cast<int>(std::lround(ph * std::clamp(v / vmax, 0.0, 1.0)));
-  };
-  for (int k = 0; k <= 4; ++k) {
-    const int y = top + ph - ph * k / 4;
-    cv::line(img, {left, y}, {left + pw, y}, grey, 1);
-    char buf[32];
-    std::snprintf(buf, sizeof buf, "%.2f", maxLoss * k / 4);
-    cv::putText(img, buf, {5, y + 4}, cv::FONT_HERSHEY_SIMPLEX, 0.4, blue, 1, cv::LINE_AA);
-    std::snprintf(buf, sizeof buf, "%.2f", 1.0 * k / 4);
-    cv::putText(img, buf, {left + pw + 8, y + 4}, cv::FONT_HERSHEY_SIMPLEX, 0.4, red, 1, cv::LINE_AA);
-  }
-  cv::line(img, {left, top}, {left, top + ph}, black, 1);
-  cv::line(img, {left + pw, top}, {left + pw, top + ph}, black, 1);
-  cv::line(img, {left, top + ph}, {left + pw, top + ph}, black, 1);
-  for (size_t i = 0; i < n; ++i) {
-    cv::putText(img, std::to_string(i + 1), {xAt(i) - 4, top + ph + 18}, cv::FONT_HERSHEY_SIMPLEX,
-                0.4, black, 1, cv::LINE_AA);
-  }
-  for (size_t i = 0; i < n; ++i) {
-    const cv::Point pl(xAt(i), yAt(loss[i], maxLoss)), pa(xAt(i), yAt(accuracy[i], 1.0));
-    cv::circle(img, pl, 3, blue, -1, cv::LINE_AA);
-    cv::circle(img, pa, 3, red, -1, cv::LINE_AA);
-    if (i > 0) {
-      cv::line(img, {xAt(i - 1), yAt(loss[i - 1], maxLoss)}, pl, blue, 2, cv::LINE_AA);
-      cv::line(img, {xAt(i - 1), yAt(accuracy[i - 1], 1.0)}, pa, red, 2, cv::LINE_AA);
-    }
-  }
-  cv::putText(img, "epoch", {left + pw / 2 - 20, H - 20}, cv::FONT_HERSHEY_SIMPLEX, 0.5, black, 1,
-              cv::LINE_AA);
-  cv::putText(img, "train loss", {left, top - 15}, cv::FONT_HERSHEY_SIMPLEX, 0.5, blue, 1,
-              cv::LINE_AA);
-  cv::putText(img, "val_unseen view room accuracy", {left + pw - 260, top - 15},
-              cv::FONT_HERSHEY_SIMPLEX, 0.5, red, 1, cv::LINE_AA);
-  WINNAV_CHECK(cv::imwrite(file.string(), img), file.string(), ": cannot write the curve PNG");
+  viz::drawCurves({"train loss", loss, {20, 80, 200}},
+                  {"val_unseen view room accuracy", accuracy, {200, 30, 30}, 1.0}, "epoch", file);
 }
 
 std::string bar(double fraction) {

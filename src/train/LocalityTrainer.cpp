@@ -16,6 +16,7 @@
 #include "winnav/knowledge/LocalityMapTable.h"
 #include "winnav/models/LocalityPredictor.h"
 #include "winnav/train/Threads.h"
+#include "winnav/viz/LocalityMapDrawing.h"
 
 namespace winnav::train {
 namespace fs = std::filesystem;
@@ -215,8 +216,8 @@ void showLocalityPrediction(const fs::path& root, const fs::path& runDir, const 
   const int8_t* gt = table.map(key, h);
   const fs::path gtPng = png.string() + ".truth.png";
   const std::string where = scan + " / " + viewpoint.substr(0, 8) + " heading " + std::to_string(h * 30) + " deg";
-  knowledge::drawLocalityMap(std::vector<int8_t>(gt, gt + cells), mc, "ground truth: " + where, gtPng);
-  knowledge::drawLocalityMap(predicted, mc, "predicted (first step): " + where, png, gtPng);
+  viz::drawLocalityMap(std::vector<int8_t>(gt, gt + cells), mc, "ground truth: " + where, gtPng);
+  viz::drawLocalityMap(predicted, mc, "predicted (first step): " + where, png, gtPng);
   std::error_code ec;
   fs::remove(gtPng, ec);
 }

@@ -18,6 +18,7 @@
 #include "winnav/knowledge/Adjacency.h"
 #include "winnav/knowledge/LabelKnowledge.h"
 #include "winnav/knowledge/LocalityMap.h"
+#include "winnav/viz/AdjacencyDrawing.h"
 #include "winnav/world/House.h"
 #include "winnav/world/WorldDataset.h"
 
@@ -282,17 +283,17 @@ TEST_F(LabelKnowledgeFiles, HeatmapsAreWrittenAndReadable) {
   const KnowledgeSet set = buildFromLabels(root_);
   const AdjacencyMatrices m = adjacencyFromKnowledge(set, {});
   const fs::path png = dir_.path() / "heat.png";
-  drawAdjacencyHeatmap(m, "tiny", png);
+  viz::drawAdjacencyHeatmap(m, "tiny", png);
   const cv::Mat img = cv::imread(png.string());
   ASSERT_FALSE(img.empty());
   EXPECT_GT(img.cols, img.rows);  // three panels side by side
   const fs::path one = dir_.path() / "one.png";
-  drawAdjacencyHeatmap(m, "tiny connected", one, {AdjacencyKind::kConnected});
+  viz::drawAdjacencyHeatmap(m, "tiny connected", one, {AdjacencyKind::kConnected});
   const cv::Mat oneImg = cv::imread(one.string());
   ASSERT_FALSE(oneImg.empty());
   EXPECT_LT(oneImg.cols, img.cols);
   const fs::path cmp = dir_.path() / "cmp.png";
-  drawAdjacencyComparison(m, "all", adjacencyFromKnowledge(set, trainScans(root_)), "train", cmp);
+  viz::drawAdjacencyComparison(m, "all", adjacencyFromKnowledge(set, trainScans(root_)), "train", cmp);
   EXPECT_FALSE(cv::imread(cmp.string()).empty());
 }
 
@@ -420,7 +421,7 @@ TEST(LabelKnowledgeRealData, TrainMatricesOfMatterport3D) {
   }
   test::TempDir dir;
   const fs::path png = dir.path() / "mp3d_train.png";
-  drawAdjacencyHeatmap(m, "Matterport3D train", png);
+  viz::drawAdjacencyHeatmap(m, "Matterport3D train", png);
   const cv::Mat img = cv::imread(png.string());
   ASSERT_FALSE(img.empty());
   EXPECT_GT(img.cols, 1000);

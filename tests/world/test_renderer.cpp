@@ -20,8 +20,8 @@
 
 #include "HouseFixtures.h"
 #include "winnav/core/Error.h"
+#include "winnav/viz/PlanDrawing.h"
 #include "winnav/world/Camera.h"
-#include "winnav/world/PlanDrawing.h"
 #include "winnav/world/Renderer.h"
 
 namespace winnav::world {
@@ -331,14 +331,14 @@ TEST(RendererFiles, PngWritersProduceReadableFiles) {
 TEST(RendererFiles, DrawPlanSizeMatchesHouseExtents) {
   const fs::path dir = scratchDir();
   const House h = twoRooms();
-  PlanOverlay overlay;
+  viz::PlanOverlay overlay;
   overlay.viewpoints = {{2, 3, 1.5}, {4.2, 3, 1.5}, {6, 3, 1.5}, {7.5, 4.5, 1.5}, {7, 1, 1.5}};
   overlay.edges = {{0, 1}, {1, 2}, {2, 3}, {2, 4}, {3, 4}};
   overlay.path = {0, 1, 2, 4};
   for (int32_t ppm : {40, 25}) {
     const fs::path file = dir / ("plan" + std::to_string(ppm) + ".png");
-    drawPlan(h, overlay, file, ppm);
-    const PlanLayout layout = planLayout(h, ppm);
+    viz::drawPlan(h, overlay, file, ppm);
+    const viz::PlanLayout layout = viz::planLayout(h, ppm);
     EXPECT_EQ(layout.panelWidthPx,
               static_cast<int32_t>(std::ceil(9.0 * ppm)) + 2 * layout.marginPx);
     EXPECT_EQ(layout.panelHeightPx,
@@ -352,24 +352,24 @@ TEST(RendererFiles, DrawPlanSizeMatchesHouseExtents) {
   }
   // Two floors side by side.
   const House two = twoFloors();
-  PlanOverlay o2;
+  viz::PlanOverlay o2;
   o2.viewpoints = {{2, 3, 0}, {5.5, 0.6, 0}, {5.5, 5.5, 3}, {2, 3, 3}};
   o2.edges = {{0, 1}, {1, 2}, {2, 3}};
   o2.path = {0, 1, 2, 3};
-  drawPlan(two, o2, dir / "plan2.png");
-  const PlanLayout l2 = planLayout(two, 40);
+  viz::drawPlan(two, o2, dir / "plan2.png");
+  const viz::PlanLayout l2 = viz::planLayout(two, 40);
   EXPECT_EQ(l2.widthPx, 2 * (280 + 2 * l2.marginPx));
   const cv::Mat img2 = cv::imread((dir / "plan2.png").string());
   EXPECT_EQ(img2.cols, l2.widthPx);
   EXPECT_EQ(img2.rows, l2.heightPx);
   // Bad overlay indices and scale.
-  PlanOverlay bad = overlay;
+  viz::PlanOverlay bad = overlay;
   bad.path.push_back(99);
-  EXPECT_THROW(drawPlan(h, bad, dir / "bad.png"), Error);
-  EXPECT_THROW(planLayout(h, 0), Error);
+  EXPECT_THROW(viz::drawPlan(h, bad, dir / "bad.png"), Error);
+  EXPECT_THROW(viz::planLayout(h, 0), Error);
 
-  debugCopy("plan_two_rooms.png", [&](const fs::path& p) { drawPlan(h, overlay, p); });
-  debugCopy("plan_two_floors.png", [&](const fs::path& p) { drawPlan(two, o2, p); });
+  debugCopy("plan_two_rooms.png", [&](const fs::path& p) { viz::drawPlan(h, overlay, p); });
+  debugCopy("plan_two_floors.png", [&](const fs::path& p) { viz::drawPlan(two, o2, p); });
 }
 
 }  // namespace

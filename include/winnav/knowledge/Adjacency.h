@@ -1,7 +1,8 @@
 #pragma once
 /// Room adjacency matrices over room types (paper Fig. 2, SPEC section 8): for every pair of
 /// Matterport3D region types, how many room pairs of the train scans are connected, navigable
-/// or visible (the flags of KnowledgeRelation). JSON files and heat-map pictures.
+/// or visible (the flags of KnowledgeRelation), and their JSON files; viz/AdjacencyDrawing.h
+/// draws them.
 #include <cstdint>
 #include <filesystem>
 #include <set>
@@ -57,21 +58,5 @@ AdjacencyMatrices readAdjacency(const std::filesystem::path& file);
 /// (a pair of two rooms of the same type counts as two incidences); rows without neighbours
 /// are all zero. [30·30] row-major.
 std::vector<double> conditionalMatrix(const AdjacencyMatrices& m, AdjacencyKind kind);
-
-/// Heat-map PNG in the manner of the paper's Fig. 2: one panel per kind side by side, rows =
-/// room type, columns = neighbour type, both labelled with English names, only types with
-/// rooms, ordered by room count; cells coloured (viridis) by P(neighbour | room), a colour bar
-/// with values; empty cells grey. Throws Error when the file cannot be written.
-void drawAdjacencyHeatmap(const AdjacencyMatrices& m, const std::string& title,
-                          const std::filesystem::path& png,
-                          const std::vector<AdjacencyKind>& kinds = allAdjacencyKinds());
-
-/// Two data sets side by side (columns a, b; one row per kind), the same type order (types of
-/// either, by their mean share of rooms) and one colour scale. Throws Error when the file
-/// cannot be written.
-void drawAdjacencyComparison(const AdjacencyMatrices& a, const std::string& nameA,
-                             const AdjacencyMatrices& b, const std::string& nameB,
-                             const std::filesystem::path& png,
-                             const std::vector<AdjacencyKind>& kinds = allAdjacencyKinds());
 
 }  // namespace winnav::knowledge

@@ -48,11 +48,4 @@ class LocalityMapTable {
   std::unordered_map<std::string, size_t, FastStringHash> index_;
 };
 
-/// Draws a locality map as coloured cells (agent at the centre, an arrow for "ahead"), with a
-/// legend of the room types present, into an RGB PNG; when `planPng` is given it is placed to
-/// the left. Throws Error naming the file on failure.
-void drawLocalityMap(const std::vector<int8_t>& cells, const LocalityMapConfig& config,
-                     const std::string& title, const std::filesystem::path& png,
-                     const std::filesystem::path& planPng = {});
-
 }  // namespace winnav::knowledge

@@ -1,45 +1,31 @@
-#include "winnav/world/PlanDrawing.h"
+#include "winnav/viz/PlanDrawing.h"
 
 #include <algorithm>
 #include <cmath>
-#include <map>
 #include <opencv2/core.hpp>
-#include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 #include <set>
 #include <string>
 
+#include "Draw.h"
+#include "winnav/core/Angles.h"
 #include "winnav/core/Error.h"
+#include "winnav/core/RoomTypes.h"
+#include "winnav/viz/RoomColours.h"
 
-namespace winnav::world {
+namespace winnav::viz {
+
+using world::Door;
+using world::House;
+using world::Object;
+using world::Rect;
+using world::Room;
+using world::Stairs;
+
 namespace {
 
 constexpr int32_t kLegendEntryPx = 150;
 constexpr int32_t kLegendRowPx = 20;
-constexpr double kPi = 3.14159265358979323846;
-
-// OpenCV wants BGR; colours below are written RGB for readability.
-cv::Scalar rgb(int r, int g, int b) { return cv::Scalar(b, g, r); }
-
-cv::Scalar roomTypeColour(const std::string& code) {
-  static const std::map<std::string, cv::Scalar> colours = {
-      {"a", rgb(170, 215, 235)}, {"b", rgb(250, 215, 170)}, {"c", rgb(215, 200, 185)},
-      {"d", rgb(245, 190, 160)}, {"e", rgb(225, 225, 180)}, {"f", rgb(200, 230, 170)},
-      {"g", rgb(190, 190, 190)}, {"h", rgb(235, 235, 220)}, {"i", rgb(210, 190, 230)},
-      {"j", rgb(180, 220, 220)}, {"k", rgb(250, 235, 150)}, {"l", rgb(180, 225, 190)},
-      {"m", rgb(200, 200, 240)}, {"n", rgb(230, 200, 220)}, {"o", rgb(200, 215, 250)},
-      {"p", rgb(215, 235, 200)}, {"r", rgb(240, 180, 200)}, {"s", rgb(205, 195, 175)},
-      {"t", rgb(160, 205, 225)}, {"u", rgb(200, 200, 175)}, {"v", rgb(225, 210, 250)},
-      {"w", rgb(250, 200, 190)}, {"x", rgb(190, 235, 180)}, {"y", rgb(210, 240, 210)},
-      {"z", rgb(230, 225, 215)}};
-  const auto it = colours.find(code);
-  if (it != colours.end()) return it->second;
-  // Unknown codes: a stable pastel from the code's characters.
-  uint32_t h = 2166136261u;
-  for (char c : code) h = (h ^ static_cast<uint8_t>(c)) * 16777619u;
-  return rgb(170 + static_cast<int>(h % 80), 170 + static_cast<int>((h >> 8) % 80),
-             170 + static_cast<int>((h >> 16) % 80));
-}
 
 cv::Point pt(const std::array<double, 2>& p) {
   return cv::Point(static_cast<int>(std::lround(p[0])), static_cast<int>(std::lround(p[1])));
@@ -188,7 +174,7 @@ void drawPlan(const House& house, const PlanOverlay& overlay, const std::filesys
   // Room fills.
   for (const Room& r : house.rooms) {
     cv::rectangle(img, rectPx(r.floor, r.rect.x0, r.rect.y0, r.rect.x1, r.rect.y1),
-                  roomTypeColour(r.type), cv::FILLED);
+                  bgr(planRoomColour(r.type)), cv::FILLED);
   }
   // Stairs: one hatch line per step and an arrow up the flight, on both floors.
   for (const Stairs& s : house.stairs) {
@@ -340,20 +326,13 @@ void drawPlan(const House& house, const PlanOverlay& overlay, const std::filesys
   for (size_t k = 0; k < types.size(); ++k) {
     const int32_t row = static_cast<int32_t>(k) / perRow, col = static_cast<int32_t>(k) % perRow;
     const int32_t x = 10 + col * kLegendEntryPx, y = legendTop + 8 + row * kLegendRowPx;
-    cv::rectangle(img, cv::Rect(x, y, 14, 14), roomTypeColour(types[k]), cv::FILLED);
+    cv::rectangle(img, cv::Rect(x, y, 14, 14), bgr(planRoomColour(types[k])), cv::FILLED);
     cv::rectangle(img, cv::Rect(x, y, 14, 14), wallColour, 1);
     cv::putText(img, roomTypeName(types[k]), cv::Point(x + 20, y + 12), cv::FONT_HERSHEY_SIMPLEX,
                 0.42, rgb(40, 40, 40), 1, cv::LINE_AA);
   }
 
-  bool ok = false;
-  std::string why;
-  try {
-    ok = cv::imwrite(file, img);
-  } catch (const cv::Exception& e) {
-    why = std::string(": ") + e.what();
-  }
-  WINNAV_CHECK(ok, file, ": cannot write PNG", why);
+  writePng(img, pngFile, "cannot write PNG");
 }
 
-}  // namespace winnav::world
+}  // namespace winnav::viz

@@ -1,11 +1,11 @@
 #pragma once
-/// Top-down plan drawing of a House (House.h) with an optional navigation overlay, for people:
-/// every floor side by side, rooms filled with a colour per room type and labelled with
-/// roomTypeName(), walls as dark lines with gaps at the doors (and a door swing), stairs
-/// hatched with an arrow pointing up the flight, furniture as outlined boxes labelled with their
-/// category, viewpoints as dots, graph edges as thin lines, a path as a thick polyline with a
-/// start (green) and an end (red) marker, a legend of the room types and a title with the scan.
-/// Image frame: north (+y) is up, east (+x) to the right.
+/// Top-down plan drawing of a world::House with an optional navigation overlay, for people:
+/// every floor side by side, rooms filled with a colour per room type (planRoomColour,
+/// RoomColours.h) and labelled with roomTypeName(), walls as dark lines with gaps at the doors (and
+/// a door swing), stairs hatched with an arrow pointing up the flight, furniture as outlined boxes
+/// labelled with their category, viewpoints as dots, graph edges as thin lines, a path as a thick
+/// polyline with a start (green) and an end (red) marker, a legend of the room types and a title
+/// with the scan. Image frame: north (+y) is up, east (+x) to the right.
 #include <array>
 #include <cstdint>
 #include <filesystem>
@@ -14,7 +14,7 @@
 
 #include "winnav/world/House.h"
 
-namespace winnav::world {
+namespace winnav::viz {
 
 /// What to draw on top of the house.
 struct PlanOverlay {
@@ -46,12 +46,12 @@ struct PlanLayout {
 
 /// Layout drawPlan uses for `house`. Throws Error for a house without rooms or
 /// pixelsPerMetre outside 4..1000.
-PlanLayout planLayout(const House& house, int32_t pixelsPerMetre = 40);
+PlanLayout planLayout(const world::House& house, int32_t pixelsPerMetre = 40);
 
 /// Draws the plan of `house` with `overlay` into an RGB PNG of size planLayout(house, ppm).
 /// Throws Error for overlay indices out of range, the cases of planLayout, or a write failure
 /// (naming the file).
-void drawPlan(const House& house, const PlanOverlay& overlay, const std::filesystem::path& pngFile,
-              int32_t pixelsPerMetre = 40);
+void drawPlan(const world::House& house, const PlanOverlay& overlay,
+              const std::filesystem::path& pngFile, int32_t pixelsPerMetre = 40);
 
-}  // namespace winnav::world
+}  // namespace winnav::viz
