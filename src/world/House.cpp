@@ -2,7 +2,6 @@
 
 #include <cmath>
 #include <fstream>
-#include <map>
 
 #include "winnav/core/Error.h"
 #include "winnav/io/JsonReader.h"
@@ -14,20 +13,6 @@ int32_t House::roomAt(double x, double y, int32_t floor) const {
     if (r.floor == floor && r.rect.contains(x, y)) return r.id;
   }
   return -1;
-}
-
-const std::string& roomTypeName(const std::string& code) {
-  static const std::map<std::string, std::string> names = {
-      {"a", "bathroom"},  {"b", "bedroom"},     {"c", "closet"},        {"d", "dining room"},
-      {"e", "entryway"},  {"f", "family room"}, {"g", "garage"},        {"h", "hallway"},
-      {"i", "library"},   {"j", "laundry room"}, {"k", "kitchen"},      {"l", "living room"},
-      {"m", "meeting room"}, {"n", "lounge"},   {"o", "office"},        {"p", "porch"},
-      {"r", "game room"}, {"s", "stairs"},      {"t", "toilet"},        {"u", "utility room"},
-      {"v", "tv room"},   {"w", "gym"},         {"x", "outdoor area"},  {"y", "balcony"},
-      {"z", "room"},      {"B", "bar"},         {"C", "classroom"},     {"D", "dining booth"},
-      {"S", "spa"},       {"Z", "junk"}};
-  const auto it = names.find(code);
-  return it == names.end() ? code : it->second;
 }
 
 namespace {

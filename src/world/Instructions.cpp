@@ -12,15 +12,11 @@
 
 #include "winnav/core/Angles.h"
 #include "winnav/core/Error.h"
+#include "winnav/core/RoomTypes.h"
 
 namespace winnav::world {
 
 namespace {
-
-// Region codes known to roomTypeName(), to find room words inside raw object names.
-constexpr const char* kRoomCodes[] = {"a", "b", "c", "d", "e", "f", "g", "h", "i", "j",
-                                      "k", "l", "m", "n", "o", "p", "r", "s", "t", "u",
-                                      "v", "w", "x", "y", "B", "C", "D", "S", "Z"};
 
 constexpr double kClimbMinDzM = 1.5;       // a floor change, as the brief of the data defines it
 constexpr double kClimbSegmentDzM = 0.25;  // a segment this steep is part of a flight
@@ -995,7 +991,9 @@ std::string objectNoun(const House& house, const Object& object) {
   }
   if (words.empty()) return "object";
   const std::string& own = roomName(house, object.room);
-  for (const char* code : kRoomCodes) {
+  // Room words inside raw object names, every region name but the generic "room" (z).
+  for (const std::string& code : roomTypeCodes()) {
+    if (code == "z") continue;
     const std::string& name = roomTypeName(code);
     if (name == own) continue;
     const std::vector<std::string> phrase = splitWords(name);

@@ -9,6 +9,7 @@
 
 #include "winnav/core/Error.h"
 #include "winnav/core/Parallel.h"
+#include "winnav/core/ViewGrid.h"
 
 namespace winnav::world {
 
@@ -738,7 +739,7 @@ Renderer::Renderer(const House& house, const RenderConfig& config) : config_(con
 }
 
 void Renderer::renderView(double x, double y, double z, int32_t viewIndex, ViewImage& out) const {
-  WINNAV_CHECK(viewIndex >= 0 && viewIndex < 36, "renderView: view index must be 0..35, got ",
+  WINNAV_CHECK(viewIndex >= 0 && viewIndex < kNumViews, "renderView: view index must be 0..35, got ",
                viewIndex);
   WINNAV_CHECK(std::isfinite(x) && std::isfinite(y) && std::isfinite(z),
                "renderView: camera position must be finite, got (", x, ", ", y, ", ", z, ")");
@@ -748,14 +749,13 @@ void Renderer::renderView(double x, double y, double z, int32_t viewIndex, ViewI
   out.rgb.resize(static_cast<size_t>(w) * h * 3);
   out.depthM.resize(static_cast<size_t>(w) * h);
   // Camera axes as in Camera.cpp: forward f, right r, up (image −v) w.
-  constexpr double kStep = 3.14159265358979323846 / 6.0;
-  const double heading = (viewIndex % 12) * kStep, elevation = (viewIndex / 12 - 1) * kStep;
+  const double heading = viewHeadingRad(viewIndex), elevation = viewElevationRad(viewIndex);
   const double ch = std::cos(heading), sh = std::sin(heading);
   const double ce = std::cos(elevation), se = std::sin(elevation);
   const double f[3] = {sh * ce, ch * ce, se};
   const double r[3] = {ch, -sh, 0};
   const double up[3] = {-sh * se, -ch * se, ce};
-  const double focal = 0.5 * h / std::tan(3.14159265358979323846 / 6.0);  // VFOV 60°
+  const double focal = 0.5 * h / std::tan(kPi / 6.0);  // VFOV 60°
   const double invFocal = 1.0 / focal;
   const Scene& s = *scene_;
   const int32_t room = startRoom(s, x, y, z);
@@ -779,9 +779,9 @@ std::vector<ViewImage> Renderer::renderPanorama(double x, double y, double z) co
 }
 
 void Renderer::renderPanorama(double x, double y, double z, std::vector<ViewImage>& views) const {
-  views.resize(36);
+  views.resize(kNumViews);
   parallelFor(
-      36,
+      kNumViews,
       [&](int64_t i) {
         renderView(x, y, z, static_cast<int32_t>(i), views[static_cast<size_t>(i)]);
       },
@@ -841,7 +841,7 @@ void writeDepthPng(const ViewImage& view, const std::filesystem::path& pngFile) 
 
 void writePanoramaStrip(const std::vector<ViewImage>& views36, const std::filesystem::path& pngFile,
                         bool horizonOnly) {
-  WINNAV_CHECK(views36.size() == 36, pngFile.string(), ": panorama needs 36 views, got ",
+  WINNAV_CHECK(views36.size() == static_cast<size_t>(kNumViews), pngFile.string(), ": panorama needs 36 views, got ",
                views36.size());
   const int32_t w = views36[0].widthPx, h = views36[0].heightPx;
   for (const ViewImage& v : views36) {
@@ -850,11 +850,11 @@ void writePanoramaStrip(const std::vector<ViewImage>& views36, const std::filesy
                  ": panorama views differ in size");
   }
   const int32_t rows = horizonOnly ? 1 : 3;
-  cv::Mat strip(rows * h, 12 * w, CV_8UC3);
+  cv::Mat strip(rows * h, kHeadingCount * w, CV_8UC3);
   for (int32_t row = 0; row < rows; ++row) {
     const int32_t level = horizonOnly ? 1 : 2 - row;  // top row looks up
-    for (int32_t k = 0; k < 12; ++k) {
-      bgrOf(views36[static_cast<size_t>(level * 12 + k)])
+    for (int32_t k = 0; k < kHeadingCount; ++k) {
+      bgrOf(views36[static_cast<size_t>(level * kHeadingCount + k)])
           .copyTo(strip(cv::Rect(k * w, row * h, w, h)));
     }
   }

@@ -6,6 +6,7 @@
 #include <queue>
 
 #include "winnav/core/FastHash.h"
+#include "winnav/core/ViewGrid.h"
 #include "winnav/world/Camera.h"
 
 namespace winnav::world {
@@ -333,9 +334,9 @@ std::vector<io::BBoxObject> objectsSeenFrom(const House& house, const SceneViewp
     io::BBoxObject bbox;
     bbox.objId = o.objId;
     bbox.name = o.name;
-    for (int32_t ix = 0; ix < 36; ++ix) {
-      const double heading = (ix % 12) * (3.14159265358979323846 / 6);
-      const double elevation = (ix / 12 - 1) * (3.14159265358979323846 / 6);
+    for (int32_t ix = 0; ix < kNumViews; ++ix) {
+      const double heading = viewHeadingRad(ix);
+      const double elevation = viewElevationRad(ix);
       double u0 = 1e9, v0 = 1e9, u1 = -1e9, v1 = -1e9;
       int front = 0;
       for (int c = 0; c < 8; ++c) {

@@ -10,6 +10,7 @@
 #include "winnav/core/Error.h"
 #include "winnav/core/Parallel.h"
 #include "winnav/core/Rng.h"
+#include "winnav/core/RoomTypes.h"
 #include "winnav/graph/NavGraph.h"
 #include "winnav/io/JsonReader.h"
 #include "winnav/world/Instructions.h"
@@ -212,14 +213,13 @@ std::string fixedString(double v) {
 
 // The label table of the real vp2room_label.json (Matterport3D region codes).
 Json labelInfo() {
-  static const char* kCodes[] = {"a", "b", "c", "d", "e", "f", "g", "h", "i", "j",
-                                 "k", "l", "m", "n", "o", "p", "r", "s", "t", "u",
-                                 "v", "w", "x", "y", "z", "B", "C", "D", "S", "Z"};
+  const auto& codes = roomTypeCodes();
   Json names = Json::object(), l2i = Json::object(), i2l = Json::object();
-  for (int i = 0; i < 30; ++i) {
-    names[kCodes[i]] = roomTypeName(kCodes[i]);
-    l2i[kCodes[i]] = i;
-    i2l[std::to_string(i)] = kCodes[i];
+  for (int i = 0; i < kNumRoomTypes; ++i) {
+    const std::string& code = codes[static_cast<size_t>(i)];
+    names[code] = roomTypeName(code);
+    l2i[code] = i;
+    i2l[std::to_string(i)] = code;
   }
   return {{"label_name", names}, {"label2index", l2i}, {"index2label", i2l}};
 }

@@ -5,12 +5,14 @@
 #include <array>
 #include <cstdint>
 
+#include "winnav/core/Angles.h"
+
 namespace winnav::world {
 
 struct ViewCamera {
   int32_t widthPx = 160;
   int32_t heightPx = 120;
-  double vfovRad = 3.14159265358979323846 / 3.0;
+  double vfovRad = kPi / 3.0;
 
   /// Focal length in pixels: (heightPx / 2) / tan(vfov / 2).
   double focalPx() const;

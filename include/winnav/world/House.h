@@ -9,6 +9,8 @@
 #include <string>
 #include <vector>
 
+#include "winnav/core/RoomTypes.h"
+
 namespace winnav::world {
 
 /// An axis-aligned rectangle, x0 < x1, y0 < y1, metres.
@@ -95,8 +97,9 @@ struct House {
   double floorZ(int32_t floor) const { return floor * floorHeightM; }
 };
 
-/// English name of a region code ("b" → "bedroom"); the code itself when unknown.
-const std::string& roomTypeName(const std::string& code);
+/// The region-code vocabulary lives in core/RoomTypes.h; this name is kept for the callers
+/// that still spell it world::roomTypeName (apps/winnav).
+using winnav::roomTypeName;
 
 /// houses/<scan>.json ⇄ House. Reading validates (room ids, door rooms and geometry, object
 /// rooms) and throws Error naming file, entry and field.
