@@ -22,9 +22,9 @@ std::vector<sim::Candidate> NaiveEnv::candidates() const {
   // a map keyed by viewpoint id strings, like make_candidate without its cache.
   std::map<std::string, sim::Candidate> byId;
   std::vector<std::string> order;
-  for (int32_t ix = 0; ix < sim::kNumViews; ++ix) {
+  for (int32_t ix = 0; ix < kNumViews; ++ix) {
     std::vector<sim::NavigableLocation> locations;
-    sim::computeNavigable(graph_, state_.node, sim::viewHeadingRad(ix), sim::viewElevationRad(ix),
+    sim::computeNavigable(graph_, state_.node, viewHeadingRad(ix), viewElevationRad(ix),
                           camera_, locations);
     for (size_t j = 1; j < locations.size(); ++j) {
       const auto& loc = locations[j];
@@ -37,8 +37,8 @@ std::vector<sim::Candidate> NaiveEnv::candidates() const {
       c.node = loc.node;
       c.pointId = ix;
       c.navIndex = static_cast<int32_t>(j);
-      c.headingRad = static_cast<float>(sim::viewHeadingRad(ix) + loc.relHeadingRad);
-      c.elevationRad = static_cast<float>(sim::viewElevationRad(ix) + loc.relElevationRad);
+      c.headingRad = static_cast<float>(viewHeadingRad(ix) + loc.relHeadingRad);
+      c.elevationRad = static_cast<float>(viewElevationRad(ix) + loc.relElevationRad);
       c.angularDistanceRad = distance;
       if (it == byId.end()) order.push_back(id);
       byId[id] = c;
@@ -66,8 +66,8 @@ void NaiveEnv::step(int32_t index, const std::vector<sim::Candidate>& cands) {
   }
   const sim::Candidate& c = cands[static_cast<size_t>(index)];
   state_.viewIndex = c.pointId;
-  state_.headingRad = sim::viewHeadingRad(c.pointId);
-  state_.elevationRad = sim::viewElevationRad(c.pointId);
+  state_.headingRad = viewHeadingRad(c.pointId);
+  state_.elevationRad = viewElevationRad(c.pointId);
   state_.node = c.node;
   trajectory_.push_back({state_.node, static_cast<float>(state_.headingRad),
                          static_cast<float>(state_.elevationRad)});

@@ -25,9 +25,7 @@ ViewState snapToView(graph::NodeId node, double headingRad, double elevationRad)
                ", elevation ", elevationRad);
   ViewState s;
   s.node = node;
-  const double heading = wrapTwoPi(headingRad);
-  long step = std::lround(heading / kViewIncrementRad);
-  if (step == kHeadingCount) step = 0;
+  const int32_t step = headingStep(headingRad);
   s.headingRad = static_cast<double>(step) * kViewIncrementRad;
   int32_t level = 1;
   if (elevationRad < -kViewIncrementRad / 2.0) {
@@ -36,7 +34,7 @@ ViewState snapToView(graph::NodeId node, double headingRad, double elevationRad)
     level = 2;
   }
   s.elevationRad = (level - 1) * kViewIncrementRad;
-  s.viewIndex = level * kHeadingCount + static_cast<int32_t>(step);
+  s.viewIndex = level * kHeadingCount + step;
   return s;
 }
 

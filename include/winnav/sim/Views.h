@@ -1,22 +1,21 @@
 #pragma once
-/// The Matterport3D Simulator's discretized views: 36 views, index = 12·elevationLevel +
-/// headingStep; elevation levels −30°, 0°, +30°; heading steps of 30° from +y towards +x.
+/// The Matterport3D Simulator's discretized views on a navigation graph: snapping a pose to
+/// one of the 36 views and turning between them. The view grid itself (index =
+/// 12·elevationLevel + headingStep, view headings and elevations, the heading rounding rule)
+/// is core/ViewGrid.h.
 #include <cstdint>
 
+#include "winnav/core/Angles.h"
+#include "winnav/core/ViewGrid.h"
 #include "winnav/graph/NavGraph.h"
 
 namespace winnav::sim {
-
-constexpr int32_t kNumViews = 36;
-constexpr int32_t kHeadingCount = 12;
-constexpr int32_t kElevationLevels = 3;
-constexpr double kViewIncrementRad = 3.14159265358979323846 / 6.0;  // 30°
 
 /// Camera of the simulator; only the horizontal field of view matters without rendering.
 struct CameraConfig {
   int32_t widthPx = 640;
   int32_t heightPx = 480;
-  double vfovRad = 3.14159265358979323846 / 3.0;  // 60°
+  double vfovRad = kPi / 3.0;  // 60°
   /// Matterport3D "restricted navigation": only neighbours inside the horizontal field of view
   /// are navigable. Off: every neighbour, in every view.
   bool restrictedNavigation = true;
@@ -28,11 +27,6 @@ struct CameraConfig {
   void validate() const;
 };
 
-/// Heading of view `ix`, radians in [0, 2π).
-inline double viewHeadingRad(int32_t ix) { return (ix % kHeadingCount) * kViewIncrementRad; }
-/// Elevation of view `ix`: −30°, 0° or +30° in radians.
-inline double viewElevationRad(int32_t ix) { return (ix / kHeadingCount - 1) * kViewIncrementRad; }
-
 /// A discretized agent state: node, heading and elevation snapped to one of the 36 views.
 struct ViewState {
   graph::NodeId node = graph::kInvalidNode;
@@ -41,8 +35,8 @@ struct ViewState {
   int32_t viewIndex = 12;
 };
 
-/// The simulator's newEpisode with discretized views: heading wrapped to [0, 2π) and snapped to
-/// the nearest 30° step; elevation snapped to the nearest level (boundaries at ±15° belong to
+/// The simulator's newEpisode with discretized views: heading snapped to its view step by
+/// headingStep (core/ViewGrid.h); elevation snapped to the nearest level (boundaries at ±15° belong to
 /// the horizon level). Throws Error for a NaN or infinite angle.
 ViewState snapToView(graph::NodeId node, double headingRad, double elevationRad);
 
