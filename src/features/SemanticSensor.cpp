@@ -14,6 +14,8 @@
 #include "winnav/core/Error.h"
 #include "winnav/core/Parallel.h"
 #include "winnav/core/Rng.h"
+#include "winnav/core/RoomTypes.h"
+#include "winnav/core/ViewGrid.h"
 #include "winnav/io/Connectivity.h"
 #include "winnav/io/DatasetPaths.h"
 #include "winnav/io/ReverieObjects.h"
@@ -24,8 +26,6 @@ namespace winnav::features {
 namespace {
 
 constexpr double kImageAreaPx = 640.0 * 480.0;
-constexpr int32_t kHeadings = 12;
-constexpr double kHeadingStepRad = 3.14159265358979323846 / 6.0;
 
 // Oracle observation of one view before noise.
 struct ViewObservation {
@@ -112,16 +112,16 @@ void addObjects(const std::filesystem::path& file, const CategoryOf& category,
 
 // ---- Matterport3D -------------------------------------------------------------------------
 
-std::array<HeadingObservation, kHeadings> observeMatterport(const io::ScanConnectivity& scan,
+std::array<HeadingObservation, kHeadingCount> observeMatterport(const io::ScanConnectivity& scan,
                                                             size_t i,
                                                             const std::vector<int32_t>& roomOf,
                                                             double maxDepthM) {
   const io::ViewpointRecord& here = scan.viewpoints[i];
   const auto p = here.position();
   const double cosHalf = std::cos(kSemanticHalfHfovRad);
-  std::array<HeadingObservation, kHeadings> out{};
-  for (int32_t h = 0; h < kHeadings; ++h) {
-    const double heading = h * kHeadingStepRad;
+  std::array<HeadingObservation, kHeadingCount> out{};
+  for (int32_t h = 0; h < kHeadingCount; ++h) {
+    const double heading = h * kViewIncrementRad;
     const double dirX = std::sin(heading), dirY = std::cos(heading);
     HeadingObservation& obs = out[static_cast<size_t>(h)];
     if (roomOf[i] >= 0) obs.room[static_cast<size_t>(roomOf[i])] += kCurrentRoomWeight;
@@ -305,11 +305,11 @@ void encode(const std::array<ViewObservation, kNumViews>& views, double maxDepth
   }
 }
 
-void spread(const std::array<HeadingObservation, kHeadings>& headings,
+void spread(const std::array<HeadingObservation, kHeadingCount>& headings,
             std::array<ViewObservation, kNumViews>& views) {
   for (size_t ix = 0; ix < static_cast<size_t>(kNumViews); ++ix) {
-    views[ix].room = headings[ix % kHeadings].room;
-    views[ix].depthM = headings[ix % kHeadings].depthM;
+    views[ix].room = headings[ix % kHeadingCount].room;
+    views[ix].depthM = headings[ix % kHeadingCount].depthM;
   }
 }
 
@@ -324,51 +324,6 @@ void SemanticConfig::validate() const {
 }
 
 int32_t semanticDim() { return kNumRoomTypes + kNumObjectCategories + kNumDepthValues; }
-
-const std::array<std::string, kNumRoomTypes>& roomTypeCodes() {
-  static const std::array<std::string, kNumRoomTypes> codes = {
-      "a", "b", "c", "d", "e", "f", "g", "h", "i", "j", "k", "l", "m", "n", "o",
-      "p", "r", "s", "t", "u", "v", "w", "x", "y", "z", "B", "C", "D", "S", "Z"};
-  return codes;
-}
-
-int32_t roomTypeIndex(const std::string& code) {
-  const auto& codes = roomTypeCodes();
-  const auto it = std::find(codes.begin(), codes.end(), code);
-  return it == codes.end() ? -1 : static_cast<int32_t>(it - codes.begin());
-}
-
-const std::array<std::string, kNumObjectCategories>& mpcat40Names() {
-  static const std::array<std::string, kNumObjectCategories> names = {
-      "void",       "wall",
-      "floor",      "chair",
-      "door",       "table",
-      "picture",    "cabinet",
-      "cushion",    "window",
-      "sofa",       "bed",
-      "curtain",    "chest_of_drawers",
-      "plant",      "sink",
-      "stairs",     "ceiling",
-      "toilet",     "stool",
-      "towel",      "mirror",
-      "tv_monitor", "shower",
-      "column",     "bathtub",
-      "counter",    "fireplace",
-      "lighting",   "beam",
-      "railing",    "shelving",
-      "blinds",     "gym_equipment",
-      "seating",    "board_panel",
-      "furniture",  "appliances",
-      "clothes",    "objects",
-      "misc",       "unlabeled"};
-  return names;
-}
-
-int32_t mpcat40Index(const std::string& name) {
-  const auto& names = mpcat40Names();
-  const auto it = std::find(names.begin(), names.end(), name);
-  return it == names.end() ? -1 : static_cast<int32_t>(it - names.begin());
-}
 
 int32_t roomConfusionGroup(int32_t roomIndex) {
   if (roomIndex < 0 || roomIndex >= kNumRoomTypes) return -1;
@@ -453,7 +408,7 @@ std::unique_ptr<InMemoryStore> buildSemanticFeatures(
     for (size_t i = 0; i < conn.viewpoints.size(); ++i) {
       const io::ViewpointRecord& vp = conn.viewpoints[i];
       if (!vp.included) continue;
-      std::array<HeadingObservation, kHeadings> headings;
+      std::array<HeadingObservation, kHeadingCount> headings;
       if (procedural) {
         const auto p = vp.position();
         const auto floor =
@@ -462,9 +417,9 @@ std::unique_ptr<InMemoryStore> buildSemanticFeatures(
         WINNAV_CHECK(room >= 0, paths.connectivity(scan).string(), ": viewpoint '", vp.id, "' at (",
                      p[0], ", ", p[1], ", ", p[2], ") lies in no room of ",
                      houseFile(scan).string());
-        for (int32_t h = 0; h < kHeadings; ++h) {
+        for (int32_t h = 0; h < kHeadingCount; ++h) {
           headings[static_cast<size_t>(h)] =
-              castRay(*house, floor, room, p[0], p[1], h * kHeadingStepRad, config.maxDepthM);
+              castRay(*house, floor, room, p[0], p[1], h * kViewIncrementRad, config.maxDepthM);
         }
       } else {
         headings = observeMatterport(conn, i, roomOf, config.maxDepthM);

@@ -17,10 +17,13 @@
 #include <vector>
 
 #include "winnav/core/FastHash.h"
+#include "winnav/core/ViewGrid.h"
 
 namespace winnav::features {
 
-constexpr int32_t kNumViews = 36;
+/// The view count is core/ViewGrid.h's; this name is kept for the CLI, which still spells it
+/// features::kNumViews.
+using winnav::kNumViews;
 
 /// "<scan>_<viewpoint>", the key every store uses.
 inline std::string featureKey(const std::string& scan, const std::string& viewpoint) {

@@ -46,12 +46,14 @@
 #include <memory>
 #include <string>
 
+#include "winnav/core/Angles.h"
+#include "winnav/core/RoomTypes.h"
 #include "winnav/features/FeatureStore.h"
 
 namespace winnav::features {
 
-constexpr int32_t kNumRoomTypes = 30;
-constexpr int32_t kNumObjectCategories = 42;  ///< mpcat40 indices 0..41
+// The room part follows the room-type vocabulary (kNumRoomTypes, roomTypeIndex) and the object
+// part the mpcat40 one (kNumObjectCategories, mpcat40Index) of core/RoomTypes.h.
 constexpr int32_t kNumDepthValues = 2;
 constexpr int32_t kSemanticRoomOffset = 0;
 constexpr int32_t kSemanticObjectOffset = kSemanticRoomOffset + kNumRoomTypes;
@@ -62,7 +64,7 @@ constexpr double kCurrentRoomWeight = 1.0;
 /// Decay length of the procedural room part, metres.
 constexpr double kRoomDecayM = 3.0;
 /// Half of the horizontal field of view used to select neighbours, radians (40°).
-constexpr double kSemanticHalfHfovRad = 40.0 * 3.14159265358979323846 / 180.0;
+constexpr double kSemanticHalfHfovRad = 40.0 * kPi / 180.0;
 
 struct SemanticConfig {
   double noise = 0;       ///< in [0, 1]; 0 = oracle (exactly deterministic, no draws)
@@ -75,14 +77,6 @@ struct SemanticConfig {
 /// Feature size D of the semantic sensor (74).
 int32_t semanticDim();
 
-/// The 30 region codes in room-part order ("a", "b", ..., "Z").
-const std::array<std::string, kNumRoomTypes>& roomTypeCodes();
-/// Room-part index of a region code, or −1 when it is not one of the 30.
-int32_t roomTypeIndex(const std::string& code);
-/// The 42 mpcat40 names in index order ("void", "wall", ..., "unlabeled").
-const std::array<std::string, kNumObjectCategories>& mpcat40Names();
-/// mpcat40 index of a category name, or −1 when unknown.
-int32_t mpcat40Index(const std::string& name);
 /// Confusion group (0..6) of a room-part index, or −1 when the type is never confused.
 int32_t roomConfusionGroup(int32_t roomIndex);
 
