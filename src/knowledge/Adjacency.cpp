@@ -8,8 +8,6 @@
 #include "winnav/io/DatasetPaths.h"
 #include "winnav/io/Episodes.h"
 #include "winnav/io/JsonReader.h"
-#include "winnav/knowledge/LocalityMap.h"
-#include "winnav/world/House.h"
 
 namespace winnav::knowledge {
 
@@ -18,10 +16,8 @@ namespace {
 constexpr size_t kCells = static_cast<size_t>(kNumRoomTypes) * kNumRoomTypes;
 
 std::vector<std::string> regionCodes() {
-  static const char* kCodes = "abcdefghijklmnoprstuvwxyzBCDSZ";
-  std::vector<std::string> codes;
-  for (int32_t i = 0; i < kNumRoomTypes; ++i) codes.emplace_back(1, kCodes[i]);
-  return codes;
+  const auto& codes = roomTypeCodes();
+  return {codes.begin(), codes.end()};
 }
 
 std::vector<int64_t>& mutableMatrix(AdjacencyMatrices& m, AdjacencyKind kind) {
@@ -72,8 +68,8 @@ AdjacencyMatrices adjacencyFromKnowledge(const KnowledgeSet& knowledge,
     ++m.numScans;
     std::vector<int32_t> type(s.rooms.size());
     for (size_t r = 0; r < s.rooms.size(); ++r) {
-      type[r] = roomTypeIndex(s.rooms[r].type);
-      WINNAV_CHECK(type[r] >= 0, "knowledge of scan '", s.scan, "': room ", r,
+      type[r] = winnav::roomTypeIndex(s.rooms[r].type);
+      WINNAV_CHECK(type[r] != kNoRoomType, "knowledge of scan '", s.scan, "': room ", r,
                    " has unknown type '", s.rooms[r].type, "'");
       ++m.rooms[type[r]];
     }
@@ -105,7 +101,7 @@ void writeAdjacency(const AdjacencyMatrices& m, const std::filesystem::path& fil
                    m.navigable.size() == kCells && m.visible.size() == kCells,
                file.string(), ": adjacency matrices have the wrong size");
   io::Json names = io::Json::array();
-  for (const std::string& c : m.codes) names.push_back(world::roomTypeName(c));
+  for (const std::string& c : m.codes) names.push_back(roomTypeName(c));
   io::Json doc = {
       {"codes", m.codes}, {"names", names}, {"numScans", m.numScans}, {"rooms", m.rooms}};
   for (AdjacencyKind kind : allAdjacencyKinds()) {

@@ -14,6 +14,7 @@
 #include "winnav/core/Error.h"
 #include "winnav/core/Parallel.h"
 #include "winnav/core/Rng.h"
+#include "winnav/core/ViewGrid.h"
 #include "winnav/graph/NavGraph.h"
 #include "winnav/io/DatasetPaths.h"
 #include "winnav/io/RoomLabels.h"
@@ -25,13 +26,11 @@ namespace fs = std::filesystem;
 namespace {
 
 constexpr double kSameFloorM = 1.5;
-constexpr int32_t kHorizonFirst = 12, kHorizonViews = 12;
 
 bool sameFloor(const graph::Vec3& a, const graph::Vec3& b) { return std::abs(a.z - b.z) < kSameFloorM; }
 
 double planarM(const graph::Vec3& a, const graph::Vec3& b) { return std::hypot(a.x - b.x, a.y - b.y); }
 
-constexpr double kViewStepRad = 2.0 * M_PI / kHorizonViews;
 constexpr int32_t kBucketPx = 8;  // side of the keypoint lookup cells of the guided matcher
 
 // ORB keypoints of a panorama's horizon views, pooled: row k of `desc` is keypoint k.
@@ -66,14 +65,14 @@ PanoramaFeatures describe(const world::Renderer& renderer, const graph::Vec3& p,
   camera.heightPx = f.heightPx;
   const int32_t columns = bucketColumns(f.widthPx);
   if (guided) {
-    f.depth.resize(kHorizonViews);
-    f.buckets.assign(kHorizonViews, std::vector<std::vector<int32_t>>(
+    f.depth.resize(kHeadingCount);
+    f.buckets.assign(kHeadingCount, std::vector<std::vector<int32_t>>(
                                         static_cast<size_t>(columns) * bucketRows(f.heightPx)));
   }
   std::vector<cv::Mat> parts;
   world::ViewImage image;
-  for (int32_t k = 0; k < kHorizonViews; ++k) {
-    renderer.renderView(p.x, p.y, p.z, kHorizonFirst + k, image);
+  for (int32_t k = 0; k < kHeadingCount; ++k) {
+    renderer.renderView(p.x, p.y, p.z, kHorizonFirstView + k, image);
     const cv::Mat rgb(image.heightPx, image.widthPx, CV_8UC3, image.rgb.data());
     cv::Mat grey;
     cv::cvtColor(rgb, grey, cv::COLOR_RGB2GRAY);
@@ -92,7 +91,7 @@ PanoramaFeatures describe(const world::Renderer& renderer, const graph::Vec3& p,
       const int32_t v = std::clamp(static_cast<int32_t>(kp.pt.y + 0.5f), 0, f.heightPx - 1);
       f.buckets[k][static_cast<size_t>(v / kBucketPx) * columns + u / kBucketPx].push_back(index);
       const float d = image.depthM[static_cast<size_t>(v) * f.widthPx + u];
-      const double heading = k * kViewStepRad;
+      const double heading = k * kViewIncrementRad;
       std::array<float, 3> w{NAN, NAN, NAN};
       if (d > 0) {
         const std::array<double, 3> ray = camera.rayDirection(heading, 0.0, kp.pt.x + 0.5, kp.pt.y + 0.5);
@@ -139,11 +138,9 @@ std::vector<int32_t> guidedMatches(const PanoramaFeatures& a, const PanoramaFeat
     const std::array<float, 3>& w = a.world[i];
     if (std::isnan(w[0])) continue;
     const std::array<double, 3> offset{w[0] - b.camera.x, w[1] - b.camera.y, w[2] - b.camera.z};
-    double heading = std::atan2(offset[0], offset[1]);
-    if (heading < 0) heading += 2 * M_PI;
-    const int32_t k = static_cast<int32_t>(std::lround(heading / kViewStepRad)) % kHorizonViews;
+    const int32_t k = headingStep(std::atan2(offset[0], offset[1]));
     double u = 0, v = 0, d = 0;
-    if (!camera.project(k * kViewStepRad, 0.0, offset, u, v, d)) continue;
+    if (!camera.project(k * kViewIncrementRad, 0.0, offset, u, v, d)) continue;
     if (u < 0 || v < 0 || u >= b.widthPx || v >= b.heightPx) continue;
     const float seen = b.depth[k][static_cast<size_t>(v) * b.widthPx + static_cast<size_t>(u)];
     if (!(seen > 0) || std::abs(seen - d) > config.depthTolerance * d + 0.05) continue;
@@ -250,7 +247,7 @@ std::vector<int32_t> matchPair(const PanoramaFeatures& fa, const PanoramaFeature
     std::map<int32_t, std::pair<std::vector<cv::Point2f>, std::vector<cv::Point2f>>> groups;
     for (const std::vector<cv::DMatch>& m : knn) {
       if (m.size() < 2 || m[0].distance >= ratios[r] * m[1].distance) continue;
-      const int32_t key = fa.view[m[0].queryIdx] * kHorizonViews + fb.view[m[0].trainIdx];
+      const int32_t key = fa.view[m[0].queryIdx] * kHeadingCount + fb.view[m[0].trainIdx];
       auto& g = groups[key];
       g.first.push_back(fa.points[m[0].queryIdx]);
       g.second.push_back(fb.points[m[0].trainIdx]);
@@ -599,7 +596,7 @@ SceneKnowledge assembleKnowledge(
       const graph::Vec3& pa = nav.position(na);
       const graph::Vec3& pb = nav.position(nb);
       double bearing = std::atan2(pb.x - pa.x, pb.y - pa.y);
-      if (bearing < 0) bearing += 2 * M_PI;
+      if (bearing < 0) bearing += kTwoPi;
       rel.bearingRad = bearing;
       out.relations.push_back(rel);
     }

@@ -18,36 +18,16 @@ void LocalityMapConfig::validate() const {
                labelRadiusM);
 }
 
-void cellCentre(const LocalityMapConfig& config, double x, double y, double headingRad, int32_t row,
-                int32_t col, double& cx, double& cy) {
-  const int32_t c = config.grid / 2;
-  const double forward = (c - row) * config.cellM;  // row 0 is ahead
-  const double right = (col - c) * config.cellM;
-  const double sh = std::sin(headingRad), ch = std::cos(headingRad);
-  // forward = (sin h, cos h); right = (cos h, −sin h) in the Matterport3D frame.
-  cx = x + forward * sh + right * ch;
-  cy = y + forward * ch - right * sh;
-  // Snap to a nanometre grid: a cell centre that falls on a wall must land on the same side
-  // for every heading (sin/cos round differently), or rotated maps would disagree there.
-  cx = std::round(cx * 1e9) / 1e9;
-  cy = std::round(cy * 1e9) / 1e9;
-}
-
-int8_t roomTypeIndex(const std::string& code) {
-  static const char* kCodes = "abcdefghijklmnoprstuvwxyzBCDSZ";
-  if (code.size() != 1) return kCellUnknown;
-  for (int8_t i = 0; kCodes[i] != '\0'; ++i) {
-    if (kCodes[i] == code[0]) return i;
-  }
-  return kCellUnknown;
+int8_t cellOfRoomCode(const std::string& code) {
+  const int32_t type = winnav::roomTypeIndex(code);
+  return type == kNoRoomType ? kCellUnknown : static_cast<int8_t>(type);
 }
 
 int8_t instructedRoomType(const std::string& instruction) {
   static const std::vector<std::pair<std::string, std::string>> names = [] {
     std::vector<std::pair<std::string, std::string>> v;
-    for (const char* c : {"a", "b", "c", "d", "e", "f", "g", "h", "i", "j", "k", "l", "m", "n", "o",
-                          "p", "r", "s", "t", "u", "v", "w", "x", "y", "B", "C", "D", "S"}) {
-      v.emplace_back(world::roomTypeName(c), c);
+    for (const std::string& c : roomTypeCodes()) {
+      if (c != "z" && c != "Z") v.emplace_back(roomTypeName(c), c);  // "room" and "junk" name no type
     }
     for (const auto& [word, code] : std::vector<std::pair<std::string, std::string>>{
              {"bath", "a"}, {"restroom", "t"}, {"hall", "h"}, {"corridor", "h"}, {"laundry", "j"},
@@ -73,7 +53,7 @@ int8_t instructedRoomType(const std::string& instruction) {
       // "dining room" is not read as "room".
       if (best == kCellUnknown || pos + needle.size() > bestEnd) {
         bestEnd = pos + needle.size();
-        best = roomTypeIndex(code);
+        best = cellOfRoomCode(code);
       }
     }
   }
@@ -86,12 +66,13 @@ std::vector<int8_t> localityMapFromPlan(const world::House& house, int32_t floor
   WINNAV_CHECK(std::isfinite(x) && std::isfinite(y) && std::isfinite(headingRad),
                "locality map: position and heading must be finite");
   std::vector<int8_t> cells(static_cast<size_t>(config.grid) * config.grid, kCellNone);
+  const EgoGrid grid = config.egoGrid();
   for (int32_t r = 0; r < config.grid; ++r) {
     for (int32_t c = 0; c < config.grid; ++c) {
       double cx = 0, cy = 0;
-      cellCentre(config, x, y, headingRad, r, c, cx, cy);
+      grid.cellCentre(x, y, headingRad, r, c, cx, cy);
       const int32_t room = house.roomAt(cx, cy, floor);
-      if (room >= 0) cells[static_cast<size_t>(r) * config.grid + c] = roomTypeIndex(house.rooms[room].type);
+      if (room >= 0) cells[static_cast<size_t>(r) * config.grid + c] = cellOfRoomCode(house.rooms[room].type);
     }
   }
   return cells;
@@ -105,10 +86,11 @@ std::vector<int8_t> localityMapFromLabels(const std::vector<LabelledPoint>& poin
                "locality map: position and heading must be finite");
   std::vector<int8_t> cells(static_cast<size_t>(config.grid) * config.grid, kCellUnknown);
   const double r2 = config.labelRadiusM * config.labelRadiusM;
+  const EgoGrid grid = config.egoGrid();
   for (int32_t r = 0; r < config.grid; ++r) {
     for (int32_t c = 0; c < config.grid; ++c) {
       double cx = 0, cy = 0;
-      cellCentre(config, x, y, headingRad, r, c, cx, cy);
+      grid.cellCentre(x, y, headingRad, r, c, cx, cy);
       double best = std::numeric_limits<double>::infinity();
       for (const LabelledPoint& p : points) {
         if (std::abs(p.z - z) >= 1.5) continue;  // another floor

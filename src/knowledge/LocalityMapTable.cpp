@@ -81,7 +81,7 @@ LocalityMapTable LocalityMapTable::build(const std::filesystem::path& root, cons
       for (const auto& vp : conn.viewpoints) {
         if (!vp.included) continue;
         const io::RoomLabel* l = labels->find(scan, vp.id);
-        const int8_t type = l != nullptr && l->regionIndex >= 0 ? roomTypeIndex(l->code) : kCellUnknown;
+        const int8_t type = l != nullptr && l->regionIndex >= 0 ? cellOfRoomCode(l->code) : kCellUnknown;
         points.push_back({vp.pose[3], vp.pose[7], vp.pose[11], type});
       }
       for (const auto& vp : conn.viewpoints) {
@@ -173,7 +173,7 @@ LocalityMapTable LocalityMapTable::load(const std::filesystem::path& path) {
   WINNAV_CHECK(static_cast<size_t>(in.gcount()) == cells, file, ": truncated: ", in.gcount(), " of ", cells,
                " cell bytes");
   for (const int8_t c : t.cells_) {
-    WINNAV_CHECK(c >= kCellUnknown && c < 30, file, ": cell value ", static_cast<int>(c), " out of range");
+    WINNAV_CHECK(c >= kCellUnknown && c < kNumRoomTypes, file, ": cell value ", static_cast<int>(c), " out of range");
   }
   return t;
 }

@@ -9,12 +9,10 @@
 #include <string>
 #include <vector>
 
+#include "winnav/core/RoomTypes.h"
 #include "winnav/knowledge/Knowledge.h"
 
 namespace winnav::knowledge {
-
-/// Number of room types (the Matterport3D region codes, roomTypeIndex order).
-constexpr int32_t kNumRoomTypes = 30;
 
 /// The three relation kinds of KnowledgeRelation.
 enum class AdjacencyKind { kConnected, kNavigable, kVisible };

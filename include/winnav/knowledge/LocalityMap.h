@@ -1,13 +1,14 @@
 #pragma once
 /// Locality Map ground truth (paper III-C, SPEC section 8): for a viewpoint and a heading, an
-/// egocentric g×g grid of cells of side s around the agent. The agent stands in the centre
-/// cell facing "up": row 0 is the farthest row ahead, column 0 the leftmost. Each cell holds a
-/// room-type index (0..29, the Matterport3D region codes in label2index order), kCellNone
-/// (wall or outside the house) or kCellUnknown (no information; ignored by losses).
+/// egocentric g×g grid of cells of side s around the agent (the cell geometry is
+/// core/EgoGrid.h). Each cell holds a room-type index (0..29, core/RoomTypes.h),
+/// kCellNone (wall or outside the house) or kCellUnknown (no information; ignored by losses).
 #include <cstdint>
 #include <string>
 #include <vector>
 
+#include "winnav/core/EgoGrid.h"
+#include "winnav/core/RoomTypes.h"
 #include "winnav/world/House.h"
 
 namespace winnav::knowledge {
@@ -22,13 +23,15 @@ struct LocalityMapConfig {
   /// same floor (|dz| < 1.5 m) within this horizontal radius, else kCellUnknown.
   double labelRadiusM = 1.5;
   void validate() const;
+  /// The cell geometry of this map.
+  EgoGrid egoGrid() const { return EgoGrid{grid, cellM}; }
 };
 
-/// World position (x, y) of the centre of cell (row, col) for an agent at (x, y) with heading
-/// `headingRad` (from +y towards +x), snapped to 1 nm so that a centre on a wall falls on the
-/// same side whatever the heading.
-void cellCentre(const LocalityMapConfig& config, double x, double y, double headingRad, int32_t row,
-                int32_t col, double& cx, double& cy);
+/// EgoGrid::cellCentre of config.egoGrid(); the name is kept for the locality-map tests.
+inline void cellCentre(const LocalityMapConfig& config, double x, double y, double headingRad,
+                       int32_t row, int32_t col, double& cx, double& cy) {
+  config.egoGrid().cellCentre(x, y, headingRad, row, col, cx, cy);
+}
 
 /// Procedural ground truth from the floor plan: the type of the room containing each cell
 /// centre on `floor`, kCellNone outside every room. [grid·grid], row-major.
@@ -47,12 +50,15 @@ std::vector<int8_t> localityMapFromLabels(const std::vector<LabelledPoint>& poin
                                           double y, double z, double headingRad,
                                           const LocalityMapConfig& config);
 
-/// Index of a Matterport3D region code in label2index order ("a" → 0, ..., "Z" → 29), or
-/// kCellUnknown for an unknown code.
-int8_t roomTypeIndex(const std::string& code);
+/// The cell value of a region code: its room-type index (winnav::roomTypeIndex, "a" → 0, ...,
+/// "Z" → 29), or kCellUnknown (not kNoRoomType) for an unknown code.
+int8_t cellOfRoomCode(const std::string& code);
+/// cellOfRoomCode under its old name, kept for apps/winnav and the locality-map tests; note
+/// the sentinel differs from winnav::roomTypeIndex's.
+inline int8_t roomTypeIndex(const std::string& code) { return cellOfRoomCode(code); }
 
 /// The room type an instruction names last ("... and stop in the kitchen" → kitchen), by the
-/// region names of world::roomTypeName and common synonyms (hall, bath, foyer, den, ...),
+/// region names of roomTypeName (core/RoomTypes.h) and common synonyms (hall, bath, foyer, den, ...),
 /// case-insensitive, whole words, two-word names before their last word ("dining room" is
 /// not "room"). The generic "room" (z) and "junk" (Z) name no type. kCellUnknown when it names
 /// none.

@@ -12,11 +12,13 @@
 #include <vector>
 
 #include "winnav/core/FastHash.h"
+#include "winnav/core/ViewGrid.h"
 #include "winnav/knowledge/LocalityMap.h"
 
 namespace winnav::knowledge {
 
-constexpr int32_t kNumHeadings = 12;
+/// The 12 headings of core/ViewGrid.h, under the name the table's callers (train) use.
+constexpr int32_t kNumHeadings = kHeadingCount;
 
 class LocalityMapTable {
  public:
