@@ -2,13 +2,15 @@
 
 #include <cmath>
 
+#include "winnav/core/Angles.h"
+#include "winnav/core/EgoGrid.h"
 #include "winnav/core/Error.h"
+#include "winnav/core/ViewGrid.h"
 
 namespace winnav::models {
 
 namespace {
-constexpr int64_t kHorizonViews = 12;
-constexpr double kViewStepRad = 2.0 * M_PI / kHorizonViews;
+constexpr int64_t kHorizonViews = kHeadingCount;
 }  // namespace
 
 void LocalityPredictorOptions::validate() const {
@@ -22,7 +24,7 @@ void LocalityPredictorOptions::validate() const {
   WINNAV_CHECK(hiddenDim >= 1, "LocalityPredictorOptions: hiddenDim must be >= 1, got ", hiddenDim);
   WINNAV_CHECK(actionDim >= 1, "LocalityPredictorOptions: actionDim must be >= 1, got ", actionDim);
   WINNAV_CHECK(numClasses >= 2, "LocalityPredictorOptions: numClasses must be >= 2, got ", numClasses);
-  WINNAV_CHECK(sectorHalfWidthRad > 0 && sectorHalfWidthRad <= M_PI,
+  WINNAV_CHECK(sectorHalfWidthRad > 0 && sectorHalfWidthRad <= kPi,
                "LocalityPredictorOptions: sectorHalfWidthRad must be in (0, pi], got ", sectorHalfWidthRad);
   WINNAV_CHECK(dropout >= 0 && dropout < 1, "LocalityPredictorOptions: dropout must be in [0, 1), got ",
                dropout);
@@ -30,14 +32,13 @@ void LocalityPredictorOptions::validate() const {
 
 LocalityPredictorImpl::LocalityPredictorImpl(const LocalityPredictorOptions& options) : options_(options) {
   options_.validate();
-  const int64_t g = options_.grid, cells = g * g, centre = g / 2;
+  const int64_t g = options_.grid, cells = g * g;
+  const EgoGrid grid{static_cast<int32_t>(g), options_.cellM};
   std::vector<float> range(cells), angle(cells);
-  for (int64_t r = 0; r < g; ++r) {
-    for (int64_t c = 0; c < g; ++c) {
-      const double ahead = static_cast<double>(centre - r) * options_.cellM;
-      const double right = static_cast<double>(c - centre) * options_.cellM;
-      range[r * g + c] = static_cast<float>(std::hypot(ahead, right));
-      angle[r * g + c] = static_cast<float>(std::atan2(right, ahead));
+  for (int32_t r = 0; r < grid.grid; ++r) {
+    for (int32_t c = 0; c < grid.grid; ++c) {
+      range[r * g + c] = static_cast<float>(grid.rangeM(r, c));
+      angle[r * g + c] = static_cast<float>(grid.bearingRad(r, c));
     }
   }
   cellRange_ = register_buffer("cell_range", torch::tensor(range));
@@ -65,10 +66,10 @@ torch::Tensor LocalityPredictorImpl::coverage(const torch::Tensor& depthM, const
                "LocalityPredictor: headingRad must be [B]");
   const auto f = depthM.options().dtype(torch::kFloat32);
   // Egocentric angle of each view's centre ray: its world heading minus the agent's.
-  const torch::Tensor viewHeading = torch::arange(kHorizonViews, f) * kViewStepRad;             // [12]
+  const torch::Tensor viewHeading = torch::arange(kHorizonViews, f) * kViewIncrementRad;             // [12]
   const torch::Tensor rel = viewHeading.unsqueeze(0) - headingRad.to(torch::kFloat32).unsqueeze(1);  // [B, 12]
   torch::Tensor diff = cellAngle_.view({1, 1, -1}) - rel.unsqueeze(2);                         // [B, 12, cells]
-  diff = torch::remainder(diff + M_PI, 2 * M_PI) - M_PI;
+  diff = torch::remainder(diff + kPi, kTwoPi) - kPi;
   const torch::Tensor depth = depthM.to(torch::kFloat32).unsqueeze(2);                         // [B, 12, 1]
   const torch::Tensor range = cellRange_.view({1, 1, -1});
   const torch::Tensor inSector = diff.abs() <= options_.sectorHalfWidthRad + 1e-6;

@@ -2,6 +2,7 @@
 
 #include <cmath>
 
+#include "winnav/core/EgoGrid.h"
 #include "winnav/core/Error.h"
 
 namespace winnav::models {
@@ -97,14 +98,14 @@ NavAgentImpl::NavAgentImpl(const NavAgentOptions& options) : options_(options) {
 }
 
 torch::Tensor NavAgentImpl::scenePositions() const {
-  const int64_t g = options_.sceneGrid;
-  const double s = options_.sceneSpacingM, r = static_cast<double>(g - 1) / 2.0 * s;
+  const SceneGrid grid{options_.sceneGrid, options_.sceneSpacingM};
+  const int64_t g = grid.grid;
   torch::Tensor pos = torch::zeros({g * g, 3});
   auto a = pos.accessor<float, 2>();
   for (int64_t i = 0; i < g; ++i) {
     for (int64_t j = 0; j < g; ++j) {
-      a[i * g + j][0] = static_cast<float>(-r + static_cast<double>(i) * s);
-      a[i * g + j][1] = static_cast<float>(-r + static_cast<double>(j) * s);
+      a[i * g + j][0] = static_cast<float>(grid.offsetM(i));
+      a[i * g + j][1] = static_cast<float>(grid.offsetM(j));
     }
   }
   return pos;
