@@ -12,6 +12,7 @@
 #include "winnav/bench/FeatureStoreBench.h"
 #include "winnav/core/Error.h"
 #include "winnav/core/Timer.h"
+#include "winnav/core/ViewGrid.h"
 #include "winnav/features/FeatureStore.h"
 #include "winnav/features/SemanticSensor.h"
 
@@ -81,7 +82,7 @@ void featuresInfo(const FeaturesInfoOptions& o) {
   std::set<std::string> scans;
   size_t withDepth = 0;
   double sum = 0, sumSq = 0, lo = INFINITY, hi = -INFINITY;
-  const size_t per = static_cast<size_t>(features::kNumViews) * store->dim();
+  const size_t per = static_cast<size_t>(kNumViews) * store->dim();
   for (const auto& key : keys) {
     scans.insert(key.substr(0, key.rfind('_')));
     withDepth += store->depthM(key) != nullptr;

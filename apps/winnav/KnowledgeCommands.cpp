@@ -200,7 +200,7 @@ void knowledgeMap(const KnowledgeMapOptions& o) {
       if (!v.included) continue;
       const io::RoomLabel* l = labels.find(o.scan, v.id);
       points.push_back({v.pose[3], v.pose[7], v.pose[11],
-                        l != nullptr && l->regionIndex >= 0 ? knowledge::roomTypeIndex(l->code) : knowledge::kCellUnknown});
+                        l != nullptr && l->regionIndex >= 0 ? knowledge::cellOfRoomCode(l->code) : knowledge::kCellUnknown});
     }
     cells = knowledge::localityMapFromLabels(points, vp.pose[3], vp.pose[7], vp.pose[11], o.headingRad, cfg);
   }

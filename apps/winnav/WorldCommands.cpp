@@ -12,6 +12,7 @@
 #include "winnav/bench/WorldBench.h"
 #include "winnav/core/Error.h"
 #include "winnav/core/Paths.h"
+#include "winnav/core/RoomTypes.h"
 #include "winnav/core/Timer.h"
 #include "winnav/io/Connectivity.h"
 #include "winnav/io/DatasetPaths.h"
@@ -203,7 +204,7 @@ void worldStats(const WorldStatsOptions& o) {
   for (const auto& [n, c] : byRef) {
     const auto it = ours.roomCounts.find(c);
     const double mine = it == ours.roomCounts.end() ? 0.0 : static_cast<double>(it->second);
-    std::printf("%-14s %10.1f %10.1f\n", world::roomTypeName(c).c_str(),
+    std::printf("%-14s %10.1f %10.1f\n", roomTypeName(c).c_str(),
                 percent(mine, oursRooms), percent(n, refRooms));
   }
   std::vector<std::pair<int64_t, std::pair<std::string, std::string>>> top;
@@ -212,7 +213,7 @@ void worldStats(const WorldStatsOptions& o) {
   std::printf("\n%-30s %10s %10s\n", "top 15 adjacent pairs (ref)", "world %", "ref %");
   for (size_t i = 0; i < std::min<size_t>(15, top.size()); ++i) {
     const auto& [a, b] = top[i].second;
-    const std::string name = world::roomTypeName(a) + " - " + world::roomTypeName(b);
+    const std::string name = roomTypeName(a) + " - " + roomTypeName(b);
     std::printf("%-30s %10.1f %10.1f\n", name.c_str(),
                 percent(static_cast<double>(ours.adjacency(a, b)), oursPairs),
                 percent(static_cast<double>(top[i].first), refPairs));

@@ -141,7 +141,7 @@ TEST(LocalityMap, BadConfigAndCodes) {
   EXPECT_THROW(cfg.validate(), Error);
   EXPECT_EQ(roomTypeIndex("a"), 0);
   EXPECT_EQ(roomTypeIndex("Z"), 29);
-  EXPECT_EQ(roomTypeIndex("?"), kCellUnknown);
+  EXPECT_EQ(cellOfRoomCode("?"), kCellUnknown);
   EXPECT_THROW(localityMapFromPlan(twoRooms(), 0, NAN, 0, 0, LocalityMapConfig{}), Error);
 }
 

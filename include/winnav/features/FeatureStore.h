@@ -21,10 +21,6 @@
 
 namespace winnav::features {
 
-/// The view count is core/ViewGrid.h's; this name is kept for the CLI, which still spells it
-/// features::kNumViews.
-using winnav::kNumViews;
-
 /// "<scan>_<viewpoint>", the key every store uses.
 inline std::string featureKey(const std::string& scan, const std::string& viewpoint) {
   return scan + "_" + viewpoint;

@@ -53,9 +53,6 @@ std::vector<int8_t> localityMapFromLabels(const std::vector<LabelledPoint>& poin
 /// The cell value of a region code: its room-type index (winnav::roomTypeIndex, "a" → 0, ...,
 /// "Z" → 29), or kCellUnknown (not kNoRoomType) for an unknown code.
 int8_t cellOfRoomCode(const std::string& code);
-/// cellOfRoomCode under its old name, kept for apps/winnav and the locality-map tests; note
-/// the sentinel differs from winnav::roomTypeIndex's.
-inline int8_t roomTypeIndex(const std::string& code) { return cellOfRoomCode(code); }
 
 /// The room type an instruction names last ("... and stop in the kitchen" → kitchen), by the
 /// region names of roomTypeName (core/RoomTypes.h) and common synonyms (hall, bath, foyer, den, ...),

@@ -97,10 +97,6 @@ struct House {
   double floorZ(int32_t floor) const { return floor * floorHeightM; }
 };
 
-/// The region-code vocabulary lives in core/RoomTypes.h; this name is kept for the callers
-/// that still spell it world::roomTypeName (apps/winnav).
-using winnav::roomTypeName;
-
 /// houses/<scan>.json ⇄ House. Reading validates (room ids, door rooms and geometry, object
 /// rooms) and throws Error naming file, entry and field.
 void writeHouse(const House& house, const std::filesystem::path& file);
