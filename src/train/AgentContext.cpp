@@ -1,5 +1,7 @@
 #include "AgentContext.h"
 
+#include <tuple>
+
 #include "RunFolder.h"
 #include "winnav/core/Error.h"
 #include "winnav/io/JsonReader.h"
@@ -88,12 +90,10 @@ models::NavAgent loadAgentModel(const AgentContext& c, const fs::path& file) {
 
 AgentRunConfig readAgentRunConfig(const fs::path& runDir) {
   const RunFolder run(runDir);
-  const io::Json j = run.readConfig("train an agent with: winnav train");
-  const std::string file = run.file("config.json").string();
-  const io::JsonWhere where(file);
   AgentRunConfig r;
-  r.config = AgentTrainConfig::fromJson(io::requireField(j, "train", where), file);
-  r.data = io::asString(io::requireField(j, "data", where), where.field("data"));
+  std::tie(r.config, r.json) = run.readTrainConfig<AgentTrainConfig>("train an agent with: winnav train");
+  const io::JsonWhere where(run.file("config.json").string());
+  r.data = io::asString(io::requireField(r.json, "data", where), where.field("data"));
   return r;
 }
 

@@ -55,6 +55,7 @@ models::NavAgent loadAgentModel(const AgentContext& c, const std::filesystem::pa
 struct AgentRunConfig {
   AgentTrainConfig config;
   std::filesystem::path data;
+  io::Json json;  ///< the whole file
 };
 AgentRunConfig readAgentRunConfig(const std::filesystem::path& runDir);
 

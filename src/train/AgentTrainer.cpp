@@ -47,7 +47,8 @@ struct StartPoint {
 StartPoint startPoint(const detail::RunFolder& run, const AgentTrainConfig& requested, bool resume) {
   StartPoint s{requested};
   if (!resume) return s;
-  const AgentTrainConfig stored = detail::readAgentRunConfig(run.dir()).config;
+  detail::AgentRunConfig storedRun = detail::readAgentRunConfig(run.dir());
+  const AgentTrainConfig& stored = storedRun.config;
   s.config = stored;
   s.config.iterations = std::max(stored.iterations, requested.iterations);
   const io::Json last = run.readLast();
@@ -57,9 +58,8 @@ StartPoint startPoint(const detail::RunFolder& run, const AgentTrainConfig& requ
   s.bestIteration =
       static_cast<int32_t>(io::asInt(io::requireField(last, "best_iteration", where), where.field("best_iteration")));
   if (s.config.iterations > stored.iterations) {  // an extended run: its record says how long it now trains
-    io::Json j = io::readJsonFile(run.file("config.json"));
-    j["train"]["iterations"] = s.config.iterations;
-    run.rewriteConfig(j);
+    storedRun.json["train"]["iterations"] = s.config.iterations;
+    run.rewriteConfig(storedRun.json);
   }
   return s;
 }

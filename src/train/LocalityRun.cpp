@@ -1,5 +1,7 @@
 #include "LocalityRun.h"
 
+#include <tuple>
+
 #include "MapClasses.h"
 #include "RunFolder.h"
 #include "winnav/train/LocalityTrainer.h"
@@ -25,11 +27,10 @@ namespace detail {
 
 LocalityRunConfig readLocalityRun(const fs::path& runDir) {
   const RunFolder run(runDir);
-  const io::Json j = run.readConfig("train a predictor with: winnav locality train");
-  const std::string file = run.file("config.json").string();
-  const io::JsonWhere where(file);
   LocalityRunConfig r;
-  r.config = LocalityTrainConfig::fromJson(io::requireField(j, "train", where), file);
+  io::Json j;
+  std::tie(r.config, j) = run.readTrainConfig<LocalityTrainConfig>("train a predictor with: winnav locality train");
+  const io::JsonWhere where(run.file("config.json").string());
   r.features = io::asString(io::requireField(j, "features", where), where.field("features"));
   r.dim = io::asInt(io::requireField(j, "feature_dim", where), where.field("feature_dim"));
   return r;

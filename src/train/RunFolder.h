@@ -9,6 +9,7 @@
 
 #include <filesystem>
 #include <string>
+#include <utility>
 
 #include "winnav/core/Error.h"
 #include "winnav/io/JsonReader.h"
@@ -37,6 +38,15 @@ class RunFolder {
   void start(const io::Json& config) const;
   /// config.json; throws "<dir>/config.json: missing (<hint>)" where there is none.
   io::Json readConfig(const std::string& hint) const;
+  /// config.json and its "train" object read as a `Config` (Config::fromJson names the file
+  /// and field on error); throws "<dir>/config.json: missing (<hint>)" where there is none.
+  template <typename Config>
+  std::pair<Config, io::Json> readTrainConfig(const std::string& hint) const {
+    io::Json j = readConfig(hint);
+    const std::string f = file("config.json").string();
+    Config config = Config::fromJson(io::requireField(j, "train", io::JsonWhere(f)), f);
+    return {std::move(config), std::move(j)};
+  }
   /// Rewrites config.json (a resumed run that records a new length).
   void rewriteConfig(const io::Json& config) const;
   /// last.json; throws "<dir>/last.json: missing (nothing to resume: the run never checkpointed)".
