@@ -3,6 +3,7 @@
 #include <cstdio>
 
 #include "Commands.h"
+#include "ConfigFlags.h"
 #include "winnav/core/Timer.h"
 #include "winnav/train/CnnTrainer.h"
 
@@ -11,8 +12,7 @@ namespace {
 
 struct FeaturesTrainOptions {
   std::string data, out;
-  int32_t epochs = 0;  ///< 0: the trainer's default
-  uint64_t seed = 0;
+  train::CnnTrainConfig config;
 };
 
 struct FeaturesEvalOptions {
@@ -20,14 +20,11 @@ struct FeaturesEvalOptions {
 };
 
 void featuresTrainCnn(const FeaturesTrainOptions& o) {
-  train::CnnTrainConfig config;
-  if (o.epochs > 0) config.epochs = o.epochs;
-  config.seed = o.seed;
   const std::filesystem::path out(o.out);
   std::error_code ec;
   if (out.has_parent_path()) std::filesystem::create_directories(out.parent_path(), ec);
   const Timer timer;
-  const auto report = train::trainViewCnn(o.data, config, o.out, logLine);
+  const auto report = train::trainViewCnn(o.data, o.config, o.out, logLine);
   std::printf("trained in %.0f s; model %s, learning curve %s.curve.csv / .png\n", timer.seconds(),
               o.out.c_str(), o.out.c_str());
   std::printf("val_unseen: room-type accuracy %.1f %% per view (%lld views), %.1f %% per panorama "
@@ -64,8 +61,7 @@ void registerCnnCommands(CLI::App& features) {
   auto* ftCmd = features.add_subcommand("train-cnn", "Train the CNN view encoder on a procedural world's train houses");
   ftCmd->add_option("--data", ft->data, "procedural dataset root")->required();
   ftCmd->add_option("--out", ft->out, "model file (MODEL.pt)")->required();
-  ftCmd->add_option("--epochs", ft->epochs, "epochs (default: the trainer's)")->check(CLI::Range(1, 1000));
-  ftCmd->add_option("--seed", ft->seed, "seed")->check(CLI::NonNegativeNumber);
+  addConfigFlags(ftCmd, ft->config);
   ftCmd->callback([ft] { featuresTrainCnn(*ft); });
   auto fe = std::make_shared<FeaturesEvalOptions>();
   auto* feCmd = features.add_subcommand("eval-cnn", "Room-type accuracy (views, panoramas) and object mAP of a CNN");

@@ -2,6 +2,8 @@
 // Matterport3D-exact benchmark, its agents and its metrics; and what every command group shares.
 #include "Commands.h"
 
+#include <unistd.h>
+
 #include <CLI/CLI.hpp>
 #include <algorithm>
 #include <cstdio>
@@ -13,6 +15,7 @@
 #include "winnav/bench/Benchmarks.h"
 #include "winnav/core/Error.h"
 #include "winnav/core/Paths.h"
+#include "winnav/core/ProgressBar.h"
 #include "winnav/eval/Evaluator.h"
 #include "winnav/experiments/Baselines.h"
 #include "winnav/experiments/Table.h"
@@ -30,6 +33,19 @@ void printTable(const std::vector<std::string>& header,
 }
 
 void logLine(const std::string& line) { std::fprintf(stderr, "%s\n", line.c_str()); }
+
+void countProgress(const char* what, int32_t done, int32_t total) {
+  if (!isatty(fileno(stderr))) {  // a log file gets a line per quarter, not a redrawn bar
+    if (done == total || (4 * done / total) != (4 * (done - 1) / total)) {
+      std::fprintf(stderr, "%s: %d/%d\n", what, done, total);
+    }
+    return;
+  }
+  std::fprintf(stderr, "\r%s %s %d/%d", what,
+               progressBar(total > 0 ? static_cast<double>(done) / total : 1.0).c_str(), done, total);
+  if (done == total) std::fprintf(stderr, "\n");
+  std::fflush(stderr);
+}
 
 std::string resolveDataRoot(const std::string& given) {
   if (!given.empty()) return given;

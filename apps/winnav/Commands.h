@@ -9,6 +9,11 @@
 #include <string>
 #include <vector>
 
+#include "winnav/features/SemanticSensor.h"
+#include "winnav/knowledge/ImageKnowledge.h"
+#include "winnav/knowledge/LocalityMap.h"
+#include "winnav/world/WorldDataset.h"
+
 namespace CLI {
 class App;
 }
@@ -49,6 +54,8 @@ void registerWorldBench(CLI::App& bench);
 void printTable(const std::vector<std::string>& header, const std::vector<std::vector<std::string>>& rows);
 /// One progress line to stderr: the library's progress callbacks.
 void logLine(const std::string& line);
+/// "what [####----] done/total" redrawn on a terminal; a line per quarter into a log file.
+void countProgress(const char* what, int32_t done, int32_t total);
 /// --data if given, else the shared Matterport3D data (../shared/data/mp3d); throws if neither.
 std::string resolveDataRoot(const std::string& given);
 /// A features argument: a file path as given, or a bare NAME for ROOT/features/NAME.hdf5 (empty
@@ -58,25 +65,23 @@ std::filesystem::path resolveFeatures(const std::string& root, const std::string
 // The commands the demo runs as its first steps (experiments::DemoSteps).
 struct WorldGenerateOptions {
   std::string out;
-  int32_t houses = 0;  ///< 0: the default benchmark (60 / 10 / 10)
-  uint64_t seed = 0;
-  bool render = false;
+  int32_t houses = 0;  ///< 0: the config's split sizes (default 60 / 10 / 10)
+  world::WorldConfig world;
 };
 void worldGenerate(const WorldGenerateOptions& o);
 
 struct FeaturesBuildOptions {
   std::string data, kind = "semantic", model;
   std::filesystem::path out;
-  double noise = 0;
-  uint64_t seed = 0;
+  features::SemanticConfig semantic;
 };
 void featuresBuild(const FeaturesBuildOptions& o);
 
 struct KnowledgeBuildOptions {
-  std::string data, from = "labels", model, out, check = "depth";
+  std::string data, from = "labels", model, out;
   bool sweep = false;
-  int32_t grid = 5;
-  double cellM = 0.5;
+  knowledge::ImageBuilderConfig images;  ///< --from images
+  knowledge::LocalityMapConfig maps;
 };
 void knowledgeBuild(const KnowledgeBuildOptions& o);
 

@@ -27,7 +27,7 @@ void demo(const experiments::DemoOptions& o) {
   steps.generateWorld = [](const std::filesystem::path& root, uint64_t seed) {
     WorldGenerateOptions w;
     w.out = root.string();
-    w.seed = seed;
+    w.world.seed = seed;
     worldGenerate(w);
   };
   steps.buildFeatures = [](const std::filesystem::path& root, const std::filesystem::path& out) {

@@ -1,6 +1,4 @@
 // `winnav features ...` and `winnav bench features`.
-#include <unistd.h>
-
 #include <CLI/CLI.hpp>
 #include <algorithm>
 #include <cmath>
@@ -9,6 +7,7 @@
 #include <set>
 
 #include "Commands.h"
+#include "ConfigFlags.h"
 #include "winnav/bench/FeatureStoreBench.h"
 #include "winnav/core/Error.h"
 #include "winnav/core/Timer.h"
@@ -32,15 +31,6 @@ struct BenchFeaturesOptions {
   int32_t batchSize = 64;
 };
 
-void progressLine(const std::string& what, int32_t done, int32_t total) {
-  if (isatty(fileno(stderr))) {
-    std::fprintf(stderr, "\r%s %d/%d", what.c_str(), done, total);
-    if (done == total) std::fprintf(stderr, "\n");
-  } else if (done == total || (4 * done / total) != (4 * (done - 1) / total)) {
-    std::fprintf(stderr, "%s %d/%d\n", what.c_str(), done, total);
-  }
-}
-
 }  // namespace
 
 void featuresBuild(const FeaturesBuildOptions& o) {
@@ -48,11 +38,8 @@ void featuresBuild(const FeaturesBuildOptions& o) {
   const Timer timer;
   std::unique_ptr<features::InMemoryStore> store;
   if (o.kind == "semantic") {
-    features::SemanticConfig config;
-    config.noise = o.noise;
-    config.seed = o.seed;
-    store = features::buildSemanticFeatures(o.data, config, [](int32_t done, int32_t total) {
-      progressLine("semantic features: scans", done, total);
+    store = features::buildSemanticFeatures(o.data, o.semantic, [](int32_t done, int32_t total) {
+      countProgress("semantic features: scans", done, total);
     });
   } else {
     // The model defaults to where `features train-cnn` is told to put it in the README.
@@ -135,8 +122,7 @@ void registerFeatureCommands(CLI::App& app) {
   fbCmd->add_option("--data", fb->data, "dataset root")->required();
   fbCmd->add_option("--kind", fb->kind, "semantic | cnn")->check(CLI::IsMember({"semantic", "cnn"}));
   fbCmd->add_option("--model", fb->model, "CNN model for --kind cnn (default ROOT/models/cnn.pt, from features train-cnn)");
-  fbCmd->add_option("--noise", fb->noise, "semantic sensor noise in [0, 1] (0 = oracle)")->check(CLI::Range(0.0, 1.0));
-  fbCmd->add_option("--seed", fb->seed, "noise seed")->check(CLI::NonNegativeNumber);
+  addConfigFlags(fbCmd, fb->semantic);
   fbCmd->add_option("--out", fb->out, "output .hdf5 (or .tsv)")->required();
   fbCmd->callback([fb] { featuresBuild(*fb); });
   registerCnnCommands(*feat);

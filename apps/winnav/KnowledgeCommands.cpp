@@ -9,6 +9,7 @@
 #include <iostream>
 
 #include "Commands.h"
+#include "ConfigFlags.h"
 #include "winnav/core/Error.h"
 #include "winnav/core/Timer.h"
 #include "winnav/io/Connectivity.h"
@@ -34,21 +35,13 @@ struct KnowledgeAdjacencyOptions {
 struct KnowledgeMapOptions {
   std::string data, scan, viewpoint, out;
   double headingRad = 0;
-  int32_t grid = 5;
-  double cellM = 0.5;
+  knowledge::LocalityMapConfig map;
 };
 
 struct KnowledgeScoreOptions {
-  std::string data, model, split = "val_unseen", check = "depth";
+  std::string data, model, split = "val_unseen";
+  knowledge::ImageBuilderConfig images;
 };
-
-knowledge::LocalityMapConfig mapConfig(int32_t grid, double cellM) {
-  knowledge::LocalityMapConfig c;
-  c.grid = grid;
-  c.cellM = cellM;
-  c.validate();
-  return c;
-}
 
 std::vector<std::string> splitScans(const std::string& root, const std::string& split) {
   const io::DatasetPaths paths = io::DatasetPaths::open(root);
@@ -60,7 +53,8 @@ std::vector<std::string> splitScans(const std::string& root, const std::string& 
 }
 
 knowledge::KnowledgeSet imageKnowledge(const std::string& root, const std::string& modelFile, bool sweep,
-                                       const std::vector<std::string>& scans, const std::string& check,
+                                       const std::vector<std::string>& scans,
+                                       knowledge::ImageBuilderConfig config,
                                        const std::filesystem::path& sweepCsv = {}) {
   const std::filesystem::path model =
       modelFile.empty() ? std::filesystem::path(root) / "models" / "cnn.pt" : std::filesystem::path(modelFile);
@@ -69,8 +63,6 @@ knowledge::KnowledgeSet imageKnowledge(const std::string& root, const std::strin
                " does not exist; train one with: winnav features train-cnn --data ", root, " --out ",
                model.string());
   const auto classifier = train::RoomClassifier::load(model);
-  knowledge::ImageBuilderConfig config;
-  config.geometricCheck = knowledge::parseGeometricCheck(check);
   if (sweep) {
     std::vector<knowledge::SweepPoint> points;
     config = knowledge::sweepThresholds(root, splitScans(root, "train"), config, {}, &points, logLine);
@@ -135,7 +127,7 @@ void knowledgeBuild(const KnowledgeBuildOptions& o) {
   const std::filesystem::path out =
       o.out.empty() ? std::filesystem::path(o.data) / "knowledge" : std::filesystem::path(o.out);
   knowledge::KnowledgeSet set = o.from == "labels" ? knowledge::buildFromLabels(o.data)
-                                                   : imageKnowledge(o.data, o.model, o.sweep, {}, o.check, out / "sweep.csv");
+                                                   : imageKnowledge(o.data, o.model, o.sweep, {}, o.images, out / "sweep.csv");
   knowledge::writeKnowledge(set, out);
   size_t rooms = 0, relations = 0;
   for (const auto& s : set.scans) rooms += s.rooms.size(), relations += s.relations.size();
@@ -147,7 +139,8 @@ void knowledgeBuild(const KnowledgeBuildOptions& o) {
                             out / "adjacency.png");
   std::cout << "adjacency over " << adjacency.numScans << " train scans -> " << (out / "adjacency.json").string()
             << ", " << (out / "adjacency.png").string() << '\n';
-  const auto cfg = mapConfig(o.grid, o.cellM);
+  const knowledge::LocalityMapConfig& cfg = o.maps;
+  cfg.validate();
   const auto maps = knowledge::LocalityMapTable::build(o.data, cfg);
   maps.save(out / "locality_maps.bin");
   std::cout << "locality maps " << cfg.grid << "x" << cfg.grid << " at " << cfg.cellM << " m for " << maps.size()
@@ -170,7 +163,8 @@ void knowledgeAdjacency(const KnowledgeAdjacencyOptions& o) {
 }
 
 void knowledgeMap(const KnowledgeMapOptions& o) {
-  const auto cfg = mapConfig(o.grid, o.cellM);
+  const knowledge::LocalityMapConfig& cfg = o.map;
+  cfg.validate();
   const io::DatasetPaths paths = io::DatasetPaths::open(o.data);
   const io::ScanConnectivity conn = io::loadConnectivity(paths.connectivity(o.scan));
   int32_t index = -1;
@@ -214,22 +208,20 @@ void knowledgeMap(const KnowledgeMapOptions& o) {
 void knowledgeScore(const KnowledgeScoreOptions& o) {
   const Timer timer;
   const auto scans = splitScans(o.data, o.split);
-  const auto set = imageKnowledge(o.data, o.model, false, scans, o.check);
+  const auto set = imageKnowledge(o.data, o.model, false, scans, o.images);
   printScore("image-based builder on " + o.split + " (" + std::to_string(scans.size()) + " houses, " +
                  std::to_string(static_cast<int>(timer.seconds())) + " s)",
              knowledge::scoreKnowledgeSet(set, o.data));
   // What limits the room scores: how far apart the verified match counts of candidate pairs in
   // one room and in different rooms are.
-  knowledge::ImageBuilderConfig config;
-  config.geometricCheck = knowledge::parseGeometricCheck(o.check);
-  auto evidence = knowledge::collectMatchEvidence(o.data, scans, config);
+  auto evidence = knowledge::collectMatchEvidence(o.data, scans, o.images);
   auto quantiles = [](std::vector<int32_t>& v) {
     std::sort(v.begin(), v.end());
     auto at = [&](double q) { return v.empty() ? 0 : v[static_cast<size_t>(q * static_cast<double>(v.size() - 1))]; };
     return std::to_string(at(0.1)) + " / " + std::to_string(at(0.5)) + " / " + std::to_string(at(0.9));
   };
   std::printf("  verified matches of candidate pairs (10th / 50th / 90th percentile, %s check):\n",
-              o.check.c_str());
+              enumName(o.images.geometricCheck));
   std::printf("    same room   %6zu pairs   %s\n", evidence.sameRoom.size(), quantiles(evidence.sameRoom).c_str());
   std::printf("    other rooms %6zu pairs   %s\n", evidence.otherRoom.size(), quantiles(evidence.otherRoom).c_str());
 }
@@ -244,11 +236,9 @@ void registerKnowledgeCommands(CLI::App& app) {
   kbCmd->add_option("--data", kb->data, "dataset root")->required();
   kbCmd->add_option("--from", kb->from, "labels | images")->check(CLI::IsMember({"labels", "images"}));
   kbCmd->add_option("--model", kb->model, "room classifier for --from images (default ROOT/models/cnn.pt)");
-  kbCmd->add_option("--check", kb->check, "image builder's match verification: depth | homography")
-      ->check(CLI::IsMember({"depth", "homography"}));
+  addConfigFlags(kbCmd, kb->images);
   kbCmd->add_flag("--sweep", kb->sweep, "choose the image builder's thresholds by a sweep on the train houses");
-  kbCmd->add_option("--grid", kb->grid, "locality map cells per side (odd)")->check(CLI::Range(1, 63));
-  kbCmd->add_option("--cell", kb->cellM, "locality map cell side, metres")->check(CLI::Range(0.05, 10.0));
+  addConfigFlags(kbCmd, kb->maps);
   kbCmd->add_option("--out", kb->out, "output folder (default ROOT/knowledge)");
   kbCmd->callback([kb] { knowledgeBuild(*kb); });
   auto ka = std::make_shared<KnowledgeAdjacencyOptions>();
@@ -263,8 +253,7 @@ void registerKnowledgeCommands(CLI::App& app) {
   kmCmd->add_option("--scan", km->scan, "scan id")->required();
   kmCmd->add_option("--viewpoint", km->viewpoint, "viewpoint id")->required();
   kmCmd->add_option("--heading", km->headingRad, "heading, radians")->required();
-  kmCmd->add_option("--grid", km->grid, "cells per side (odd)")->check(CLI::Range(1, 63));
-  kmCmd->add_option("--cell", km->cellM, "cell side, metres")->check(CLI::Range(0.05, 10.0));
+  addConfigFlags(kmCmd, km->map);
   kmCmd->add_option("--out", km->out, "PNG file")->required();
   kmCmd->callback([km] { knowledgeMap(*km); });
   auto ks = std::make_shared<KnowledgeScoreOptions>();
@@ -272,8 +261,7 @@ void registerKnowledgeCommands(CLI::App& app) {
   ksCmd->add_option("--data", ks->data, "procedural dataset root")->required();
   ksCmd->add_option("--model", ks->model, "room classifier (default ROOT/models/cnn.pt)");
   ksCmd->add_option("--split", ks->split, "split whose houses are scored");
-  ksCmd->add_option("--check", ks->check, "match verification: depth | homography")
-      ->check(CLI::IsMember({"depth", "homography"}));
+  addConfigFlags(ksCmd, ks->images);
   ksCmd->callback([ks] { knowledgeScore(*ks); });
 }
 

@@ -1,6 +1,4 @@
 // `winnav world ...` and `winnav bench world`: the procedural world from the command line.
-#include <unistd.h>
-
 #include <CLI/CLI.hpp>
 #include <algorithm>
 #include <cstdio>
@@ -9,6 +7,7 @@
 #include <set>
 
 #include "Commands.h"
+#include "ConfigFlags.h"
 #include "winnav/bench/WorldBench.h"
 #include "winnav/core/Error.h"
 #include "winnav/core/Paths.h"
@@ -28,7 +27,7 @@ namespace {
 struct WorldRenderOptions {
   std::string data, scan, viewpoint, out;
   int32_t view = -1;  ///< -1: the whole panorama (3 rows of 12 views)
-  int32_t widthPx = 160, heightPx = 120;
+  world::RenderConfig render;
 };
 
 struct WorldPlanOptions {
@@ -74,31 +73,19 @@ double percent(double part, int64_t total) {
   return 100.0 * part / static_cast<double>(std::max<int64_t>(1, total));
 }
 
-void progressBar(const char* what, int32_t done, int32_t total) {
-  if (!isatty(fileno(stderr))) {  // a log file gets a line per quarter, not a redrawn bar
-    if (done == total || (4 * done / total) != (4 * (done - 1) / total)) {
-      std::fprintf(stderr, "%s: %d/%d\n", what, done, total);
-    }
-    return;
-  }
-  const int width = 30;
-  const int filled = total > 0 ? width * done / total : width;
-  std::fprintf(stderr, "\r%s [%s%s] %d/%d", what, std::string(static_cast<size_t>(filled), '#').c_str(),
-               std::string(static_cast<size_t>(width - filled), '.').c_str(), done, total);
-  if (done == total) std::fprintf(stderr, "\n");
-  std::fflush(stderr);
-}
-
 }  // namespace
 
 void worldGenerate(const WorldGenerateOptions& o) {
-  world::WorldConfig config = o.houses > 0 ? world::WorldConfig::forHouses(o.houses, o.seed)
-                                           : world::WorldConfig{};
-  config.seed = o.seed;
-  config.render = o.render;
+  world::WorldConfig config = o.world;
+  if (o.houses > 0) {
+    const world::WorldConfig split = world::WorldConfig::forHouses(o.houses, o.world.seed);
+    config.numTrain = split.numTrain;
+    config.numValUnseen = split.numValUnseen;
+    config.numTest = split.numTest;
+  }
   const Timer timer;
   const auto summary = world::generateWorld(o.out, config, [](int32_t done, int32_t total) {
-    progressBar("generating houses", done, total);
+    countProgress("generating houses", done, total);
   });
   std::cout << "world written to " << o.out << " in " << timer.seconds() << " s: "
             << summary.numHouses << " houses (" << config.numTrain << " train, "
@@ -116,10 +103,7 @@ namespace {
 void worldRender(const WorldRenderOptions& o) {
   const LoadedScan s = loadScan(o.data, o.scan);
   const auto& vp = s.connectivity.viewpoints[viewpointIndex(s, o.viewpoint)];
-  world::RenderConfig rc;
-  rc.widthPx = o.widthPx;
-  rc.heightPx = o.heightPx;
-  const world::Renderer renderer(s.house, rc);
+  const world::Renderer renderer(s.house, o.render);
   WINNAV_CHECK(o.view >= -1 && o.view < 36, "--view must be 0..35 (or left out for the panorama), got ", o.view);
   if (o.view >= 0) {
     world::ViewImage image;
@@ -245,8 +229,7 @@ void registerWorldCommands(CLI::App& app) {
   genCmd->add_option("--out", gen->out, "dataset root to write")->required();
   genCmd->add_option("--houses", gen->houses, "number of houses (default: 60 train / 10 val_unseen / 10 test)")
       ->check(CLI::Range(3, 999));
-  genCmd->add_option("--seed", gen->seed, "world seed")->check(CLI::NonNegativeNumber);
-  genCmd->add_flag("--render", gen->render, "also render every viewpoint's panorama to renders/");
+  addConfigFlags(genCmd, gen->world);
   genCmd->callback([gen] { worldGenerate(*gen); });
   auto ren = std::make_shared<WorldRenderOptions>();
   auto* renCmd = worldCmd->add_subcommand("render", "Render a viewpoint's panorama or one view to PNG");
@@ -255,8 +238,7 @@ void registerWorldCommands(CLI::App& app) {
   renCmd->add_option("--viewpoint", ren->viewpoint, "viewpoint id")->required();
   renCmd->add_option("--out", ren->out, "PNG file")->required();
   renCmd->add_option("--view", ren->view, "view index 0..35 (default: all 36 as a panorama)");
-  renCmd->add_option("--width", ren->widthPx, "pixels")->check(CLI::Range(8, 4096));
-  renCmd->add_option("--height", ren->heightPx, "pixels")->check(CLI::Range(6, 4096));
+  addConfigFlags(renCmd, ren->render);
   renCmd->callback([ren] { worldRender(*ren); });
   auto plan = std::make_shared<WorldPlanOptions>();
   auto* planCmd = worldCmd->add_subcommand("plan", "Draw the top-down plan of a house to PNG");

@@ -315,13 +315,7 @@ void spread(const std::array<HeadingObservation, kHeadingCount>& headings,
 
 }  // namespace
 
-void SemanticConfig::validate() const {
-  WINNAV_CHECK(std::isfinite(noise) && noise >= 0 && noise <= 1,
-               "semantic sensor config: field 'noise' must be in [0, 1], got ", noise);
-  WINNAV_CHECK(std::isfinite(maxDepthM) && maxDepthM > 0,
-               "semantic sensor config: field 'maxDepthM' must be a positive finite number, got ",
-               maxDepthM);
-}
+void SemanticConfig::validate() const { validateFields(*this, "semantic sensor config"); }
 
 int32_t semanticDim() { return kNumRoomTypes + kNumObjectCategories + kNumDepthValues; }
 

@@ -16,6 +16,7 @@
 #include "winnav/core/Rng.h"
 #include "winnav/core/ViewGrid.h"
 #include "winnav/graph/NavGraph.h"
+#include "winnav/io/ConfigJson.h"
 #include "winnav/io/DatasetPaths.h"
 #include "winnav/io/RoomLabels.h"
 #include "winnav/world/Camera.h"
@@ -268,72 +269,11 @@ std::vector<int32_t> matchPair(const PanoramaFeatures& fa, const PanoramaFeature
 }  // namespace
 
 void ImageBuilderConfig::validate() const {
-  WINNAV_CHECK(std::isfinite(sampleSpacingM) && sampleSpacingM >= 0,
-               "ImageBuilderConfig: sampleSpacingM must be >= 0, got ", sampleSpacingM);
-  WINNAV_CHECK(std::isfinite(minSeparationM) && minSeparationM >= 0,
-               "ImageBuilderConfig: minSeparationM must be >= 0, got ", minSeparationM);
-  WINNAV_CHECK(minMatchesSameRoom >= 1,
-               "ImageBuilderConfig: minMatchesSameRoom must be >= 1, got ", minMatchesSameRoom);
-  WINNAV_CHECK(ratio > 0 && ratio <= 1, "ImageBuilderConfig: ratio must be in (0, 1], got ", ratio);
-  WINNAV_CHECK(minInliers >= 4, "ImageBuilderConfig: minInliers must be >= 4, got ", minInliers);
-  WINNAV_CHECK(std::isfinite(ransacThresholdPx) && ransacThresholdPx > 0,
-               "ImageBuilderConfig: ransacThresholdPx must be > 0, got ", ransacThresholdPx);
-  WINNAV_CHECK(ransacIterations >= 1,
-               "ImageBuilderConfig: ransacIterations must be >= 1, got ", ransacIterations);
-  WINNAV_CHECK(std::isfinite(closeM) && closeM >= 0, "ImageBuilderConfig: closeM must be >= 0, got ",
-               closeM);
-  WINNAV_CHECK(maxMatchesOccluded >= 0,
-               "ImageBuilderConfig: maxMatchesOccluded must be >= 0, got ", maxMatchesOccluded);
-  WINNAV_CHECK(minMatchesNavigable >= 1,
-               "ImageBuilderConfig: minMatchesNavigable must be >= 1, got ", minMatchesNavigable);
-  WINNAV_CHECK(std::isfinite(maxPairM) && maxPairM > 0,
-               "ImageBuilderConfig: maxPairM must be > 0, got ", maxPairM);
-  WINNAV_CHECK(orbFeatures >= 10, "ImageBuilderConfig: orbFeatures must be >= 10, got ", orbFeatures);
-  WINNAV_CHECK(renderWidthPx >= 32 && renderWidthPx <= 4096 && renderHeightPx >= 32 &&
-                   renderHeightPx <= 4096,
-               "ImageBuilderConfig: render size must be in 32..4096, got ", renderWidthPx, "x",
-               renderHeightPx);
+  validateFields(*this, "ImageBuilderConfig");
   WINNAV_CHECK(threads >= 1, "ImageBuilderConfig: threads must be >= 1, got ", threads);
-  WINNAV_CHECK(std::isfinite(guideRadiusPx) && guideRadiusPx > 0 && guideRadiusPx <= 64,
-               "ImageBuilderConfig: guideRadiusPx must be in (0, 64], got ", guideRadiusPx);
-  WINNAV_CHECK(maxHammingDistance >= 0 && maxHammingDistance <= 256,
-               "ImageBuilderConfig: maxHammingDistance must be in 0..256, got ", maxHammingDistance);
-  WINNAV_CHECK(std::isfinite(depthTolerance) && depthTolerance >= 0,
-               "ImageBuilderConfig: depthTolerance must be >= 0, got ", depthTolerance);
 }
 
-std::string geometricCheckName(GeometricCheck c) {
-  return c == GeometricCheck::kDepth ? "depth" : "homography";
-}
-
-GeometricCheck parseGeometricCheck(const std::string& name) {
-  if (name == "depth") return GeometricCheck::kDepth;
-  if (name == "homography") return GeometricCheck::kHomography;
-  throw Error("geometric check must be depth or homography, got '" + name + "'");
-}
-
-io::Json ImageBuilderConfig::toJson() const {
-  return io::Json{{"sampleSpacingM", sampleSpacingM},
-                  {"minSeparationM", minSeparationM},
-                  {"minMatchesSameRoom", minMatchesSameRoom},
-                  {"ratio", ratio},
-                  {"minInliers", minInliers},
-                  {"ransacThresholdPx", ransacThresholdPx},
-                  {"ransacIterations", ransacIterations},
-                  {"closeM", closeM},
-                  {"maxMatchesOccluded", maxMatchesOccluded},
-                  {"minMatchesNavigable", minMatchesNavigable},
-                  {"maxPairM", maxPairM},
-                  {"memberEdges", memberEdges},
-                  {"matchMembers", matchMembers},
-                  {"orbFeatures", orbFeatures},
-                  {"renderWidthPx", renderWidthPx},
-                  {"renderHeightPx", renderHeightPx},
-                  {"geometricCheck", geometricCheckName(geometricCheck)},
-                  {"guideRadiusPx", guideRadiusPx},
-                  {"maxHammingDistance", maxHammingDistance},
-                  {"depthTolerance", depthTolerance}};
-}
+io::Json ImageBuilderConfig::toJson() const { return io::configToJson(*this); }
 
 std::vector<int32_t> sampleCandidates(const io::ScanConnectivity& graph, double sampleSpacingM,
                                       double minSeparationM) {

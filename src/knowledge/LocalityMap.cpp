@@ -10,12 +10,8 @@
 namespace winnav::knowledge {
 
 void LocalityMapConfig::validate() const {
-  WINNAV_CHECK(grid >= 1 && grid <= 63 && grid % 2 == 1, "locality map: grid must be odd and 1..63, got ",
-               grid);
-  WINNAV_CHECK(std::isfinite(cellM) && cellM > 0 && cellM <= 10, "locality map: cell size must be in (0, 10] m, got ",
-               cellM);
-  WINNAV_CHECK(std::isfinite(labelRadiusM) && labelRadiusM > 0, "locality map: label radius must be positive, got ",
-               labelRadiusM);
+  validateFields(*this, "locality map");
+  WINNAV_CHECK(grid % 2 == 1, "locality map: grid must be odd (the agent needs a centre cell), got ", grid);
 }
 
 int8_t cellOfRoomCode(const std::string& code) {

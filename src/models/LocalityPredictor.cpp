@@ -14,20 +14,8 @@ constexpr int64_t kHorizonViews = kHeadingCount;
 }  // namespace
 
 void LocalityPredictorOptions::validate() const {
-  WINNAV_CHECK(grid >= 1 && grid <= 63 && grid % 2 == 1,
-               "LocalityPredictorOptions: grid must be odd in 1..63, got ", grid);
-  WINNAV_CHECK(std::isfinite(cellM) && cellM > 0, "LocalityPredictorOptions: cellM must be > 0, got ",
-               cellM);
-  WINNAV_CHECK(featureDim >= 1, "LocalityPredictorOptions: featureDim must be >= 1, got ", featureDim);
-  WINNAV_CHECK(mapChannels >= 1, "LocalityPredictorOptions: mapChannels must be >= 1, got ", mapChannels);
-  WINNAV_CHECK(decoderDim >= 1, "LocalityPredictorOptions: decoderDim must be >= 1, got ", decoderDim);
-  WINNAV_CHECK(hiddenDim >= 1, "LocalityPredictorOptions: hiddenDim must be >= 1, got ", hiddenDim);
-  WINNAV_CHECK(actionDim >= 1, "LocalityPredictorOptions: actionDim must be >= 1, got ", actionDim);
-  WINNAV_CHECK(numClasses >= 2, "LocalityPredictorOptions: numClasses must be >= 2, got ", numClasses);
-  WINNAV_CHECK(sectorHalfWidthRad > 0 && sectorHalfWidthRad <= kPi,
-               "LocalityPredictorOptions: sectorHalfWidthRad must be in (0, pi], got ", sectorHalfWidthRad);
-  WINNAV_CHECK(dropout >= 0 && dropout < 1, "LocalityPredictorOptions: dropout must be in [0, 1), got ",
-               dropout);
+  validateFields(*this, "LocalityPredictorOptions");
+  WINNAV_CHECK(grid % 2 == 1, "LocalityPredictorOptions: grid must be odd in 1..63, got ", grid);
 }
 
 LocalityPredictorImpl::LocalityPredictorImpl(const LocalityPredictorOptions& options) : options_(options) {

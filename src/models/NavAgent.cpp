@@ -43,18 +43,8 @@ NavAgentOptions NavAgentOptions::paper(AgentKind kind, int64_t featureDim) {
 
 void NavAgentOptions::validate() const {
   text.validate();
-  WINNAV_CHECK(featureDim >= 1, "NavAgentOptions: featureDim must be >= 1, got ", featureDim);
-  WINNAV_CHECK(crossLayers >= 1, "NavAgentOptions: crossLayers must be >= 1, got ", crossLayers);
-  WINNAV_CHECK(maxSteps >= 1, "NavAgentOptions: maxSteps must be >= 1, got ", maxSteps);
-  WINNAV_CHECK(sceneGrid >= 1 && sceneGrid % 2 == 1, "NavAgentOptions: sceneGrid must be odd, got ", sceneGrid);
-  WINNAV_CHECK(sceneSpacingM > 0 && std::isfinite(sceneSpacingM), "NavAgentOptions: sceneSpacingM must be > 0, got ",
-               sceneSpacingM);
-  WINNAV_CHECK(mapClasses >= 2, "NavAgentOptions: mapClasses must be >= 2, got ", mapClasses);
-  WINNAV_CHECK(dropout >= 0 && dropout < 1, "NavAgentOptions: dropout must be in [0, 1), got ", dropout);
-  WINNAV_CHECK(featureDropout >= 0 && featureDropout < 1, "NavAgentOptions: featureDropout must be in [0, 1), got ",
-               featureDropout);
-  WINNAV_CHECK(roomPriorEps > 0 && roomPriorEps <= 1, "NavAgentOptions: roomPriorEps must be in (0, 1], got ",
-               roomPriorEps);
+  validateFields(*this, "NavAgentOptions");
+  WINNAV_CHECK(sceneGrid % 2 == 1, "NavAgentOptions: sceneGrid must be odd, got ", sceneGrid);
 }
 
 NavAgentImpl::NavAgentImpl(const NavAgentOptions& options) : options_(options) {

@@ -41,14 +41,9 @@ TextEncoderOptions TextEncoderOptions::small() {
 }
 
 void TextEncoderOptions::validate() const {
-  WINNAV_CHECK(vocabSize >= 1, "TextEncoderOptions: vocabSize must be >= 1, got ", vocabSize);
-  WINNAV_CHECK(hidden >= 1 && heads >= 1 && hidden % heads == 0,
-               "TextEncoderOptions: hidden must be a positive multiple of heads, got ", hidden, " and ", heads);
-  WINNAV_CHECK(layers >= 0, "TextEncoderOptions: layers must be >= 0, got ", layers);
-  WINNAV_CHECK(intermediate >= 1, "TextEncoderOptions: intermediate must be >= 1, got ", intermediate);
-  WINNAV_CHECK(maxPositions >= 2, "TextEncoderOptions: maxPositions must be >= 2, got ", maxPositions);
-  WINNAV_CHECK(typeVocab >= 1, "TextEncoderOptions: typeVocab must be >= 1, got ", typeVocab);
-  WINNAV_CHECK(dropout >= 0 && dropout < 1, "TextEncoderOptions: dropout must be in [0, 1), got ", dropout);
+  validateFields(*this, "TextEncoderOptions");
+  WINNAV_CHECK(hidden % heads == 0, "TextEncoderOptions: hidden must be a positive multiple of heads, got ", hidden,
+               " and ", heads);
 }
 
 torch::Tensor additiveKeyMask(const torch::Tensor& keyMask, torch::ScalarType dtype) {

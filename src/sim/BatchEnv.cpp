@@ -6,10 +6,7 @@
 
 namespace winnav::sim {
 
-void EnvConfig::validate() const {
-  WINNAV_CHECK(batchSize > 0, "env config: batchSize must be positive, got ", batchSize);
-  WINNAV_CHECK(maxActions > 0, "env config: maxActions must be positive, got ", maxActions);
-}
+void EnvConfig::validate() const { validateFields(*this, "env config"); }
 
 BatchEnv::BatchEnv(const graph::GraphSet& graphs, const CandidateTable& tables,
                    const EnvConfig& config)

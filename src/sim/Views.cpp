@@ -8,9 +8,7 @@
 namespace winnav::sim {
 
 void CameraConfig::validate() const {
-  WINNAV_CHECK(widthPx > 0 && heightPx > 0, "camera: width and height must be positive, got ",
-               widthPx, "x", heightPx);
-  WINNAV_CHECK(vfovRad > 0 && vfovRad < kPi, "camera: vfov must be in (0, π), got ", vfovRad);
+  validateFields(*this, "camera");
   // Views are 30° apart: with a half field of view under 15° a neighbour between two view
   // headings is seen by no view, so it could never be a candidate.
   WINNAV_CHECK(!restrictedNavigation || halfHfovRad() >= kViewIncrementRad / 2.0,

@@ -10,8 +10,8 @@
 namespace winnav::world {
 
 void GeneratorConfig::validate() const {
-  WINNAV_CHECK(minRooms >= 4 && maxRooms <= 40 && minRooms <= maxRooms,
-               "generator: need 4 <= minRooms <= maxRooms <= 40, got ", minRooms, "..", maxRooms);
+  validateFields(*this, "generator");
+  WINNAV_CHECK(minRooms <= maxRooms, "generator: minRooms must be <= maxRooms, got ", minRooms, "..", maxRooms);
 }
 
 std::string houseScanId(uint64_t seed, int32_t index) {

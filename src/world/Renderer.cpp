@@ -723,13 +723,7 @@ int32_t startRoom(const Scene& s, double x, double y, double z) {
 
 }  // namespace
 
-void RenderConfig::validate() const {
-  WINNAV_CHECK(widthPx >= 1 && widthPx <= 4096, "RenderConfig: widthPx must be 1..4096, got ",
-               widthPx);
-  WINNAV_CHECK(heightPx >= 1 && heightPx <= 4096, "RenderConfig: heightPx must be 1..4096, got ",
-               heightPx);
-  WINNAV_CHECK(threads >= 0, "RenderConfig: threads must be >= 0 (0 = default), got ", threads);
-}
+void RenderConfig::validate() const { validateFields(*this, "RenderConfig"); }
 
 Renderer::Renderer(const House& house, const RenderConfig& config) : config_(config) {
   config_.validate();

@@ -116,7 +116,10 @@ bool segmentClear(const House& house, int32_t floor, double ax, double ay, doubl
   return true;
 }
 
+void SceneConfig::validate() const { validateFields(*this, "scene"); }
+
 Scene buildScene(const House& house, const SceneConfig& config) {
+  config.validate();
   Scene scene;
   auto add = [&](double x, double y, const Room& room) {
     for (const SceneViewpoint& v : scene.viewpoints) {

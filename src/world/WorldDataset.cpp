@@ -31,16 +31,12 @@ WorldConfig WorldConfig::forHouses(int32_t numHouses, uint64_t seed) {
 }
 
 void WorldConfig::validate() const {
-  WINNAV_CHECK(numTrain >= 1 && numValUnseen >= 1 && numTest >= 1,
-               "world: every split needs at least one house");
-  WINNAV_CHECK(numTrain + numValUnseen + numTest <= 999, "world: at most 999 houses");
-  // Path ids are house·1000 + {0, 400, 500, 900} + k: the ranges must not overlap.
-  WINNAV_CHECK(r2rPathsPerHouse >= 1 && r2rPathsPerHouse <= 400 && valSeenPathsPerHouse >= 1 &&
-                   valSeenPathsPerHouse <= 100 && reveriePerHouse >= 1 && reveriePerHouse <= 400 &&
-                   reverieValSeenPerHouse >= 1 && reverieValSeenPerHouse <= 100,
-               "world: episodes per house: R2R and REVERIE 1..400, val_seen 1..100");
+  validateFields(*this, "world");
+  WINNAV_CHECK(int64_t{numTrain} + numValUnseen + numTest <= 999, "world: at most 999 houses, got ",
+               int64_t{numTrain} + numValUnseen + numTest);
   generator.validate();
   renderConfig.validate();
+  scene.validate();
 }
 
 std::string houseSplit(const WorldConfig& config, int32_t index) {

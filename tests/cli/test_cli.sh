@@ -81,6 +81,11 @@ check "baselines on the world" bash -c "'$W' baselines --data '$T/world' --json 
 check "sim inspect on the world" bash -c "'$W' sim inspect --data '$T/world' --scan $SCAN --viewpoint $VP --heading 0 --elevation 0 > /dev/null"
 check "world render unknown viewpoint" one_error_line "zzz" "$W" world render --data "$T/world" --scan "$SCAN" --viewpoint zzz --out "$T/x.png"
 check "world plan unknown path" one_error_line "no R2R path" "$W" world plan --data "$T/world" --scan "$SCAN" --path-id 987654 --out "$T/x.png"
+# Flags come from the configs' field lists: their ranges are checked before any work.
+check "world render width out of range" one_error_line "width" "$W" world render --data "$T/world" --scan "$SCAN" --viewpoint "$VP" --width 0 --out "$T/x.png"
+check "features train-cnn epochs out of range" one_error_line "epochs" "$W" features train-cnn --data "$T/world" --epochs 0 --out "$T/x.pt"
+check "knowledge build unknown check" one_error_line "sift" "$W" knowledge build --data "$T/world" --check sift
+check "help shows config defaults" bash -c "'$W' knowledge build --help | grep -q 'cell FLOAT:in (0, 10\]=0.5'"
 # Features: semantic sensor on the world, info, conversions, and bad files.
 check "features build semantic" bash -c "'$W' features build --data '$T/world' --kind semantic --noise 0.1 --seed 4 --out '$T/world/features/sem.hdf5' > /dev/null 2>&1"
 check "features info" bash -c "'$W' features info '$T/world/features/sem.hdf5' | grep -q 'shape     \[36, 74\]'"

@@ -284,9 +284,14 @@ TEST(ImageKnowledge, BadConfigThrows) {
   EXPECT_THROW(bad([](ImageBuilderConfig& c) { c.guideRadiusPx = 0; }).validate(), Error);
   EXPECT_THROW(bad([](ImageBuilderConfig& c) { c.maxHammingDistance = 300; }).validate(), Error);
   EXPECT_THROW(bad([](ImageBuilderConfig& c) { c.depthTolerance = -0.1; }).validate(), Error);
-  EXPECT_EQ(parseGeometricCheck("homography"), GeometricCheck::kHomography);
-  EXPECT_EQ(parseGeometricCheck(geometricCheckName(GeometricCheck::kDepth)), GeometricCheck::kDepth);
-  EXPECT_THROW(parseGeometricCheck("sift"), Error);
+  EXPECT_EQ(parseEnum<GeometricCheck>("homography", "--check", "check"), GeometricCheck::kHomography);
+  EXPECT_EQ(parseEnum<GeometricCheck>(enumName(GeometricCheck::kDepth), "--check", "check"), GeometricCheck::kDepth);
+  EXPECT_THROW(parseEnum<GeometricCheck>("sift", "--check", "check"), Error);
+  // The recorded parameters are the declared fields, the check by name.
+  const io::Json recorded = ImageBuilderConfig{}.toJson();
+  EXPECT_EQ(recorded.at("geometricCheck"), "depth");
+  EXPECT_EQ(recorded.size(), 20u);
+  EXPECT_FALSE(recorded.contains("threads"));
   const world::House h = twoRooms();
   const world::Scene scene = world::buildScene(h);
   EXPECT_THROW(buildSceneFromImages(h, scene.connectivity,

@@ -121,10 +121,10 @@ TEST(LocalityMap, LabelledGraphsUseTheNearestViewpointOnTheSameFloor) {
   cfg.cellM = 1.0;
   cfg.labelRadiusM = 0.8;
   const std::vector<LabelledPoint> pts = {
-      {0, 1.2, 1.5, roomTypeIndex("k")},   // near the cell ahead
-      {0, 0.9, 1.5, roomTypeIndex("d")},   // nearer to that cell centre (0, 1)
-      {1, 0, 4.5, roomTypeIndex("b")},     // right cell, but another floor
-      {0, 0, 1.6, roomTypeIndex("h")}};    // the agent's own cell
+      {0, 1.2, 1.5, cellOfRoomCode("k")},   // near the cell ahead
+      {0, 0.9, 1.5, cellOfRoomCode("d")},   // nearer to that cell centre (0, 1)
+      {1, 0, 4.5, cellOfRoomCode("b")},     // right cell, but another floor
+      {0, 0, 1.6, cellOfRoomCode("h")}};    // the agent's own cell
   const auto m = localityMapFromLabels(pts, 0, 0, 1.5, 0.0, cfg);
   EXPECT_EQ(m[0 * 3 + 1], roomTypeIndex("d"));
   EXPECT_EQ(m[1 * 3 + 1], roomTypeIndex("h"));

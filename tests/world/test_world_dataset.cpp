@@ -218,6 +218,30 @@ TEST(WorldStatisticsRealData, EmbeddedCalibrationMatchesTheData) {
   EXPECT_GT(asset.adjacency("b", "h"), asset.adjacency("k", "b"));  // bedrooms open onto hallways
 }
 
+// Every field of the world's configs is checked from its one declaration, and the message
+// names the config, the field, the range and the value.
+TEST(WorldConfigs, RejectedWithNamedField) {
+  WorldConfig w;
+  w.r2rPathsPerHouse = 401;
+  EXPECT_THAT(test::errorMessage([&] { w.validate(); }),
+              AllOf(HasSubstr("world: r2rPathsPerHouse must be in 1..400"), HasSubstr("got 401")));
+  w = WorldConfig{};
+  w.numTrain = 990;
+  EXPECT_THAT(test::errorMessage([&] { w.validate(); }), HasSubstr("at most 999 houses, got 1010"));
+  w = WorldConfig{};
+  w.generator.minRooms = 12;
+  w.generator.maxRooms = 8;
+  EXPECT_THAT(test::errorMessage([&] { w.validate(); }), HasSubstr("generator: minRooms must be <= maxRooms"));
+  w = WorldConfig{};
+  w.scene.spacingM = std::nan("");
+  EXPECT_THAT(test::errorMessage([&] { w.validate(); }), HasSubstr("scene: spacingM must be a finite number"));
+  w = WorldConfig{};
+  w.renderConfig.heightPx = 5000;
+  EXPECT_THAT(test::errorMessage([&] { w.validate(); }), HasSubstr("RenderConfig: heightPx must be in 1..4096"));
+  EXPECT_NO_THROW(WorldConfig{}.validate());
+  EXPECT_NO_THROW(WorldConfig::forHouses(4, 2).validate());
+}
+
 TEST(HouseFilesBad, RejectedWithNamedField) {
   const fs::path bad = test::dataDir() / "bad" / "houses";
   EXPECT_THAT(test::errorMessage([&] { readHouse(bad / "door_room_out_of_range.json"); }),

@@ -47,6 +47,7 @@
 #include <string>
 
 #include "winnav/core/Angles.h"
+#include "winnav/core/Fields.h"
 #include "winnav/core/RoomTypes.h"
 #include "winnav/features/FeatureStore.h"
 
@@ -70,6 +71,12 @@ struct SemanticConfig {
   double noise = 0;       ///< in [0, 1]; 0 = oracle (exactly deterministic, no draws)
   uint64_t seed = 0;      ///< noise stream (one Rng::forItem(seed, scanIndex) per scan)
   double maxDepthM = 10;  ///< sensor range, metres (> 0, finite)
+  template <typename Self, typename Visit>
+  static void fields(Self& c, Visit&& visit) {
+    visit(Field("noise", "semantic sensor noise (0 = oracle)").flag("--noise").in(0, 1), c.noise);
+    visit(Field("seed", "noise seed").flag("--seed"), c.seed);
+    visit(Field("maxDepthM", "sensor range, metres").above(0), c.maxDepthM);
+  }
   /// Throws Error naming the field and the bad value.
   void validate() const;
 };

@@ -32,6 +32,8 @@
 #include <utility>
 #include <vector>
 
+#include "winnav/core/EnumNames.h"
+#include "winnav/core/Fields.h"
 #include "winnav/io/Connectivity.h"
 #include "winnav/knowledge/Knowledge.h"
 #include "winnav/world/House.h"
@@ -53,9 +55,11 @@ enum class GeometricCheck {
   /// keypoints within guideRadiusPx of the projection (guided matching).
   kDepth,
 };
-std::string geometricCheckName(GeometricCheck c);
-/// "depth" or "homography"; throws Error naming the value otherwise.
-GeometricCheck parseGeometricCheck(const std::string& name);
+inline const NameTable<GeometricCheck, 2>& names(GeometricCheck) {
+  static constexpr NameTable<GeometricCheck, 2> kNames{
+      {{GeometricCheck::kDepth, "depth"}, {GeometricCheck::kHomography, "homography"}}};
+  return kNames;
+}
 
 /// Thresholds and sizes of the image-based builder; recorded in KnowledgeSet::parameters.
 /// Defaults of minSeparationM, ratio, minMatchesSameRoom, matchMembers, closeM and memberEdges
@@ -85,6 +89,39 @@ struct ImageBuilderConfig {
   double guideRadiusPx = 4.0;         ///< kDepth: search radius around the projection
   int32_t maxHammingDistance = 64;    ///< kDepth: largest descriptor distance of a match
   double depthTolerance = 0.1;        ///< kDepth: relative depth disagreement of a visible point
+  /// Every field but threads, which changes no result and is not recorded.
+  template <typename Self, typename Visit>
+  static void fields(Self& c, Visit&& visit) {
+    visit(Field("sampleSpacingM", "equidistant sampling of the graph's viewpoints, metres").atLeast(0),
+          c.sampleSpacingM);
+    visit(Field("minSeparationM", "candidates at least this far apart, metres").atLeast(0), c.minSeparationM);
+    visit(Field("minMatchesSameRoom", "verified matches that make two candidates one room").atLeast(1),
+          c.minMatchesSameRoom);
+    visit(Field("ratio", "Lowe ratio test").above(0).atMost(1), c.ratio);
+    visit(Field("minInliers", "homography inliers for a view pair to count").atLeast(4), c.minInliers);
+    visit(Field("ransacThresholdPx", "reprojection error of a homography inlier, pixels").above(0),
+          c.ransacThresholdPx);
+    visit(Field("ransacIterations", "RANSAC hypotheses per view pair").atLeast(1), c.ransacIterations);
+    visit(Field("closeM", "geodesic distance below which two rooms are neighbours, metres").atLeast(0), c.closeM);
+    visit(Field("maxMatchesOccluded", "close pairs with at most this many matches are occluded").atLeast(0),
+          c.maxMatchesOccluded);
+    visit(Field("minMatchesNavigable", "far pairs with at least this many matches are navigable").atLeast(1),
+          c.minMatchesNavigable);
+    visit(Field("maxPairM", "pairs further apart are never matched, metres").above(0), c.maxPairM);
+    visit(Field("memberEdges", "rooms whose members share a graph edge are connected"), c.memberEdges);
+    visit(Field("matchMembers", "compare a candidate with every member of the rooms found so far"),
+          c.matchMembers);
+    visit(Field("orbFeatures", "ORB keypoints per view").atLeast(10), c.orbFeatures);
+    visit(Field("renderWidthPx", "render width, pixels").in(32, 4096), c.renderWidthPx);
+    visit(Field("renderHeightPx", "render height, pixels").in(32, 4096), c.renderHeightPx);
+    visit(Field("geometricCheck", "match verification").flag("--check"), c.geometricCheck);
+    visit(Field("guideRadiusPx", "depth check: search radius around the projection, pixels").above(0).atMost(64),
+          c.guideRadiusPx);
+    visit(Field("maxHammingDistance", "depth check: largest descriptor distance of a match").in(0, 256),
+          c.maxHammingDistance);
+    visit(Field("depthTolerance", "depth check: relative depth disagreement of a visible point").atLeast(0),
+          c.depthTolerance);
+  }
   /// Throws Error naming the field for a value out of range.
   void validate() const;
   /// All fields as JSON (KnowledgeSet::parameters).

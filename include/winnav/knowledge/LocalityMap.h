@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "winnav/core/EgoGrid.h"
+#include "winnav/core/Fields.h"
 #include "winnav/core/RoomTypes.h"
 #include "winnav/world/House.h"
 
@@ -22,6 +23,14 @@ struct LocalityMapConfig {
   /// Labelled graphs (Matterport3D): a cell takes the label of the nearest viewpoint on the
   /// same floor (|dz| < 1.5 m) within this horizontal radius, else kCellUnknown.
   double labelRadiusM = 1.5;
+  template <typename Self, typename Visit>
+  static void fields(Self& c, Visit&& visit) {
+    visit(Field("grid", "locality map cells per side (odd)").flag("--grid").in(1, 63), c.grid);
+    visit(Field("cellM", "locality map cell side, metres").flag("--cell").above(0).atMost(10), c.cellM);
+    visit(Field("labelRadiusM", "labelled graphs: radius of a cell's nearest viewpoint, metres").above(0),
+          c.labelRadiusM);
+  }
+  /// Throws Error naming the field for a value out of range or an even grid.
   void validate() const;
   /// The cell geometry of this map.
   EgoGrid egoGrid() const { return EgoGrid{grid, cellM}; }

@@ -25,6 +25,9 @@
 #include <cstdint>
 #include <torch/torch.h>
 
+#include "winnav/core/Angles.h"
+#include "winnav/core/Fields.h"
+
 namespace winnav::models {
 
 struct LocalityPredictorOptions {
@@ -38,6 +41,20 @@ struct LocalityPredictorOptions {
   int64_t numClasses = 31;    ///< 30 room types + none
   double sectorHalfWidthRad = 0.5235987755982988;  ///< 30°: neighbouring views overlap
   double dropout = 0.1;
+  template <typename Self, typename Visit>
+  static void fields(Self& c, Visit&& visit) {
+    visit(Field("grid", "cells per side (odd)").in(1, 63), c.grid);
+    visit(Field("cellM", "cell side, metres").above(0), c.cellM);
+    visit(Field("featureDim", "view feature size").atLeast(1), c.featureDim);
+    visit(Field("mapChannels", "projected feature channels per cell").atLeast(1), c.mapChannels);
+    visit(Field("decoderDim", "size of the map code").atLeast(1), c.decoderDim);
+    visit(Field("hiddenDim", "LSTM state").atLeast(1), c.hiddenDim);
+    visit(Field("actionDim", "action embedding").atLeast(1), c.actionDim);
+    visit(Field("numClasses", "map classes").atLeast(2), c.numClasses);
+    visit(Field("sectorHalfWidthRad", "half width of a view's sector, radians").above(0).atMost(kPi),
+          c.sectorHalfWidthRad);
+    visit(Field("dropout", "dropout").inOpen(0, 1), c.dropout);
+  }
   /// Throws winnav::Error naming the field.
   void validate() const;
 };

@@ -56,6 +56,20 @@ struct NavAgentOptions {
   double dropout = 0.1;
   double featureDropout = 0.3;  ///< on the raw view features, training only
   double roomPriorEps = 0.1;    ///< WIN agents: floor of the multiplied map probability
+  /// The agent's own fields (text lists its own).
+  template <typename Self, typename Visit>
+  static void fields(Self& c, Visit&& visit) {
+    visit(Field("kind", "agent"), c.kind);
+    visit(Field("featureDim", "view feature size").atLeast(1), c.featureDim);
+    visit(Field("crossLayers", "cross-modal layers").atLeast(1), c.crossLayers);
+    visit(Field("maxSteps", "size of the step embedding").atLeast(1), c.maxSteps);
+    visit(Field("sceneGrid", "scene grid cells per side (odd)").atLeast(1), c.sceneGrid);
+    visit(Field("sceneSpacingM", "scene grid spacing, metres").above(0), c.sceneSpacingM);
+    visit(Field("mapClasses", "locality classes").atLeast(2), c.mapClasses);
+    visit(Field("dropout", "dropout").inOpen(0, 1), c.dropout);
+    visit(Field("featureDropout", "dropout on the raw view features").inOpen(0, 1), c.featureDropout);
+    visit(Field("roomPriorEps", "floor of the multiplied map probability").above(0).atMost(1), c.roomPriorEps);
+  }
   /// 128-d, 4 heads, 2 text + 2 cross-modal layers: trains on 2 CPU cores in minutes.
   static NavAgentOptions small(AgentKind kind, int64_t featureDim);
   /// 768-d, 12 heads, 9 text + 4 cross-modal layers (HAMT / TD-STP sizes).

@@ -8,6 +8,8 @@
 #include <filesystem>
 #include <torch/torch.h>
 
+#include "winnav/core/Fields.h"
+
 namespace winnav::models {
 
 struct TextEncoderOptions {
@@ -20,6 +22,18 @@ struct TextEncoderOptions {
   int64_t typeVocab = 2;
   double dropout = 0.1;
   double layerNormEps = 1e-12;
+  template <typename Self, typename Visit>
+  static void fields(Self& c, Visit&& visit) {
+    visit(Field("vocabSize", "word pieces").atLeast(1), c.vocabSize);
+    visit(Field("hidden", "hidden size (a multiple of heads)").atLeast(1), c.hidden);
+    visit(Field("layers", "transformer layers").atLeast(0), c.layers);
+    visit(Field("heads", "attention heads").atLeast(1), c.heads);
+    visit(Field("intermediate", "feed-forward size").atLeast(1), c.intermediate);
+    visit(Field("maxPositions", "longest instruction, tokens").atLeast(2), c.maxPositions);
+    visit(Field("typeVocab", "token types").atLeast(1), c.typeVocab);
+    visit(Field("dropout", "dropout").inOpen(0, 1), c.dropout);
+    visit(Field("layerNormEps", "layer norm epsilon").above(0), c.layerNormEps);
+  }
   /// 768-d, 12 heads, 9 layers (the paper's text stream).
   static TextEncoderOptions paper() { return {}; }
   /// Trains on 2 CPU cores in minutes: 128-d, 4 heads, 2 layers.

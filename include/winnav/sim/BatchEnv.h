@@ -6,6 +6,7 @@
 #include <cstdint>
 #include <vector>
 
+#include "winnav/core/Fields.h"
 #include "winnav/graph/GraphSet.h"
 #include "winnav/sim/CandidateTable.h"
 #include "winnav/sim/EpisodeSet.h"
@@ -19,6 +20,12 @@ struct EnvConfig {
   int32_t batchSize = 8;
   /// Decisions per episode before it ends without a stop (HAMT's max_action_len = 15).
   int32_t maxActions = 15;
+  template <typename Self, typename Visit>
+  static void fields(Self& c, Visit&& visit) {
+    visit(Field("batchSize", "episodes stepped together").atLeast(1), c.batchSize);
+    visit(Field("maxActions", "decisions per episode before it ends without a stop").atLeast(1), c.maxActions);
+  }
+  /// Throws Error naming the field for a value out of range.
   void validate() const;
 };
 

@@ -6,6 +6,7 @@
 #include <cstdint>
 
 #include "winnav/core/Angles.h"
+#include "winnav/core/Fields.h"
 #include "winnav/core/ViewGrid.h"
 #include "winnav/graph/NavGraph.h"
 
@@ -19,6 +20,14 @@ struct CameraConfig {
   /// Matterport3D "restricted navigation": only neighbours inside the horizontal field of view
   /// are navigable. Off: every neighbour, in every view.
   bool restrictedNavigation = true;
+  template <typename Self, typename Visit>
+  static void fields(Self& c, Visit&& visit) {
+    visit(Field("widthPx", "image width, pixels").atLeast(1), c.widthPx);
+    visit(Field("heightPx", "image height, pixels").atLeast(1), c.heightPx);
+    visit(Field("vfovRad", "vertical field of view, radians").above(0).below(kPi), c.vfovRad);
+    visit(Field("restrictedNavigation", "only neighbours inside the horizontal field of view are navigable"),
+          c.restrictedNavigation);
+  }
   /// Half of the horizontal field of view, VFOV·W/H/2 (40° for the default camera).
   double halfHfovRad() const { return vfovRad * widthPx / heightPx / 2.0; }
   /// Throws Error for a non-positive size, a vfov outside (0, π), or (restricted navigation)

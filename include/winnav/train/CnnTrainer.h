@@ -76,7 +76,7 @@ struct CnnTrainConfig {
   /// Every field once: its JSON name (the model sidecar's "train" object), help and range.
   template <typename Self, typename Visit>
   static void fields(Self& c, Visit&& visit) {
-    visit(Field("epochs", "epochs").in(1, 10000), c.epochs);
+    visit(Field("epochs", "epochs").flag("--epochs").in(1, 10000), c.epochs);
     visit(Field("batchSize", "views per batch").in(1, 65536), c.batchSize);
     visit(Field("lr", "AdamW peak learning rate").above(0).below(1), c.lr);
     visit(Field("weightDecay", "AdamW weight decay").atLeast(0), c.weightDecay);
@@ -85,7 +85,7 @@ struct CnnTrainConfig {
     visit(Field("viewsPerViewpoint", "horizon views per training viewpoint").in(1, 12), c.viewsPerViewpoint);
     visit(Field("maxTrainHouses", "use only the first N train houses (0: all)").atLeast(0), c.maxTrainHouses);
     visit(Field("flipAugment", "mirror half of each batch"), c.flipAugment);
-    visit(Field("seed", "seed"), c.seed);
+    visit(Field("seed", "seed").flag("--seed"), c.seed);
     visit(Field("threads", "LibTorch and rendering threads").in(1, 256), c.threads);
     visit(Field("width", "network width").atLeast(1), c.width);
     visit(Field("featureDim", "feature size").atLeast(1), c.featureDim);

@@ -12,6 +12,7 @@
 /// Furniture and objects are placed per room type with mpcat40 categories.
 #include <cstdint>
 
+#include "winnav/core/Fields.h"
 #include "winnav/world/Calibration.h"
 #include "winnav/world/House.h"
 
@@ -20,6 +21,12 @@ namespace winnav::world {
 struct GeneratorConfig {
   int32_t minRooms = 4;
   int32_t maxRooms = 20;
+  template <typename Self, typename Visit>
+  static void fields(Self& c, Visit&& visit) {
+    visit(Field("minRooms", "fewest rooms of a house").in(4, 40), c.minRooms);
+    visit(Field("maxRooms", "most rooms of a house").in(4, 40), c.maxRooms);
+  }
+  /// Throws Error naming the field for a count outside 4..40 or minRooms above maxRooms.
   void validate() const;
 };
 

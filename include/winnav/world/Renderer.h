@@ -31,6 +31,7 @@
 #include <memory>
 #include <vector>
 
+#include "winnav/core/Fields.h"
 #include "winnav/world/House.h"
 
 namespace winnav::world {
@@ -40,6 +41,12 @@ struct RenderConfig {
   int32_t widthPx = 160;   ///< image width, pixels (the camera is meant to be 4:3)
   int32_t heightPx = 120;  ///< image height, pixels
   int32_t threads = 0;     ///< worker threads of renderPanorama; 0 = defaultThreadCount()
+  template <typename Self, typename Visit>
+  static void fields(Self& c, Visit&& visit) {
+    visit(Field("widthPx", "image width, pixels").flag("--width").in(1, 4096), c.widthPx);
+    visit(Field("heightPx", "image height, pixels").flag("--height").in(1, 4096), c.heightPx);
+    visit(Field("threads", "rendering threads (0: default)").atLeast(0), c.threads);
+  }
   /// Throws Error for a size outside 1..4096 pixels or a negative thread count.
   void validate() const;
 };

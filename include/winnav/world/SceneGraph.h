@@ -8,6 +8,7 @@
 #include <string>
 #include <vector>
 
+#include "winnav/core/Fields.h"
 #include "winnav/io/Connectivity.h"
 #include "winnav/io/ReverieObjects.h"
 #include "winnav/world/House.h"
@@ -28,6 +29,18 @@ struct SceneConfig {
   double furnitureClearanceM = 0.3;
   double doorClearanceM = 0.15;    ///< a walk through a door keeps this far from its jambs
   double objectRangeM = 4.0;       ///< objects further away are not annotated (REVERIE: ~3 m)
+  template <typename Self, typename Visit>
+  static void fields(Self& c, Visit&& visit) {
+    visit(Field("spacingM", "grid spacing of viewpoints inside a room, metres").above(0), c.spacingM);
+    visit(Field("maxEdgeM", "longest unobstructed edge, metres").above(0), c.maxEdgeM);
+    visit(Field("furnitureClearanceM", "clearance of a walk from furniture, metres").atLeast(0),
+          c.furnitureClearanceM);
+    visit(Field("doorClearanceM", "clearance of a walk through a door from its jambs, metres").atLeast(0),
+          c.doorClearanceM);
+    visit(Field("objectRangeM", "objects further away are not annotated, metres").above(0), c.objectRangeM);
+  }
+  /// Throws Error naming the field for a value out of range.
+  void validate() const;
 };
 
 struct Scene {

@@ -29,6 +29,23 @@ struct WorldConfig {
   SceneConfig scene;
   int32_t threads = 0;                ///< houses generated in parallel (0: default)
 
+  /// The world's own fields (the nested configs list theirs). Path ids are
+  /// house·1000 + {0, 400, 500, 900} + k, hence the episode ranges.
+  template <typename Self, typename Visit>
+  static void fields(Self& c, Visit&& visit) {
+    visit(Field("seed", "world seed").flag("--seed"), c.seed);
+    visit(Field("numTrain", "houses of train and val_seen").atLeast(1), c.numTrain);
+    visit(Field("numValUnseen", "val_unseen houses").atLeast(1), c.numValUnseen);
+    visit(Field("numTest", "test houses").atLeast(1), c.numTest);
+    visit(Field("r2rPathsPerHouse", "R2R paths per house").in(1, 400), c.r2rPathsPerHouse);
+    visit(Field("valSeenPathsPerHouse", "extra val_seen paths per train house").in(1, 100), c.valSeenPathsPerHouse);
+    visit(Field("reveriePerHouse", "REVERIE items per house").in(1, 400), c.reveriePerHouse);
+    visit(Field("reverieValSeenPerHouse", "extra REVERIE val_seen items per train house").in(1, 100),
+          c.reverieValSeenPerHouse);
+    visit(Field("render", "also render every viewpoint's panorama to renders/").flag("--render"), c.render);
+    visit(Field("threads", "houses generated in parallel (0: default)").atLeast(0), c.threads);
+  }
+
   /// Splits `numHouses` like the default benchmark: 75 % train, the rest halved.
   static WorldConfig forHouses(int32_t numHouses, uint64_t seed);
   void validate() const;
