@@ -14,7 +14,7 @@ winnav_add_module(models SOURCES ${CMAKE_SOURCE_DIR}/src/models/ViewCnn.cpp
                   DEPS winnav_core ${TORCH_LIBRARIES})
 set(WINNAV_TRAIN_SOURCES
     # the view CNN and its room classifier
-    CnnTrainer.cpp RoomClassifier.cpp
+    CnnTrainer.cpp CnnViews.cpp RoomClassifier.cpp
     # the Locality Predictor: data, scoring, run folder, fit loop
     LocalityTrainConfig.cpp LocalityData.cpp LocalityScoring.cpp LocalityRun.cpp LocalityTrainer.cpp
     # the navigation agents: context, map source, step input, rollout, losses, evaluation, fit loop
