@@ -20,6 +20,8 @@ set(WINNAV_TRAIN_SOURCES
     # the navigation agents: context, map source, step input, rollout, losses, evaluation, fit loop
     AgentTrainConfig.cpp AgentContext.cpp EgoMaps.cpp StepInput.cpp Rollout.cpp AgentLosses.cpp AgentEval.cpp
     AgentTrainer.cpp
+    # data-parallel ranks over c10d / Gloo
+    Distributed.cpp GradientSync.cpp
     # shared by the three trainers
     RunFolder.cpp)
 list(TRANSFORM WINNAV_TRAIN_SOURCES PREPEND ${CMAKE_SOURCE_DIR}/src/train/)

@@ -1,7 +1,12 @@
 // `winnav train` and `winnav bench agent`: the navigation agents' training and their speed.
+#include <unistd.h>
+
 #include <CLI/CLI.hpp>
+#include <algorithm>
 #include <cstdio>
+#include <fstream>
 #include <iostream>
+#include <optional>
 
 #include "Commands.h"
 #include "ConfigFlags.h"
@@ -11,6 +16,7 @@
 #include "winnav/experiments/ResultsTable.h"
 #include "winnav/models/AgentKind.h"
 #include "winnav/train/AgentTrainer.h"
+#include "winnav/train/Distributed.h"
 
 namespace winnav::cli {
 namespace {
@@ -18,8 +24,27 @@ namespace {
 struct TrainOptions {
   std::string data, features, out;
   bool resume = false;
+  double maxMinutes = 0;
+  int32_t nproc = 1;
   train::AgentTrainConfig config;  ///< every other flag (ConfigFlags.h)
   bool iterationsGiven = false;
+};
+
+/// This process's arguments after the executable (/proc/self/cmdline), for the ranks that
+/// `--nproc` starts as children.
+std::vector<std::string> ownArguments() {
+  std::ifstream in("/proc/self/cmdline", std::ios::binary);
+  std::vector<std::string> args;
+  for (std::string a; std::getline(in, a, '\0');) args.push_back(a);
+  WINNAV_CHECK(!args.empty(), "--nproc: cannot read this process's arguments (/proc/self/cmdline)");
+  args.erase(args.begin());
+  return args;
+}
+
+struct BenchTrainOptions {
+  std::string data, features;
+  int32_t nproc = 1;
+  train::AgentTrainConfig config;
 };
 
 struct BenchAgentOptions {
@@ -34,7 +59,23 @@ void trainAgent(const TrainOptions& o) {
   c.features = resolveFeatures(o.data, o.features);
   WINNAV_CHECK(o.resume || !c.features.empty(), "--features is required (a file or a NAME in ROOT/features/)");
   if (o.resume && !o.iterationsGiven) c.iterations = 1;  // keep the run's own count
-  const train::AgentTrainReport r = train::trainAgent(o.data, o.out, c, o.resume, logLine);
+  train::TrainSession session;
+  session.resume = o.resume;
+  session.maxMinutes = o.maxMinutes;
+  session.ranks = train::rankFromEnvironment();  // a rank started by torchrun or by --nproc
+  std::optional<train::LocalRanks> children;
+  if (!session.ranks.distributed() && o.nproc > 1) {
+    children.emplace("/proc/self/exe", ownArguments(), o.nproc, o.out);
+    session.ranks = children->spec();
+  }
+  const train::AgentTrainReport r = train::trainAgent(o.data, o.out, c, session, logLine);
+  if (children) children->wait();
+  if (session.ranks.rank > 0) return;  // rank 0 reports
+  if (!r.finished) {
+    std::printf("stopped at iteration %d of %d (%.0f s); continue with: winnav train --data %s --out %s --resume\n",
+                r.lastIteration, r.config.iterations, r.seconds, o.data.c_str(), o.out.c_str());
+    return;
+  }
   std::printf("best model: %s/best.pt (iteration %d, %.0f s)\n", o.out.c_str(), r.bestIteration, r.seconds);
   const bool otherMap = models::usesLocality(r.config.agent) && r.config.map != train::MapSource::kPredicted;
   experiments::ResultRow row{
@@ -43,6 +84,52 @@ void trainAgent(const TrainOptions& o) {
   row.add(r.valSeen);
   row.add(r.valUnseen);
   std::cout << experiments::resultsTable({row}, {"val_seen", "val_unseen"}).text();
+}
+
+/// Real training iterations on a dataset root, timed by phase (core/PhaseClock.h).
+void benchTrain(const BenchTrainOptions& o, bool iterationsGiven) {
+  train::AgentTrainConfig c = o.config;
+  c.features = resolveFeatures(o.data, o.features);
+  WINNAV_CHECK(!c.features.empty(), "--features is required (a file or a NAME in ROOT/features/)");
+  if (!iterationsGiven) c.iterations = 20;
+  c.validateEvery = c.iterations;                  // one validation, at the end, not timed
+  if (c.maxEvalEpisodes == 0) c.maxEvalEpisodes = 8;
+  train::TrainSession session;
+  session.profile = true;
+  session.ranks = train::rankFromEnvironment();
+  const std::filesystem::path run =
+      std::filesystem::temp_directory_path() / ("winnav_bench_train_" + std::to_string(getpid()));
+  std::optional<train::LocalRanks> children;
+  if (!session.ranks.distributed() && o.nproc > 1) {
+    children.emplace("/proc/self/exe", ownArguments(), o.nproc, run);
+    session.ranks = children->spec();
+  }
+  const train::AgentTrainReport r = train::trainAgent(o.data, run, c, session);
+  if (children) children->wait();
+  if (session.ranks.rank > 0) return;
+  std::error_code ec;
+  std::filesystem::remove_all(run, ec);
+  const double perIteration = r.iterationSeconds / std::max(1, r.iterationsRun);
+  const double episodes = static_cast<double>(c.batchSize) * session.ranks.worldSize;
+  std::printf("%s, %s profile, %s, batch %d x %d rank(s), %d thread(s) each: %.1f episodes/s (%d iterations, "
+              "%.1f s; rank 0's phases)\n",
+              models::agentKindName(c.agent), enumName(c.profile),
+              c.rlWeight > 0 ? "teacher forcing + sampled pass" : "teacher forcing", c.batchSize,
+              session.ranks.worldSize, c.threads, episodes / perIteration, r.iterationsRun, r.iterationSeconds);
+  std::vector<std::vector<std::string>> rows;
+  double timed = 0;
+  auto row = [&](const std::string& name, double seconds) {
+    char ms[32], share[32];
+    std::snprintf(ms, sizeof ms, "%.1f", 1000 * seconds / std::max(1, r.iterationsRun));
+    std::snprintf(share, sizeof share, "%.1f", 100 * seconds / std::max(1e-12, r.iterationSeconds));
+    rows.push_back({name, ms, share});
+  };
+  for (const auto& [name, seconds] : r.phases) {
+    row(name, seconds);
+    timed += seconds;
+  }
+  row("other (batch choice, log, ...)", std::max(0.0, r.iterationSeconds - timed));
+  printTable({"phase", "ms / iteration", "%"}, rows);
 }
 
 void benchAgent(const BenchAgentOptions& o) {
@@ -63,6 +150,15 @@ void registerAgentCommands(CLI::App& app) {
   addConfigFlags(trainCmd, tr->config);
   trainCmd->add_option("--out", tr->out, "run folder")->required();
   trainCmd->add_flag("--resume", tr->resume, "continue the run in --out from its last checkpoint");
+  trainCmd->add_option("--max-minutes", tr->maxMinutes,
+                       "end at a checkpoint after this many minutes (0: no limit); --resume continues exactly")
+      ->check(CLI::NonNegativeNumber)
+      ->capture_default_str();
+  trainCmd->add_option("--nproc", tr->nproc,
+                       "data-parallel ranks on this machine (c10d/Gloo), each of --batch instructions and --threads "
+                       "threads; across machines set RANK, WORLD_SIZE, MASTER_ADDR, MASTER_PORT as torchrun does")
+      ->check(CLI::Range(1, 64))
+      ->capture_default_str();
   trainCmd->callback([tr, trainCmd] {
     tr->iterationsGiven = trainCmd->count("--iterations") > 0;
     trainAgent(*tr);
@@ -70,6 +166,15 @@ void registerAgentCommands(CLI::App& app) {
 }
 
 void registerAgentBench(CLI::App& bench) {
+  auto bt = std::make_shared<BenchTrainOptions>();
+  auto* btCmd = bench.add_subcommand(
+      "train", "Real training iterations on a dataset root, timed by phase (default 20 iterations)");
+  btCmd->add_option("--data", bt->data, "dataset root")->required();
+  btCmd->add_option("--features", bt->features, "feature file, or NAME for ROOT/features/NAME.hdf5")->required();
+  addConfigFlags(btCmd, bt->config);
+  btCmd->add_option("--nproc", bt->nproc, "data-parallel ranks on this machine")->check(CLI::Range(1, 64));
+  btCmd->callback([bt, btCmd] { benchTrain(*bt, btCmd->count("--iterations") > 0); });
+
   auto o = std::make_shared<BenchAgentOptions>();
   auto* cmd = bench.add_subcommand("agent", "Agent step latency (batch 1) and training episodes/s (batch 8)");
   cmd->add_option("--profile", o->profile, "small | paper")->check(CLI::IsMember({"small", "paper"}));

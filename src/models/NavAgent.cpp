@@ -1,9 +1,11 @@
 #include "winnav/models/NavAgent.h"
 
 #include <cmath>
+#include <optional>
 
 #include "winnav/core/EgoGrid.h"
 #include "winnav/core/Error.h"
+#include "winnav/core/PhaseClock.h"
 
 namespace winnav::models {
 
@@ -107,6 +109,7 @@ torch::Tensor NavAgentImpl::encodePosition(const torch::Tensor& pos) {
 }
 
 NavState NavAgentImpl::start(const torch::Tensor& ids, const torch::Tensor& mask) {
+  const phases::PhaseScope phase("model: text encoder");
   NavState s;
   s.text = text_->forward(ids, mask);
   s.textMask = mask;
@@ -123,6 +126,7 @@ NavState NavAgentImpl::start(const torch::Tensor& ids, const torch::Tensor& mask
 }
 
 torch::Tensor NavAgentImpl::embedObservation(const NavStepInput& in) {
+  const phases::PhaseScope phase("model: observation tokens");
   torch::Tensor x = featNorm_(featProj_(featDrop_(in.obsFeat))) + angleNorm_(angleProj_(in.obsAngle)) +
                     navType_(in.obsType) + encodePosition(in.obsPos);
   if (options_.kind == AgentKind::kWinStp) x = x + viewRoomProj_->forward(in.viewRoom);
@@ -130,6 +134,7 @@ torch::Tensor NavAgentImpl::embedObservation(const NavStepInput& in) {
 }
 
 NavStepOutput NavAgentImpl::step(const NavStepInput& in, NavState& state) {
+  const phases::PhaseScope phase("model: heads, masks, glue");
   const int64_t b = state.text.size(0);
   WINNAV_CHECK(in.obsFeat.defined() && in.obsFeat.dim() == 3, "NavAgent: input 'obsFeat' must be [B, O, D]");
   const int64_t o = in.obsFeat.size(1);
@@ -148,7 +153,10 @@ NavStepOutput NavAgentImpl::step(const NavStepInput& in, NavState& state) {
     const torch::Tensor selfMask = additiveKeyMask(keyMask, visual.scalar_type()).expand({b, o + 1, o + 1});
     torch::Tensor t = state.text, v = visual;
     // Recurrent VLN-BERT: the instruction is keys and values only; the state token carries it.
-    for (auto& layer : layers_) std::tie(t, v) = layer->forward(t, state.textMask, v, keyMask, selfMask, false);
+    {
+      const phases::PhaseScope layers("model: cross-modal layers");
+      for (auto& layer : layers_) std::tie(t, v) = layer->forward(t, state.textMask, v, keyMask, selfMask, false);
+    }
     const torch::Tensor stateOut = v.select(1, 0);
     const torch::Tensor obsOut = v.narrow(1, 1, o);
     torch::Tensor logits = actionHead_->forward(obsOut * stateOut.unsqueeze(1)).squeeze(-1);
@@ -173,6 +181,7 @@ NavStepOutput NavAgentImpl::step(const NavStepInput& in, NavState& state) {
   checkShape(in.histValid, {b, n}, "histValid");
   checkShape(in.histAdjacency, {b, n, n}, "histAdjacency");
   checkShape(in.histAction, {b, n}, "histAction");
+  std::optional<phases::PhaseScope> tokens(std::in_place, "model: history and scene tokens");
   const torch::Tensor token =
       drop_(tokNorm_(featNorm_(featProj_(featDrop_(in.histFeat))) + angleNorm_(angleProj_(in.histAngle)) +
                      stepEmb_(in.step.clamp_max(options_.maxSteps - 1)) + encodePosition(in.histPos) +
@@ -192,8 +201,12 @@ NavStepOutput NavAgentImpl::step(const NavStepInput& in, NavState& state) {
                   torch::ones({b, g2}, in.obsMask.options())},
                  1);
   const torch::Tensor selfMask = historyConnectivityMask(keyMask, in.histAdjacency, 1);
+  tokens.reset();
   torch::Tensor t = state.text, v = visual;
-  for (auto& layer : layers_) std::tie(t, v) = layer->forward(t, state.textMask, v, keyMask, selfMask);
+  {
+    const phases::PhaseScope layers("model: cross-modal layers");
+    for (auto& layer : layers_) std::tie(t, v) = layer->forward(t, state.textMask, v, keyMask, selfMask);
+  }
   WINNAV_ASSERT(v.size(1) == 1 + n + o + g2);
   const torch::Tensor textCls = t.select(1, 0).unsqueeze(1);
   const torch::Tensor histOut = v.narrow(1, 1, n), obsOut = v.narrow(1, 1 + n, o), sceneOut = v.narrow(1, 1 + n + o, g2);

@@ -3,14 +3,19 @@
 #include <torch/torch.h>
 
 #include <algorithm>
+#include <chrono>
+#include <cmath>
 #include <cstdio>
+#include <memory>
 #include <numeric>
 
 #include "AgentContext.h"
 #include "AgentEval.h"
+#include "GradientSync.h"
 #include "Rollout.h"
 #include "RunFolder.h"
 #include "winnav/train/Threads.h"
+#include "winnav/core/PhaseClock.h"
 #include "winnav/core/ProgressBar.h"
 #include "winnav/core/Rng.h"
 #include "winnav/core/Timer.h"
@@ -22,11 +27,14 @@ namespace {
 
 const char* const kSelectionRule = "best val_unseen SPL over validations (ties: the earlier)";
 
-// Iteration i takes the next batchSize instructions of a per-epoch seeded permutation.
-std::vector<size_t> batchFor(int32_t iteration, const AgentTrainConfig& config, size_t numTrain) {
+// Iteration i takes the next `perIteration` instructions of a per-epoch seeded permutation; rank
+// r of `ranks` gets the r-th slice of batchSize.
+std::vector<size_t> batchFor(int32_t iteration, const AgentTrainConfig& config, size_t numTrain, const RankSpec& ranks) {
+  const size_t perRank = static_cast<size_t>(config.batchSize);
+  const size_t perIteration = perRank * static_cast<size_t>(ranks.worldSize);
   std::vector<size_t> out;
-  const size_t first = static_cast<size_t>(iteration - 1) * static_cast<size_t>(config.batchSize);
-  for (size_t k = first; k < first + static_cast<size_t>(config.batchSize); ++k) {
+  const size_t first = static_cast<size_t>(iteration - 1) * perIteration + static_cast<size_t>(ranks.rank) * perRank;
+  for (size_t k = first; k < first + perRank; ++k) {
     const size_t epoch = k / numTrain;
     std::vector<size_t> order(numTrain);
     std::iota(order.begin(), order.end(), 0);
@@ -37,6 +45,16 @@ std::vector<size_t> batchFor(int32_t iteration, const AgentTrainConfig& config, 
   return out;
 }
 
+// The RNG stream of (iteration, rank): rank 0's is the single process's.
+uint64_t streamOf(int32_t iteration, const RankSpec& ranks) {
+  return static_cast<uint64_t>(iteration) + (static_cast<uint64_t>(ranks.rank) << 32);
+}
+
+// How long ranks wait for each other to start, and in an iteration (rank 0 validates while the
+// others wait).
+constexpr std::chrono::minutes kJoinTimeout{5};
+constexpr std::chrono::hours kStepTimeout{3};
+
 // Where a run starts: iteration 1, or after the checkpoint of a resumed run.
 struct StartPoint {
   AgentTrainConfig config;
@@ -44,7 +62,7 @@ struct StartPoint {
   double bestSpl = -1;
 };
 
-StartPoint startPoint(const detail::RunFolder& run, const AgentTrainConfig& requested, bool resume) {
+StartPoint startPoint(const detail::RunFolder& run, const AgentTrainConfig& requested, bool resume, bool lead) {
   StartPoint s{requested};
   if (!resume) return s;
   detail::AgentRunConfig storedRun = detail::readAgentRunConfig(run.dir());
@@ -57,7 +75,7 @@ StartPoint startPoint(const detail::RunFolder& run, const AgentTrainConfig& requ
   s.bestSpl = io::asFiniteNumber(io::requireField(last, "best_spl", where), where.field("best_spl"));
   s.bestIteration =
       static_cast<int32_t>(io::asInt(io::requireField(last, "best_iteration", where), where.field("best_iteration")));
-  if (s.config.iterations > stored.iterations) {  // an extended run: its record says how long it now trains
+  if (lead && s.config.iterations > stored.iterations) {  // an extended run: its record says how long it now trains
     storedRun.json["train"]["iterations"] = s.config.iterations;
     run.rewriteConfig(storedRun.json);
   }
@@ -67,74 +85,146 @@ StartPoint startPoint(const detail::RunFolder& run, const AgentTrainConfig& requ
 }  // namespace
 
 AgentTrainReport trainAgent(const fs::path& root, const fs::path& runDir, const AgentTrainConfig& requested,
-                            bool resume, const AgentProgressFn& progress) {
+                            const TrainSession& session, const AgentProgressFn& progress) {
   const Timer total;
+  WINNAV_CHECK(std::isfinite(session.maxMinutes) && session.maxMinutes >= 0,
+               "train: --max-minutes must be >= 0, got ", session.maxMinutes);
+  const RankSpec& ranks = session.ranks;
+  const bool lead = ranks.rank == 0;  // validates, logs and writes the run folder
+  const AgentProgressFn say = lead ? progress : AgentProgressFn{};
   const detail::RunFolder run(runDir);
-  StartPoint start = startPoint(run, requested, resume);
+  StartPoint start = startPoint(run, requested, session.resume, lead);
   const AgentTrainConfig& config = start.config;
   setTorchThreads(config.threads);
-  const detail::AgentContext c = detail::loadAgentContext(root, config, progress);
+  const detail::AgentContext c = detail::loadAgentContext(root, config, say);
   const detail::AgentSplit train = detail::loadAgentSplit(c, "train", config.maxTrainEpisodes);
   const detail::AgentSplit valSeen = detail::loadAgentSplit(c, "val_seen", config.maxEvalEpisodes);
   const detail::AgentSplit valUnseen = detail::loadAgentSplit(c, "val_unseen", config.maxEvalEpisodes);
+  std::unique_ptr<detail::GradientSync> sync;
+  if (ranks.distributed()) sync = std::make_unique<detail::GradientSync>(ranks, kJoinTimeout, kStepTimeout);
 
-  fs::create_directories(runDir);
-  torch::manual_seed(config.seed);  // initial weights (a resume overwrites them)
+  if (lead) fs::create_directories(runDir);
+  torch::manual_seed(config.seed);  // initial weights, the same on every rank (a resume overwrites them)
   models::NavAgent net(detail::agentOptions(c));
   if (!config.textWeights.empty()) net->textEncoder()->loadNamedWeights(config.textWeights);
   net->to(c.device);
   torch::optim::AdamW optimizer(net->parameters(), torch::optim::AdamWOptions(config.lr).weight_decay(config.weightDecay));
-  if (resume) {
+  if (session.resume) {
     run.loadLast(net, optimizer);
-  } else {
+  } else if (lead) {
     run.start(io::Json{{"train", config.toJson()},
                        {"data", fs::absolute(root).string()},
                        {"feature_dim", c.store->dim()},
                        {"selection", kSelectionRule}});
   }
+  const std::vector<torch::Tensor> parameters = net->parameters();
   int64_t params = 0;
-  for (const auto& p : net->parameters()) params += p.numel();
+  for (const auto& p : parameters) params += p.numel();
   const bool sampled = config.rlWeight > 0 || config.ilWeight == 0;
-  if (progress) {
+  if (say) {
     const std::string kind = models::agentKindName(config.agent);
-    progress("agent " + kind + (models::usesLocality(config.agent) ? std::string(" (map ") + enumName(config.map) + ")" : "") +
-             ", profile " + enumName(config.profile) + ": " + std::to_string(params) + " parameters; " +
-             std::to_string(train.task.episodes.size()) + " train / " + std::to_string(valSeen.task.episodes.size()) +
-             " val_seen / " + std::to_string(valUnseen.task.episodes.size()) + " val_unseen instructions");
+    say("agent " + kind + (models::usesLocality(config.agent) ? std::string(" (map ") + enumName(config.map) + ")" : "") +
+        ", profile " + enumName(config.profile) + ": " + std::to_string(params) + " parameters; " +
+        std::to_string(train.task.episodes.size()) + " train / " + std::to_string(valSeen.task.episodes.size()) +
+        " val_seen / " + std::to_string(valUnseen.task.episodes.size()) + " val_unseen instructions" +
+        (ranks.distributed() ? "; " + std::to_string(ranks.worldSize) + " ranks of " +
+                                   std::to_string(config.batchSize) + " instructions each"
+                             : ""));
   }
+  AgentTrainReport report;
+  report.config = config;
+  report.lastIteration = start.firstIteration - 1;
+  auto checkpoint = [&](int32_t it) {
+    run.saveLast(net, optimizer,
+                 io::Json{{"iteration", it},
+                          {"best_spl", start.bestSpl},
+                          {"best_iteration", start.bestIteration},
+                          {"rng", {{"seed", config.seed}, {"next_iteration", it + 1}}}});
+  };
+  const double episodesPerIteration = static_cast<double>(config.batchSize) * ranks.worldSize;
   double lossSum = 0, successSum = 0;
   int32_t window = 0;
   Timer windowTime;
+  if (session.profile) phases::take();  // a clean table
   for (int32_t it = start.firstIteration; it <= config.iterations; ++it) {
-    torch::manual_seed(config.seed * 1000003ull + static_cast<uint64_t>(it));
-    const std::vector<size_t> batch = batchFor(it, config, train.task.episodes.size());
+    const Timer iterationTime;
+    phases::enable(session.profile);
+    torch::manual_seed(config.seed * 1000003ull + streamOf(it, ranks));
+    const std::vector<size_t> batch = batchFor(it, config, train.task.episodes.size(), ranks);
     net->train();
     const double lrNow = config.warmup > 0 ? config.lr * std::min(1.0, static_cast<double>(it) / config.warmup) : config.lr;
     for (auto& group : optimizer.param_groups()) static_cast<torch::optim::AdamWOptions&>(group.options()).lr(lrNow);
-    optimizer.zero_grad();
-    double loss = 0, success = 0;
+    {
+      const phases::PhaseScope phase("optimizer (zero, clip, AdamW)");
+      optimizer.zero_grad();
+    }
+    // This rank's loss terms: total, IL, RL, target, history teacher, sampled-pass success.
+    std::vector<double> terms(6, 0.0);
     if (config.ilWeight > 0) {
       detail::Rollout r(c, net, train, batch, detail::RolloutMode::kTeacher,
-                        Rng::forItem(config.seed + 1, static_cast<uint64_t>(it)).engine()());
+                        Rng::forItem(config.seed + 1, streamOf(it, ranks)).engine()());
       detail::RolloutResult res = r.run();
-      res.loss.backward();
-      loss += res.loss.item<double>();
+      {
+        const phases::PhaseScope phase("backward");
+        res.loss.backward();
+      }
+      terms[0] += res.loss.item<double>();
+      terms[1] += res.ilLoss;
+      terms[3] += res.targetLoss;
     }
     if (sampled) {
       detail::Rollout r(c, net, train, batch, detail::RolloutMode::kSample,
-                        Rng::forItem(config.seed + 2, static_cast<uint64_t>(it)).engine()());
+                        Rng::forItem(config.seed + 2, streamOf(it, ranks)).engine()());
       detail::RolloutResult res = r.run();
-      res.loss.backward();
-      loss += res.loss.item<double>();
-      success = res.success;
+      {
+        const phases::PhaseScope phase("backward");
+        res.loss.backward();
+      }
+      terms[0] += res.loss.item<double>();
+      terms[2] += res.rlLoss;
+      terms[3] += res.targetLoss;
+      terms[4] += res.historyLoss;
+      terms[5] = res.success;
     }
-    torch::nn::utils::clip_grad_norm_(net->parameters(), config.gradClip);
-    optimizer.step();
-    lossSum += loss;
-    successSum += success;
+    // Rank 0 decides when time is up; the decision travels with the gradients.
+    bool stop = lead && session.maxMinutes > 0 && it < config.iterations && total.seconds() >= 60 * session.maxMinutes;
+    if (sync) {
+      std::vector<double> shared = terms;
+      shared.push_back(stop ? 1.0 : 0.0);
+      {
+        const phases::PhaseScope phase("gradient all-reduce");
+        shared = sync->averageGradients(parameters, shared);
+      }
+      for (size_t k = 0; k < terms.size(); ++k) terms[k] = shared[k] / ranks.worldSize;
+      stop = shared.back() > 0;
+    }
+    {
+      const phases::PhaseScope phase("optimizer (zero, clip, AdamW)");
+      torch::nn::utils::clip_grad_norm_(parameters, config.gradClip);
+      optimizer.step();
+    }
+    phases::enable(false);
+    report.iterationSeconds += iterationTime.seconds();
+    ++report.iterationsRun;
+    report.lastIteration = it;
+    lossSum += terms[0];
+    successSum += terms[5];
     ++window;
+    if (lead) {
+      io::Json scalars{{"loss", terms[0]},
+                       {"il", terms[1]},
+                       {"target", terms[3]},
+                       {"episodes_per_s", episodesPerIteration / std::max(1e-9, iterationTime.seconds())},
+                       {"lr", lrNow}};
+      if (sampled) {
+        scalars["rl"] = terms[2];
+        scalars["history"] = terms[4];
+        scalars["train_sr"] = 100 * terms[5];
+      }
+      run.appendLog(io::Json{{"iteration", it}, {"train", scalars}});
+    }
     const int32_t tick = std::max(1, config.validateEvery / 5);
-    if (progress && (it % tick == 0 || it == config.iterations)) {
+    if (say && (it % tick == 0 || it == config.iterations)) {
       char buf[200];
       std::snprintf(buf, sizeof buf, "%s iter %d/%d  loss %.3f  train SR %s  %.2f it/s",
                     progressBar(static_cast<double>(it) / config.iterations).c_str(), it, config.iterations,
@@ -142,9 +232,10 @@ AgentTrainReport trainAgent(const fs::path& root, const fs::path& runDir, const 
                     sampled ? (std::to_string(static_cast<int>(100 * successSum / window)) + "%").c_str()
                             : "(teacher forcing only)",
                     window / std::max(1e-9, windowTime.seconds()));
-      progress(buf);
+      say(buf);
     }
-    if (it % config.validateEvery == 0 || it == config.iterations) {
+    const bool validate = it % config.validateEvery == 0 || it == config.iterations;
+    if (validate && lead) {
       const AgentScores seen = detail::scoreSplit(c, net, valSeen);
       const AgentScores unseen = detail::scoreSplit(c, net, valUnseen);
       const double spl = unseen.get("spl");
@@ -161,23 +252,34 @@ AgentTrainReport trainAgent(const fs::path& root, const fs::path& runDir, const 
                              {"val_unseen", unseen.toJson()},
                              {"best", better},
                              {"seconds", total.seconds()}});
-      run.saveLast(net, optimizer,
-                   io::Json{{"iteration", it},
-                            {"best_spl", start.bestSpl},
-                            {"best_iteration", start.bestIteration},
-                            {"rng", {{"seed", config.seed}, {"next_iteration", it + 1}}}});
-      if (progress) {
-        progress("  validation @" + std::to_string(it) + ": " + detail::formatScores(seen) + " | " +
-                 detail::formatScores(unseen) + (better ? "  (best)" : ""));
+      checkpoint(it);
+      if (say) {
+        say("  validation @" + std::to_string(it) + ": " + detail::formatScores(seen) + " | " +
+            detail::formatScores(unseen) + (better ? "  (best)" : ""));
       }
+    }
+    if (validate) {
       lossSum = successSum = 0;
       window = 0;
       windowTime.restart();
     }
+    if (stop) {
+      if (lead && !validate) checkpoint(it);
+      report.finished = false;
+      break;
+    }
   }
-  AgentTrainReport report;
-  report.config = config;
   report.bestIteration = start.bestIteration;
+  report.seconds = total.seconds();
+  if (session.profile) report.phases = phases::take();
+  if (!report.finished) {
+    if (say) {
+      say("stopped at iteration " + std::to_string(report.lastIteration) + " of " + std::to_string(config.iterations) +
+          " after " + std::to_string(static_cast<int>(report.seconds / 60)) + " min (--max-minutes); continue with --resume");
+    }
+    return report;
+  }
+  if (!lead) return report;
   models::NavAgent best = detail::loadAgentModel(c, run.file("best.pt"));
   report.valSeen = detail::scoreSplit(c, best, valSeen);
   report.valUnseen = detail::scoreSplit(c, best, valUnseen);

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 
+#include "winnav/core/PhaseClock.h"
 #include "winnav/core/ViewGrid.h"
 #include "winnav/eval/Metrics.h"
 #include "winnav/eval/Reward.h"
@@ -12,6 +13,7 @@ namespace winnav::train::detail {
 Rollout::Rollout(const AgentContext& c, models::NavAgent& net, const AgentSplit& split,
                  const std::vector<size_t>& episodes, RolloutMode mode, uint64_t seed)
     : c_(c), net_(net), mode_(mode), b_(static_cast<int32_t>(episodes.size())) {
+  const phases::PhaseScope phase("rollout: episodes and instructions");
   const models::NavAgentOptions& o = net_->options();
   const SceneGrid sceneGrid{o.sceneGrid, o.sceneSpacingM};
   stp_ = models::usesStp(c_.config.agent);
@@ -63,6 +65,7 @@ Rollout::Rollout(const AgentContext& c, models::NavAgent& net, const AgentSplit&
 }
 
 models::NavStepInput Rollout::buildInput(int64_t cmax, const torch::Tensor& ego) {
+  const phases::PhaseScope phase("rollout: step input (tokens, maps onto the grid)");
   const sim::BatchObservation& obs = env_->observation();
   models::NavStepInput in;
   fillObservationTokens(in, obs, frames_, *c_.store, cmax);
@@ -129,6 +132,7 @@ torch::Tensor Rollout::oscillationPenalty(int64_t historyTokens, int64_t actions
 }
 
 RolloutResult Rollout::run() {
+  const phases::PhaseScope phase("rollout: acting, teacher, losses, env");
   const sim::BatchObservation& obs = env_->observation();
   const bool train = mode_ != RolloutMode::kGreedy;
   const AgentTrainConfig& cfg = c_.config;
@@ -140,7 +144,11 @@ RolloutResult Rollout::run() {
   for (t_ = 0; !env_->allDone(); ++t_) {
     int64_t cmax = 0;
     for (int32_t b = 0; b < b_; ++b) cmax = std::max<int64_t>(cmax, obs.active[b] ? obs.numCandidates[b] : 0);
-    const torch::Tensor ego = win_ ? maps_->next(obs, frames_) : torch::Tensor();
+    torch::Tensor ego;
+    if (win_) {
+      const phases::PhaseScope predictor("rollout: map source (Locality Predictor)");
+      ego = maps_->next(obs, frames_);
+    }
     models::NavStepInput in = buildInput(cmax, ego);
     for (torch::Tensor* t : {&in.obsFeat, &in.obsAngle, &in.obsType, &in.obsPos, &in.obsMask, &in.obsAction}) {
       *t = t->to(c_.device);

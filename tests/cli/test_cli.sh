@@ -33,7 +33,7 @@ for cmd in "" "sim" "sim inspect" "agent" "agent run" "eval" "baselines" "bench"
            "world calibrate" "features" "features build" "features train-cnn" "features eval-cnn" "features info" "features convert" \
            "knowledge" "knowledge build" "knowledge adjacency" "knowledge map" "knowledge score" \
            "locality" "locality train" "locality eval" "locality show" "bench locality" "tokenize" \
-           "train" "demo" "bench agent"; do
+           "train" "demo" "bench agent" "bench train"; do
   # shellcheck disable=SC2086
   check "--help for '$cmd'" "$W" $cmd --help >/dev/null
 done
@@ -120,6 +120,8 @@ check "train tdstp" bash -c "'$W' train --data '$T/world' --features sem --agent
 check "agent run --run" bash -c "'$W' agent run --run '$T/agent' --data '$T/world' --split val_seen --out '$T/agent.json' 2>/dev/null && test -s '$T/agent.json'"
 check "eval of a trained agent" bash -c "'$W' eval --data '$T/world' --split val_seen --preds '$T/agent.json' --json > '$T/agent_eval.json'"
 check "eval keys of a trained agent" json_keys "$T/agent_eval.json" tl ne sr osr spl ndtw sdtw cls
+check "train --nproc 2" bash -c "'$W' train --data '$T/world' --features sem --agent tdstp --iterations 2 --validate-every 2 --max-eval 6 --vocab '$T/agentvocab.txt' --nproc 2 --out '$T/agent2' > '$T/train2.txt' 2>&1 && grep -q '2 ranks of 8' '$T/train2.txt' && grep -q 'best model' '$T/train2.txt' && test -f '$T/agent2/rank1.log' && grep -q '\"iteration\": *2' '$T/agent2/last.json'"
+check "train --max-minutes negative" one_error_line "max-minutes" "$W" train --data "$T/world" --features sem --max-minutes -1 --vocab "$T/agentvocab.txt" --out "$T/x"
 check "train --resume past the end" bash -c "'$W' train --data '$T/world' --out '$T/agent' --resume > /dev/null 2>&1"
 check "train win-stp without a predictor" one_error_line "--locality" "$W" train --data "$T/world" --features sem --agent win-stp --vocab "$T/agentvocab.txt" --out "$T/x"
 check "train missing features" one_error_line "nope.hdf5" "$W" train --data "$T/world" --features nope --vocab "$T/agentvocab.txt" --out "$T/x"

@@ -3,8 +3,16 @@
 // exactly (A2C sampling included), a WIN agent on the ground-truth map writes a valid
 // submission with multi-hop moves expanded, and bad input is refused with the field named.
 #include <gtest/gtest.h>
+#include <torch/torch.h>
 
+#include <signal.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <cstdio>
 #include <fstream>
+#include <functional>
+#include <map>
 #include <set>
 
 #include "../TestUtil.h"
@@ -20,6 +28,7 @@
 #include "winnav/text/Tokenizer.h"
 #include "AgentLosses.h"
 #include "winnav/train/AgentTrainer.h"
+#include "winnav/train/Distributed.h"
 #include "winnav/train/LocalityTrainer.h"
 #include "winnav/world/WorldDataset.h"
 
@@ -78,10 +87,16 @@ class AgentTrainerFiles : public ::testing::Test {
     c.seed = 5;
     return c;
   }
-  static std::vector<io::Json> logLines(const fs::path& run) {
+  // The validation lines of log.jsonl (with iterationLines, every line is one or the other).
+  static std::vector<io::Json> logLines(const fs::path& run) { return linesWith(run, "val_unseen"); }
+  static std::vector<io::Json> iterationLines(const fs::path& run) { return linesWith(run, "train"); }
+  static std::vector<io::Json> linesWith(const fs::path& run, const char* key) {
     std::ifstream in(run / "log.jsonl");
     std::vector<io::Json> out;
-    for (std::string line; std::getline(in, line);) out.push_back(io::Json::parse(line));
+    for (std::string line; std::getline(in, line);) {
+      io::Json j = io::Json::parse(line);
+      if (j.contains(key)) out.push_back(std::move(j));
+    }
     return out;
   }
   static test::TempDir* dir_;
@@ -101,6 +116,15 @@ TEST_F(AgentTrainerFiles, TinyImitationRunBeatsTheRandomAgent) {
     EXPECT_TRUE(fs::exists(run / f)) << f;
   }
   EXPECT_EQ(logLines(run).size(), 2u);
+  // A line of scalars per iteration, for learning curves.
+  const std::vector<io::Json> its = iterationLines(run);
+  ASSERT_EQ(its.size(), 300u);
+  EXPECT_EQ(its.size() + logLines(run).size(), linesWith(run, "iteration").size());
+  EXPECT_EQ(its.back().at("iteration"), 300);
+  for (const char* key : {"loss", "il", "target", "episodes_per_s", "lr"}) EXPECT_TRUE(its.back().at("train").contains(key)) << key;
+  EXPECT_GT(its.back().at("train").at("episodes_per_s").get<double>(), 0);
+  EXPECT_LT(its.back().at("train").at("il").get<double>(), its.front().at("train").at("il").get<double>());
+  EXPECT_DOUBLE_EQ(its[9].at("train").at("lr").get<double>(), 1e-3 * 10 / 30);  // warm-up
   const io::Json cfg = io::readJsonFile(run / "config.json");
   EXPECT_NE(cfg.at("selection").get<std::string>().find("val_unseen SPL"), std::string::npos);
   // The random walk on the same split, same metrics: the instructions it learnt from.
@@ -199,6 +223,200 @@ TEST_F(AgentTrainerFiles, BadInputNamesTheField) {
   std::ofstream(run / "last.pt", std::ios::trunc) << "not a checkpoint";
   const std::string m = test::errorMessage([&] { trainAgent(root(), run, c, true); });
   EXPECT_NE(m.find("last.pt"), std::string::npos) << m;
+}
+
+// The parameters of a saved module by dotted name.
+void readWeights(torch::serialize::InputArchive& a, const std::string& prefix,
+                 std::map<std::string, torch::Tensor>& out) {
+  for (const std::string& k : a.keys()) {
+    torch::Tensor t;
+    if (a.try_read(k, t)) {
+      out[prefix + k] = t;
+      continue;
+    }
+    torch::serialize::InputArchive child;
+    if (a.try_read(k, child)) readWeights(child, prefix + k + ".", out);
+  }
+}
+std::map<std::string, torch::Tensor> weights(const fs::path& file) {
+  torch::serialize::InputArchive a;
+  a.load_from(file.string());
+  std::map<std::string, torch::Tensor> out;
+  readWeights(a, "", out);
+  return out;
+}
+// The largest absolute difference between two saved modules of the same shape.
+double maxDifference(const fs::path& a, const fs::path& b) {
+  const auto wa = weights(a), wb = weights(b);
+  EXPECT_EQ(wa.size(), wb.size());
+  EXPECT_GT(wa.size(), 10u);
+  double worst = 0;
+  for (const auto& [name, t] : wa) {
+    const auto it = wb.find(name);
+    if (it == wb.end()) {
+      ADD_FAILURE() << name << " missing from " << b;
+      continue;
+    }
+    worst = std::max(worst, (t - it->second).abs().max().item<double>());
+  }
+  return worst;
+}
+
+// Runs `rankRun` as rank 1 of 2 in a forked child and as rank 0 here, over loopback c10d/Gloo.
+void runTwoRanks(const std::function<void(const RankSpec&)>& rankRun) {
+  RankSpec spec;
+  spec.worldSize = 2;
+  spec.masterPort = freeLoopbackPort();
+  const pid_t child = fork();
+  ASSERT_GE(child, 0);
+  if (child == 0) {
+    int rc = 0;
+    try {
+      RankSpec one = spec;
+      one.rank = 1;
+      rankRun(one);
+    } catch (const std::exception& e) {
+      std::fprintf(stderr, "rank 1: %s\n", e.what());
+      rc = 1;
+    }
+    _exit(rc);
+  }
+  try {
+    rankRun(spec);
+  } catch (const std::exception& e) {
+    kill(child, SIGKILL);
+    waitpid(child, nullptr, 0);
+    FAIL() << "rank 0: " << e.what();
+  }
+  int status = 0;
+  waitpid(child, &status, 0);
+  EXPECT_TRUE(WIFEXITED(status) && WEXITSTATUS(status) == 0) << "rank 1 failed";
+}
+
+TEST_F(AgentTrainerFiles, TwoRanksTrainAsOneProcessOnTheUnionOfTheirBatches) {
+  AgentTrainConfig c = tiny("tdstp");
+  c.iterations = 4;
+  c.validateEvery = 4;
+  c.dropout = 0;  // dropout is drawn per rank; without it the two runs are the same maths
+  c.featureDropout = 0;
+  c.batchSize = 4;
+  const fs::path ranks = dir_->path() / "ranks", one = dir_->path() / "one";
+  runTwoRanks([&](const RankSpec& spec) {
+    TrainSession s;
+    s.ranks = spec;
+    const AgentTrainReport r = trainAgent(root(), ranks, c, s);
+    EXPECT_EQ(r.lastIteration, 4);
+  });
+  AgentTrainConfig union8 = c;
+  union8.batchSize = 8;
+  trainAgent(root(), one, union8, false);
+  // The same maths: the loss of every iteration (the mean of both ranks') and the validation
+  // scores agree. Weights are compared through what they compute: a few biases (the action and
+  // target heads' last ones, the layer norms feeding them) shift every logit of a softmax alike,
+  // so their gradient is zero but for rounding, which AdamW's first steps turn into ±lr moves of
+  // either sign without changing any output.
+  const auto rankLoss = iterationLines(ranks), oneLoss = iterationLines(one);
+  ASSERT_EQ(rankLoss.size(), 4u);
+  ASSERT_EQ(oneLoss.size(), 4u);
+  double worstLoss = 0;
+  for (size_t i = 0; i < 4; ++i) {
+    const double a = rankLoss[i].at("train").at("loss").get<double>(), b = oneLoss[i].at("train").at("loss").get<double>();
+    worstLoss = std::max(worstLoss, std::abs(a - b) / std::abs(b));
+  }
+  std::printf("2 ranks x 4 vs 1 process x 8, 4 iterations: largest relative loss difference %.3g\n", worstLoss);
+  EXPECT_LT(worstLoss, 1e-5);
+  EXPECT_DOUBLE_EQ(logLines(ranks)[0].at("val_unseen").at("spl").get<double>(),
+                   logLines(one)[0].at("val_unseen").at("spl").get<double>());
+  // A different run is told apart by the same check.
+  AgentTrainConfig other = union8;
+  other.seed = c.seed + 1;
+  trainAgent(root(), dir_->path() / "other", other, false);
+  const double a = iterationLines(dir_->path() / "other")[3].at("train").at("loss").get<double>();
+  EXPECT_GT(std::abs(a - oneLoss[3].at("train").at("loss").get<double>()), 1e-3);
+}
+
+TEST_F(AgentTrainerFiles, ResumedTwoRankRunRepeatsAnUninterruptedOne) {
+  AgentTrainConfig c = tiny("tdstp");
+  c.iterations = 4;
+  c.validateEvery = 2;
+  c.batchSize = 3;
+  c.rlWeight = 1.0;  // sampling and dropout per rank
+  const fs::path whole = dir_->path() / "whole2", parts = dir_->path() / "parts2";
+  runTwoRanks([&](const RankSpec& spec) {
+    TrainSession s;
+    s.ranks = spec;
+    trainAgent(root(), whole, c, s);
+  });
+  AgentTrainConfig first = c;
+  first.iterations = 2;
+  runTwoRanks([&](const RankSpec& spec) {
+    TrainSession s;
+    s.ranks = spec;
+    trainAgent(root(), parts, first, s);
+  });
+  runTwoRanks([&](const RankSpec& spec) {
+    TrainSession s;
+    s.ranks = spec;
+    s.resume = true;
+    const AgentTrainReport r = trainAgent(root(), parts, c, s);
+    EXPECT_TRUE(r.finished);
+  });
+  EXPECT_EQ(maxDifference(whole / "last.pt", parts / "last.pt"), 0.0);
+  const auto a = logLines(whole), b = logLines(parts);
+  ASSERT_EQ(a.size(), 2u);
+  ASSERT_EQ(b.size(), 2u);
+  EXPECT_DOUBLE_EQ(a[1].at("val_unseen").at("spl").get<double>(), b[1].at("val_unseen").at("spl").get<double>());
+}
+
+TEST_F(AgentTrainerFiles, MaxMinutesStopsAtACheckpointThatResumesExactly) {
+  AgentTrainConfig c = tiny("tdstp");
+  c.iterations = 5;
+  c.validateEvery = 5;
+  c.rlWeight = 1.0;
+  const fs::path whole = dir_->path() / "timed_whole", parts = dir_->path() / "timed_parts";
+  trainAgent(root(), whole, c, false);
+  TrainSession hurry;
+  hurry.maxMinutes = 1e-9;  // time is up after the first iteration
+  const AgentTrainReport stopped = trainAgent(root(), parts, c, hurry);
+  EXPECT_FALSE(stopped.finished);
+  EXPECT_EQ(stopped.lastIteration, 1);
+  EXPECT_EQ(io::readJsonFile(parts / "last.json").at("iteration").get<int64_t>(), 1);
+  EXPECT_FALSE(fs::exists(parts / "report.json"));
+  TrainSession resume;
+  resume.resume = true;
+  const AgentTrainReport done = trainAgent(root(), parts, c, resume);
+  EXPECT_TRUE(done.finished);
+  EXPECT_EQ(done.lastIteration, 5);
+  EXPECT_TRUE(fs::exists(parts / "report.json"));
+  EXPECT_EQ(maxDifference(whole / "last.pt", parts / "last.pt"), 0.0);
+  hurry.maxMinutes = -1;
+  EXPECT_NE(test::errorMessage([&] { trainAgent(root(), dir_->path() / "neg", c, hurry); }).find("max-minutes"),
+            std::string::npos);
+}
+
+TEST(RankEnvironment, TorchrunVariablesAreReadAndChecked) {
+  ::unsetenv("WORLD_SIZE");
+  EXPECT_FALSE(rankFromEnvironment().distributed());
+  ::setenv("WORLD_SIZE", "3", 1);
+  ::setenv("RANK", "2", 1);
+  ::setenv("MASTER_ADDR", "10.0.0.7", 1);
+  ::setenv("MASTER_PORT", "29511", 1);
+  const RankSpec s = rankFromEnvironment();
+  EXPECT_EQ(s.rank, 2);
+  EXPECT_EQ(s.worldSize, 3);
+  EXPECT_EQ(s.masterAddr, "10.0.0.7");
+  EXPECT_EQ(s.masterPort, 29511);
+  ::setenv("RANK", "3", 1);
+  EXPECT_NE(test::errorMessage([] { rankFromEnvironment(); }).find("RANK must be in 0..2, got 3"), std::string::npos);
+  ::setenv("RANK", "x", 1);
+  EXPECT_NE(test::errorMessage([] { rankFromEnvironment(); }).find("'x' is not an integer"), std::string::npos);
+  ::setenv("RANK", "0", 1);
+  ::setenv("MASTER_PORT", "70000", 1);
+  EXPECT_NE(test::errorMessage([] { rankFromEnvironment(); }).find("MASTER_PORT"), std::string::npos);
+  for (const char* v : {"WORLD_SIZE", "RANK", "MASTER_ADDR", "MASTER_PORT"}) ::unsetenv(v);
+  const int32_t port = freeLoopbackPort();
+  EXPECT_GT(port, 0);
+  EXPECT_LE(port, 65535);
 }
 
 TEST(HistoryTeacher, PrefersTheNodeFurthestAlongTheReferencePath) {

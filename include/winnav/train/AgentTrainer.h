@@ -17,7 +17,9 @@
 /// iterations the model runs greedily on val_seen and val_unseen; best.pt is the model of
 /// the best val_unseen SPL (ties: the earlier), the selection rule recorded in config.json.
 ///
-/// A run folder holds config.json, log.jsonl (one line per validation), last.pt,
+/// A run folder holds config.json, log.jsonl (a line per iteration with its scalars under
+/// "train": the loss terms, the sampled pass's train SR, episodes/s, the learning rate; and a
+/// line per validation with "val_seen" and "val_unseen"), last.pt,
 /// last.optim.pt, last.json (iteration, best SPL; written atomically, last.json last) and
 /// best.pt; at the end report.json (best iteration and the scores of best.pt on both
 /// validation splits). All randomness of iteration i (batch order, dropout, sampling) derives from
@@ -39,6 +41,7 @@
 #include "winnav/eval/Submission.h"
 #include "winnav/io/JsonReader.h"
 #include "winnav/train/AgentTrainConfig.h"
+#include "winnav/train/Distributed.h"
 
 namespace winnav::train {
 
@@ -54,18 +57,54 @@ struct AgentScores {
 
 struct AgentTrainReport {
   AgentTrainConfig config;  ///< the run's own (its config.json on a resume)
+  /// False when the run stopped at a checkpoint before config.iterations (TrainSession::
+  /// maxMinutes); it then has no report.json and no scores, and --resume continues it.
+  bool finished = true;
+  int32_t lastIteration = 0;  ///< the iteration of last.pt
   int32_t bestIteration = 0;
-  AgentScores valSeen, valUnseen;  ///< of best.pt
+  AgentScores valSeen, valUnseen;  ///< of best.pt (rank 0 of a finished run only)
   double seconds = 0;
+  /// With TrainSession::profile: the wall time of this call's iterations (validation
+  /// excluded), their count, and how it splits into phases (core/PhaseClock.h; exclusive
+  /// seconds, in order of first use).
+  double iterationSeconds = 0;
+  int32_t iterationsRun = 0;
+  std::vector<std::pair<std::string, double>> phases;
+};
+
+/// How this process takes part in a run and when it may stop; none of it is recorded in
+/// config.json, so a resumed run may use other values.
+struct TrainSession {
+  bool resume = false;
+  /// > 0: once this many minutes have passed, end after the current iteration with a
+  /// checkpoint (last.pt, last.optim.pt, last.json), so that a later resume continues exactly.
+  double maxMinutes = 0;
+  /// Data-parallel ranks (Distributed.h). Each rank runs config.batchSize instructions of an
+  /// iteration's worldSize·batchSize (rank r the r-th slice), the gradients are averaged over
+  /// ranks before the clip and the AdamW step, so N ranks train as one process would on the
+  /// union of their batches (up to float rounding, with dropout drawn per rank). Rank 0
+  /// validates and writes the run folder; every rank reads last.pt on a resume.
+  RankSpec ranks;
+  /// Time the phases of every iteration (AgentTrainReport::phases; `winnav bench train`).
+  bool profile = false;
 };
 
 using AgentProgressFn = std::function<void(const std::string&)>;
 
-/// Trains into `runDir` (created). With `resume`, continues the run there from last.pt (its
-/// config.json wins, except that a larger config.iterations extends the run, and config.json then
-/// records the new length). Throws Error for bad input, naming the file.
+/// Trains into `runDir` (created). With `session.resume`, continues the run there from last.pt
+/// (its config.json wins, except that a larger config.iterations extends the run, and
+/// config.json then records the new length). Throws Error for bad input, naming the file.
 AgentTrainReport trainAgent(const std::filesystem::path& root, const std::filesystem::path& runDir,
-                            const AgentTrainConfig& config, bool resume, const AgentProgressFn& progress = {});
+                            const AgentTrainConfig& config, const TrainSession& session,
+                            const AgentProgressFn& progress = {});
+/// One process, no time limit.
+inline AgentTrainReport trainAgent(const std::filesystem::path& root, const std::filesystem::path& runDir,
+                                   const AgentTrainConfig& config, bool resume,
+                                   const AgentProgressFn& progress = {}) {
+  TrainSession session;
+  session.resume = resume;
+  return trainAgent(root, runDir, config, session, progress);
+}
 
 /// Runs best.pt of `runDir` greedily on `split` of `root`: one prediction per instruction in
 /// split order, every hop of a multi-hop move in the trajectory. `map`, when given, overrides
