@@ -31,48 +31,85 @@ GradientSync::GradientSync(const RankSpec& spec, std::chrono::milliseconds joinT
 
 GradientSync::~GradientSync() = default;
 
-std::vector<double> GradientSync::averageGradients(const std::vector<torch::Tensor>& parameters,
-                                                   const std::vector<double>& scalars) {
-  // One flat float64 buffer: every gradient (zeros where undefined), then one "defined" count
-  // per parameter, then the scalars. float64 keeps the sum of float32 gradients exact enough
-  // that the mean does not depend on the rank order.
-  int64_t numel = 0;
-  for (const torch::Tensor& p : parameters) numel += p.numel();
-  const int64_t n = static_cast<int64_t>(parameters.size()), k = static_cast<int64_t>(scalars.size());
-  torch::Tensor flat = torch::zeros({numel + n + k}, torch::kFloat64);
-  int64_t at = 0;
-  for (int64_t i = 0; i < n; ++i) {
-    const torch::Tensor& p = parameters[static_cast<size_t>(i)];
-    const torch::Tensor& g = p.grad();
-    if (g.defined()) {
-      flat.narrow(0, at, p.numel()).copy_(g.reshape(-1));
-      flat[numel + i] = 1.0;
-    }
-    at += p.numel();
-  }
-  for (int64_t j = 0; j < k; ++j) flat[numel + n + j] = scalars[static_cast<size_t>(j)];
-  std::vector<torch::Tensor> buffers{flat};
+void GradientSync::allreduce(torch::Tensor& buffer, const char* what) {
+  std::vector<torch::Tensor> buffers{buffer};
   try {
     group_->allreduce(buffers)->wait();
   } catch (const std::exception& e) {
-    fail("rank ", spec_.rank, " of ", spec_.worldSize, ": gradient all-reduce failed (did another rank stop?): ",
+    fail("rank ", spec_.rank, " of ", spec_.worldSize, ": ", what, " all-reduce failed (did another rank stop?): ",
          e.what());
   }
-  const double* counts = flat.data_ptr<double>() + numel;
-  at = 0;
-  for (int64_t i = 0; i < n; ++i) {
-    const torch::Tensor& p = parameters[static_cast<size_t>(i)];
-    if (counts[i] > 0) {
-      torch::Tensor mean = flat.narrow(0, at, p.numel()).div(spec_.worldSize).view(p.sizes()).to(p.options());
-      if (p.grad().defined()) {
-        p.mutable_grad().copy_(mean);
-      } else {
-        p.mutable_grad() = mean;
-      }
-    }
-    at += p.numel();
+}
+
+std::vector<double> GradientSync::averageGradients(const std::vector<torch::Tensor>& parameters,
+                                                   const std::vector<double>& scalars) {
+  // Round 1 (float64, small): per parameter row (a 2-D or larger parameter's first dimension;
+  // one row otherwise) whether this rank's gradient has a non-zero there, per parameter whether
+  // it is defined, then the scalars. Summed, it says which rows any rank touched: an embedding's
+  // gradient is zero in every row whose token no rank saw, and those rows are not sent.
+  const size_t n = parameters.size(), k = scalars.size();
+  std::vector<int64_t> rows(n), rowOffset(n);
+  int64_t totalRows = 0;
+  for (size_t i = 0; i < n; ++i) {
+    rows[i] = parameters[i].dim() >= 2 ? parameters[i].size(0) : 1;
+    rowOffset[i] = totalRows;
+    totalRows += rows[i];
   }
-  return std::vector<double>(counts + n, counts + n + k);
+  torch::Tensor flags = torch::zeros({totalRows + static_cast<int64_t>(n + k)}, torch::kFloat64);
+  for (size_t i = 0; i < n; ++i) {
+    const torch::Tensor& g = parameters[i].grad();
+    if (!g.defined()) continue;
+    flags.narrow(0, rowOffset[i], rows[i]).copy_(g.reshape({rows[i], -1}).ne(0).any(1));
+    flags[totalRows + static_cast<int64_t>(i)] = 1.0;
+  }
+  for (size_t j = 0; j < k; ++j) flags[totalRows + static_cast<int64_t>(n + j)] = scalars[j];
+  allreduce(flags, "gradient row");
+  const double* f = flags.data_ptr<double>();
+  // Round 2 (float32): the touched rows of every gradient, packed; summed, then divided.
+  std::vector<torch::Tensor> touched(n);
+  int64_t packed = 0;
+  for (size_t i = 0; i < n; ++i) {
+    if (f[totalRows + static_cast<int64_t>(i)] == 0) continue;  // undefined on every rank: stays so
+    const torch::Tensor rowFlags = flags.narrow(0, rowOffset[i], rows[i]);
+    touched[i] = rowFlags.gt(0).nonzero().reshape(-1);
+    packed += touched[i].numel() * (parameters[i].numel() / rows[i]);
+  }
+  if (buffer_.numel() < packed) buffer_ = torch::empty({packed}, torch::kFloat32);
+  torch::Tensor send = buffer_.narrow(0, 0, packed);
+  int64_t at = 0;
+  for (size_t i = 0; i < n; ++i) {
+    if (!touched[i].defined()) continue;
+    const torch::Tensor& p = parameters[i];
+    const int64_t width = p.numel() / rows[i], count = touched[i].numel() * width;
+    torch::Tensor slot = send.narrow(0, at, count).view({touched[i].numel(), width});
+    const torch::Tensor& g = p.grad();
+    if (!g.defined()) {
+      slot.zero_();
+    } else if (touched[i].numel() == rows[i]) {
+      slot.copy_(g.reshape({rows[i], width}));
+    } else {
+      slot.copy_(g.reshape({rows[i], width}).index_select(0, touched[i].to(g.device())));
+    }
+    at += count;
+  }
+  allreduce(send, "gradient");
+  send.div_(spec_.worldSize);
+  at = 0;
+  for (size_t i = 0; i < n; ++i) {
+    if (!touched[i].defined()) continue;
+    const torch::Tensor& p = parameters[i];
+    const int64_t width = p.numel() / rows[i], count = touched[i].numel() * width;
+    const torch::Tensor mean = send.narrow(0, at, count).view({touched[i].numel(), width}).to(p.options());
+    if (!p.grad().defined()) p.mutable_grad() = torch::zeros_like(p);
+    torch::Tensor g2 = p.mutable_grad().view({rows[i], width});
+    if (touched[i].numel() == rows[i]) {
+      g2.copy_(mean);
+    } else {
+      g2.index_copy_(0, touched[i].to(p.device()), mean);
+    }
+    at += count;
+  }
+  return std::vector<double>(f + totalRows + static_cast<int64_t>(n), f + totalRows + static_cast<int64_t>(n + k));
 }
 
 void GradientSync::barrier() {

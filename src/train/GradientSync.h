@@ -26,15 +26,19 @@ class GradientSync {
 
   /// Replaces every parameter's gradient by the mean over ranks, treating a rank's undefined
   /// gradient as zeros; a gradient undefined on every rank stays undefined (so AdamW skips it
-  /// as it would in one process on the union of the batches). Returns the sums over ranks of
-  /// `scalars`.
+  /// as it would in one process on the union of the batches). Only rows that some rank's
+  /// gradient touches travel (an embedding's other rows are zero everywhere). Returns the sums
+  /// over ranks of `scalars`.
   std::vector<double> averageGradients(const std::vector<torch::Tensor>& parameters,
                                        const std::vector<double>& scalars);
   /// Waits for every rank.
   void barrier();
 
  private:
+  void allreduce(torch::Tensor& buffer, const char* what);
+
   RankSpec spec_;
+  torch::Tensor buffer_;  ///< the packed gradients, kept across iterations
   c10::intrusive_ptr<c10d::Store> store_;
   c10::intrusive_ptr<c10d::ProcessGroupGloo> group_;
 };
