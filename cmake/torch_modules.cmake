@@ -10,6 +10,7 @@ winnav_add_module(models SOURCES ${CMAKE_SOURCE_DIR}/src/models/ViewCnn.cpp
                   ${CMAKE_SOURCE_DIR}/src/models/LocalityPredictor.cpp
                   ${CMAKE_SOURCE_DIR}/src/models/TextEncoder.cpp
                   ${CMAKE_SOURCE_DIR}/src/models/CrossModal.cpp
+                  ${CMAKE_SOURCE_DIR}/src/models/FastDropout.cpp
                   ${CMAKE_SOURCE_DIR}/src/models/NavAgent.cpp
                   DEPS winnav_core ${TORCH_LIBRARIES})
 set(WINNAV_TRAIN_SOURCES

@@ -13,7 +13,7 @@ CrossAttentionImpl::CrossAttentionImpl(int64_t hidden, int64_t heads, double dro
   value_ = register_module("value", torch::nn::Linear(hidden, hidden));
   out_ = register_module("out", torch::nn::Linear(hidden, hidden));
   norm_ = register_module("norm", torch::nn::LayerNorm(torch::nn::LayerNormOptions({hidden}).eps(eps)));
-  drop_ = register_module("drop", torch::nn::Dropout(dropout));
+  drop_ = register_module("drop", FastDropout(dropout));
 }
 
 torch::Tensor CrossAttentionImpl::forward(const torch::Tensor& x, const torch::Tensor& y, const torch::Tensor& additive) {

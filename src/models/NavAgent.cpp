@@ -14,7 +14,7 @@ namespace {
 torch::nn::Sequential mlp(int64_t in, int64_t hidden, int64_t out, double dropout) {
   return torch::nn::Sequential(torch::nn::Linear(in, hidden), torch::nn::ReLU(),
                                torch::nn::LayerNorm(torch::nn::LayerNormOptions({hidden}).eps(1e-12)),
-                               torch::nn::Dropout(dropout), torch::nn::Linear(hidden, out));
+                               FastDropout(dropout), torch::nn::Linear(hidden, out));
 }
 
 void checkShape(const torch::Tensor& t, std::initializer_list<int64_t> shape, const char* name) {
@@ -64,8 +64,8 @@ NavAgentImpl::NavAgentImpl(const NavAgentOptions& options) : options_(options) {
   tokNorm_ = register_module("tok_norm", norm());
   navType_ = register_module("nav_type", torch::nn::Embedding(5, h));
   stepEmb_ = register_module("step_emb", torch::nn::Embedding(options_.maxSteps, h));
-  featDrop_ = register_module("feat_drop", torch::nn::Dropout(options_.featureDropout));
-  drop_ = register_module("drop", torch::nn::Dropout(p));
+  featDrop_ = register_module("feat_drop", FastDropout(options_.featureDropout));
+  drop_ = register_module("drop", FastDropout(p));
   for (int64_t i = 0; i < options_.crossLayers; ++i) {
     layers_.push_back(register_module("cross" + std::to_string(i),
                                       CrossModalLayer(h, options_.text.heads, options_.text.intermediate, p)));

@@ -62,7 +62,7 @@ EncoderLayerImpl::EncoderLayerImpl(int64_t hidden, int64_t heads, int64_t interm
   inter_ = register_module("inter", torch::nn::Linear(hidden, intermediate));
   out_ = register_module("out", torch::nn::Linear(intermediate, hidden));
   outNorm_ = register_module("out_norm", torch::nn::LayerNorm(torch::nn::LayerNormOptions({hidden}).eps(eps)));
-  drop_ = register_module("drop", torch::nn::Dropout(dropout));
+  drop_ = register_module("drop", FastDropout(dropout));
 }
 
 torch::Tensor EncoderLayerImpl::forward(const torch::Tensor& x, const torch::Tensor& mask) {
@@ -85,7 +85,7 @@ TextEncoderImpl::TextEncoderImpl(const TextEncoderOptions& options) : options_(o
   types_ = register_module("types", torch::nn::Embedding(options_.typeVocab, options_.hidden));
   embNorm_ = register_module(
       "emb_norm", torch::nn::LayerNorm(torch::nn::LayerNormOptions({options_.hidden}).eps(options_.layerNormEps)));
-  drop_ = register_module("drop", torch::nn::Dropout(options_.dropout));
+  drop_ = register_module("drop", FastDropout(options_.dropout));
   for (int64_t i = 0; i < options_.layers; ++i) {
     layers_.push_back(register_module("layer" + std::to_string(i),
                                       EncoderLayer(options_.hidden, options_.heads, options_.intermediate,

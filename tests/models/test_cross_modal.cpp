@@ -43,3 +43,36 @@ TEST(CrossModal, ConnectivityMaskBlocksNonAdjacentHistoryNodes) {
 
 }  // namespace
 }  // namespace winnav::models
+
+namespace winnav::models {
+namespace {
+
+// Dropout's maths with a cheaper mask: keep with probability 1 − p, scale by 1 / (1 − p), the
+// same mask in the gradient, repeatable under torch::manual_seed, the identity in eval mode.
+TEST(FastDropout, KeepsOneMinusPScaledAndRepeatsUnderTheSeed) {
+  const torch::Tensor x = torch::ones({1000, 1001}, torch::requires_grad());
+  torch::manual_seed(3);
+  const torch::Tensor y = fastDropout(x, 0.3, true);
+  const double kept = y.ne(0).to(torch::kFloat64).mean().item<double>();
+  EXPECT_NEAR(kept, 0.7, 0.003);  // 1e6 draws: 5 standard deviations
+  EXPECT_TRUE(torch::allclose(y.masked_select(y.ne(0)), torch::full({1}, 1 / 0.7)));
+  EXPECT_NEAR(y.mean().item<double>(), 1.0, 0.005);
+  y.sum().backward();
+  EXPECT_TRUE(torch::equal(x.grad(), y.detach()));
+  torch::manual_seed(3);
+  EXPECT_TRUE(torch::equal(fastDropout(x, 0.3, true), y));
+  EXPECT_FALSE(torch::equal(fastDropout(x, 0.3, true), y));  // the next call draws a new mask
+  // Neighbouring elements are independent (two per 64-bit draw).
+  const torch::Tensor keep = y.detach().ne(0).to(torch::kFloat64).reshape(-1);
+  const double both = (keep.narrow(0, 0, keep.numel() - 1) * keep.narrow(0, 1, keep.numel() - 1)).mean().item<double>();
+  EXPECT_NEAR(both, 0.49, 0.004);
+  EXPECT_TRUE(torch::equal(fastDropout(x, 0.3, false), x));
+  EXPECT_TRUE(torch::equal(fastDropout(x, 0.0, true), x));
+  EXPECT_THROW(fastDropout(x, 1.0, true), Error);
+  FastDropout module(0.5);
+  module->eval();
+  EXPECT_TRUE(torch::equal(module(x), x));
+}
+
+}  // namespace
+}  // namespace winnav::models

@@ -22,7 +22,7 @@ class CrossAttentionImpl : public torch::nn::Module {
   int64_t heads_;
   torch::nn::Linear query_{nullptr}, key_{nullptr}, value_{nullptr}, out_{nullptr};
   torch::nn::LayerNorm norm_{nullptr};
-  torch::nn::Dropout drop_{nullptr};
+  FastDropout drop_{nullptr};
 };
 TORCH_MODULE(CrossAttention);
 

@@ -151,7 +151,7 @@ class NavAgentImpl : public torch::nn::Module {
   torch::nn::Linear featProj_{nullptr}, angleProj_{nullptr}, posProj_{nullptr};
   torch::nn::LayerNorm featNorm_{nullptr}, angleNorm_{nullptr}, posNorm_{nullptr}, tokNorm_{nullptr};
   torch::nn::Embedding navType_{nullptr}, stepEmb_{nullptr};
-  torch::nn::Dropout featDrop_{nullptr}, drop_{nullptr};
+  FastDropout featDrop_{nullptr}, drop_{nullptr};
   std::vector<CrossModalLayer> layers_;
   torch::nn::Sequential actionHead_{nullptr}, critic_{nullptr};
   // STP

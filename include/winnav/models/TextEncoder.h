@@ -9,6 +9,7 @@
 #include <torch/torch.h>
 
 #include "winnav/core/Fields.h"
+#include "winnav/models/FastDropout.h"
 
 namespace winnav::models {
 
@@ -55,7 +56,7 @@ class EncoderLayerImpl : public torch::nn::Module {
   torch::nn::Linear query_{nullptr}, key_{nullptr}, value_{nullptr}, attnOut_{nullptr};
   torch::nn::LayerNorm attnNorm_{nullptr}, outNorm_{nullptr};
   torch::nn::Linear inter_{nullptr}, out_{nullptr};
-  torch::nn::Dropout drop_{nullptr};
+  FastDropout drop_{nullptr};
 };
 TORCH_MODULE(EncoderLayer);
 
@@ -81,7 +82,7 @@ class TextEncoderImpl : public torch::nn::Module {
   TextEncoderOptions options_;
   torch::nn::Embedding words_{nullptr}, positions_{nullptr}, types_{nullptr};
   torch::nn::LayerNorm embNorm_{nullptr};
-  torch::nn::Dropout drop_{nullptr};
+  FastDropout drop_{nullptr};
   std::vector<EncoderLayer> layers_;
 };
 TORCH_MODULE(TextEncoder);
