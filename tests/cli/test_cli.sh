@@ -121,6 +121,7 @@ check "agent run --run" bash -c "'$W' agent run --run '$T/agent' --data '$T/worl
 check "eval of a trained agent" bash -c "'$W' eval --data '$T/world' --split val_seen --preds '$T/agent.json' --json > '$T/agent_eval.json'"
 check "eval keys of a trained agent" json_keys "$T/agent_eval.json" tl ne sr osr spl ndtw sdtw cls
 check "train --nproc 2" bash -c "'$W' train --data '$T/world' --features sem --agent tdstp --iterations 2 --validate-every 2 --max-eval 6 --vocab '$T/agentvocab.txt' --nproc 2 --out '$T/agent2' > '$T/train2.txt' 2>&1 && grep -q '2 ranks of 8' '$T/train2.txt' && grep -q 'best model' '$T/train2.txt' && test -f '$T/agent2/rank1.log' && grep -q '\"iteration\": *2' '$T/agent2/last.json'"
+check "bench train phase table" bash -c "'$W' bench train --data '$T/world' --features sem --iterations 2 --max-eval 4 --vocab '$T/agentvocab.txt' 2>/dev/null | grep -q 'model: cross-modal layers'"
 check "train --max-minutes negative" one_error_line "max-minutes" "$W" train --data "$T/world" --features sem --max-minutes -1 --vocab "$T/agentvocab.txt" --out "$T/x"
 check "train --resume past the end" bash -c "'$W' train --data '$T/world' --out '$T/agent' --resume > /dev/null 2>&1"
 check "train win-stp without a predictor" one_error_line "--locality" "$W" train --data "$T/world" --features sem --agent win-stp --vocab "$T/agentvocab.txt" --out "$T/x"
