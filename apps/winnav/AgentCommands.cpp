@@ -72,8 +72,9 @@ void trainAgent(const TrainOptions& o) {
   if (children) children->wait();
   if (session.ranks.rank > 0) return;  // rank 0 reports
   if (!r.finished) {
-    std::printf("stopped at iteration %d of %d (%.0f s); continue with: winnav train --data %s --out %s --resume\n",
-                r.lastIteration, r.config.iterations, r.seconds, o.data.c_str(), o.out.c_str());
+    const std::string ranks = session.ranks.distributed() ? " --nproc " + std::to_string(session.ranks.worldSize) : "";
+    std::printf("stopped at iteration %d of %d (%.0f s); continue with: winnav train --data %s --out %s --resume%s\n",
+                r.lastIteration, r.config.iterations, r.seconds, o.data.c_str(), o.out.c_str(), ranks.c_str());
     return;
   }
   std::printf("best model: %s/best.pt (iteration %d, %.0f s)\n", o.out.c_str(), r.bestIteration, r.seconds);
