@@ -41,6 +41,16 @@ std::vector<std::string> ownArguments() {
   return args;
 }
 
+/// This process's place among data-parallel ranks: the environment's (torchrun, or a parent
+/// that ran --nproc), else rank 0 of `nproc` with ranks 1.. started into `children`, logging to
+/// `logDir`.
+train::RankSpec joinRanks(int32_t nproc, const std::filesystem::path& logDir, std::optional<train::LocalRanks>& children) {
+  const train::RankSpec fromEnvironment = train::rankFromEnvironment();
+  if (fromEnvironment.distributed() || nproc <= 1) return fromEnvironment;
+  children.emplace("/proc/self/exe", ownArguments(), nproc, logDir);
+  return children->spec();
+}
+
 struct BenchTrainOptions {
   std::string data, features;
   int32_t nproc = 1;
@@ -62,12 +72,8 @@ void trainAgent(const TrainOptions& o) {
   train::TrainSession session;
   session.resume = o.resume;
   session.maxMinutes = o.maxMinutes;
-  session.ranks = train::rankFromEnvironment();  // a rank started by torchrun or by --nproc
   std::optional<train::LocalRanks> children;
-  if (!session.ranks.distributed() && o.nproc > 1) {
-    children.emplace("/proc/self/exe", ownArguments(), o.nproc, o.out);
-    session.ranks = children->spec();
-  }
+  session.ranks = joinRanks(o.nproc, o.out, children);
   const train::AgentTrainReport r = train::trainAgent(o.data, o.out, c, session, logLine);
   if (children) children->wait();
   if (session.ranks.rank > 0) return;  // rank 0 reports
@@ -97,14 +103,10 @@ void benchTrain(const BenchTrainOptions& o, bool iterationsGiven) {
   if (c.maxEvalEpisodes == 0) c.maxEvalEpisodes = 8;
   train::TrainSession session;
   session.profile = true;
-  session.ranks = train::rankFromEnvironment();
   const std::filesystem::path run =
       std::filesystem::temp_directory_path() / ("winnav_bench_train_" + std::to_string(getpid()));
   std::optional<train::LocalRanks> children;
-  if (!session.ranks.distributed() && o.nproc > 1) {
-    children.emplace("/proc/self/exe", ownArguments(), o.nproc, run);
-    session.ranks = children->spec();
-  }
+  session.ranks = joinRanks(o.nproc, run, children);
   const train::AgentTrainReport r = train::trainAgent(o.data, run, c, session);
   if (children) children->wait();
   if (session.ranks.rank > 0) return;

@@ -1,33 +1,18 @@
 #include "winnav/experiments/TrainJobs.h"
 
-#include <fcntl.h>
-#include <spawn.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
 #include <algorithm>
 #include <chrono>
-#include <fstream>
 #include <thread>
 
+#include "winnav/core/ChildProcess.h"
 #include "winnav/core/Error.h"
 #include "winnav/core/Timer.h"
 
 namespace winnav::experiments {
-namespace {
-
 namespace fs = std::filesystem;
-
-std::string lastLine(const fs::path& file) {
-  std::ifstream in(file);
-  std::string line, last;
-  while (std::getline(in, line)) {
-    if (!line.empty()) last = line;
-  }
-  return last;
-}
-
-}  // namespace
 
 void runTrainJobs(const std::vector<TrainJob>& jobs, int32_t parallel, const fs::path& executable,
                   const ProgressFn& progress) {
@@ -48,19 +33,8 @@ void runTrainJobs(const std::vector<TrainJob>& jobs, int32_t parallel, const fs:
       const TrainJob& j = jobs[next];
       fs::create_directories(j.run);
       const std::string logFile = (j.run / "train.log").string();
-      posix_spawn_file_actions_t fa;
-      posix_spawn_file_actions_init(&fa);
-      posix_spawn_file_actions_addopen(&fa, 1, logFile.c_str(), O_WRONLY | O_CREAT | O_APPEND, 0644);
-      posix_spawn_file_actions_adddup2(&fa, 1, 2);
-      std::vector<std::string> argv{self};
-      argv.insert(argv.end(), j.args.begin(), j.args.end());
-      std::vector<char*> cargv;
-      for (auto& a : argv) cargv.push_back(a.data());
-      cargv.push_back(nullptr);
-      pid_t pid = 0;
-      const int rc = posix_spawn(&pid, self.c_str(), &fa, nullptr, cargv.data(), environ);
-      posix_spawn_file_actions_destroy(&fa);
-      WINNAV_CHECK(rc == 0, "demo: cannot start ", self, " for ", j.label);
+      const pid_t pid = spawnLogged(executable, j.args, logFile, /*append=*/true);
+      WINNAV_CHECK(pid > 0, "demo: cannot start ", self, " for ", j.label);
       report("  started " + j.label + " (log: " + logFile + ")");
       running.push_back({pid, next++});
     }

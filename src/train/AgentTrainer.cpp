@@ -158,8 +158,9 @@ AgentTrainReport trainAgent(const fs::path& root, const fs::path& runDir, const 
       const phases::PhaseScope phase("optimizer (zero, clip, AdamW)");
       optimizer.zero_grad();
     }
-    // This rank's loss terms: total, IL, RL, target, history teacher, sampled-pass success.
-    std::vector<double> terms(6, 0.0);
+    // This rank's loss terms and the sampled pass's success (averaged over ranks below).
+    enum Term : size_t { kLoss, kIl, kRl, kTarget, kHistory, kSuccess, kNumTerms };
+    std::vector<double> terms(kNumTerms, 0.0);
     if (config.ilWeight > 0) {
       detail::Rollout r(c, net, train, batch, detail::RolloutMode::kTeacher,
                         Rng::forItem(config.seed + 1, streamOf(it, ranks)).engine()());
@@ -168,9 +169,9 @@ AgentTrainReport trainAgent(const fs::path& root, const fs::path& runDir, const 
         const phases::PhaseScope phase("backward");
         res.loss.backward();
       }
-      terms[0] += res.loss.item<double>();
-      terms[1] += res.ilLoss;
-      terms[3] += res.targetLoss;
+      terms[kLoss] += res.loss.item<double>();
+      terms[kIl] += res.ilLoss;
+      terms[kTarget] += res.targetLoss;
     }
     if (sampled) {
       detail::Rollout r(c, net, train, batch, detail::RolloutMode::kSample,
@@ -180,11 +181,11 @@ AgentTrainReport trainAgent(const fs::path& root, const fs::path& runDir, const 
         const phases::PhaseScope phase("backward");
         res.loss.backward();
       }
-      terms[0] += res.loss.item<double>();
-      terms[2] += res.rlLoss;
-      terms[3] += res.targetLoss;
-      terms[4] += res.historyLoss;
-      terms[5] = res.success;
+      terms[kLoss] += res.loss.item<double>();
+      terms[kRl] += res.rlLoss;
+      terms[kTarget] += res.targetLoss;
+      terms[kHistory] += res.historyLoss;
+      terms[kSuccess] = res.success;
     }
     // Rank 0 decides when time is up; the decision travels with the gradients.
     bool stop = lead && session.maxMinutes > 0 && it < config.iterations && total.seconds() >= 60 * session.maxMinutes;
@@ -195,7 +196,7 @@ AgentTrainReport trainAgent(const fs::path& root, const fs::path& runDir, const 
         const phases::PhaseScope phase("gradient all-reduce");
         shared = sync->averageGradients(parameters, shared);
       }
-      for (size_t k = 0; k < terms.size(); ++k) terms[k] = shared[k] / ranks.worldSize;
+      for (size_t k = 0; k < kNumTerms; ++k) terms[k] = shared[k] / ranks.worldSize;
       stop = shared.back() > 0;
     }
     {
@@ -207,19 +208,19 @@ AgentTrainReport trainAgent(const fs::path& root, const fs::path& runDir, const 
     report.iterationSeconds += iterationTime.seconds();
     ++report.iterationsRun;
     report.lastIteration = it;
-    lossSum += terms[0];
-    successSum += terms[5];
+    lossSum += terms[kLoss];
+    successSum += terms[kSuccess];
     ++window;
     if (lead) {
-      io::Json scalars{{"loss", terms[0]},
-                       {"il", terms[1]},
-                       {"target", terms[3]},
+      io::Json scalars{{"loss", terms[kLoss]},
+                       {"il", terms[kIl]},
+                       {"target", terms[kTarget]},
                        {"episodes_per_s", episodesPerIteration / std::max(1e-9, iterationTime.seconds())},
                        {"lr", lrNow}};
       if (sampled) {
-        scalars["rl"] = terms[2];
-        scalars["history"] = terms[4];
-        scalars["train_sr"] = 100 * terms[5];
+        scalars["rl"] = terms[kRl];
+        scalars["history"] = terms[kHistory];
+        scalars["train_sr"] = 100 * terms[kSuccess];
       }
       run.appendLog(io::Json{{"iteration", it}, {"train", scalars}});
     }

@@ -14,20 +14,14 @@
 #include <fstream>
 #include <nlohmann/json.hpp>
 #include <numeric>
-#include <opencv2/imgproc.hpp>
-#include <set>
-#include <unordered_map>
 
 #include "winnav/core/Error.h"
 #include "winnav/core/ProgressBar.h"
 #include "winnav/core/RoomTypes.h"
 #include "winnav/core/Timer.h"
-#include "winnav/core/ViewGrid.h"
-#include "winnav/core/Parallel.h"
 #include "winnav/io/ConfigJson.h"
 #include "winnav/io/Connectivity.h"
 #include "winnav/io/DatasetPaths.h"
-#include "winnav/io/Episodes.h"
 #include "winnav/io/RoomLabels.h"
 #include "winnav/models/ViewCnn.h"
 #include "winnav/viz/Curves.h"

@@ -1,17 +1,15 @@
 #include "winnav/train/Distributed.h"
 
 #include <arpa/inet.h>
-#include <fcntl.h>
 #include <netinet/in.h>
 #include <signal.h>
-#include <spawn.h>
 #include <sys/socket.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
 #include <cstdlib>
-#include <fstream>
 
+#include "winnav/core/ChildProcess.h"
 #include "winnav/core/Error.h"
 
 namespace winnav::train {
@@ -77,26 +75,12 @@ LocalRanks::LocalRanks(const std::filesystem::path& executable, const std::vecto
   env.push_back("WORLD_SIZE=" + std::to_string(worldSize));
   env.push_back("MASTER_ADDR=" + spec_.masterAddr);
   env.push_back("MASTER_PORT=" + std::to_string(spec_.masterPort));
-  std::vector<std::string> argv{executable.string()};
-  argv.insert(argv.end(), args.begin(), args.end());
-  std::vector<char*> cargv;
-  for (auto& a : argv) cargv.push_back(a.data());
-  cargv.push_back(nullptr);
   for (int32_t r = 1; r < worldSize; ++r) {
     std::vector<std::string> renv = env;
     renv.push_back("RANK=" + std::to_string(r));
-    std::vector<char*> cenv;
-    for (auto& v : renv) cenv.push_back(v.data());
-    cenv.push_back(nullptr);
-    const std::string log = (logDir / ("rank" + std::to_string(r) + ".log")).string();
-    posix_spawn_file_actions_t fa;
-    posix_spawn_file_actions_init(&fa);
-    posix_spawn_file_actions_addopen(&fa, 1, log.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
-    posix_spawn_file_actions_adddup2(&fa, 1, 2);
-    pid_t pid = 0;
-    const int rc = posix_spawn(&pid, cargv[0], &fa, nullptr, cargv.data(), cenv.data());
-    posix_spawn_file_actions_destroy(&fa);
-    WINNAV_CHECK(rc == 0, "--nproc: cannot start rank ", r, " (", executable.string(), ")");
+    const pid_t pid =
+        spawnLogged(executable, args, logDir / ("rank" + std::to_string(r) + ".log"), /*append=*/false, renv);
+    WINNAV_CHECK(pid > 0, "--nproc: cannot start rank ", r, " (", executable.string(), ")");
     children_.push_back(pid);
   }
 }
@@ -116,12 +100,7 @@ void LocalRanks::wait() {
     ::waitpid(children_[k], &status, 0);
     if (failure.empty() && !(WIFEXITED(status) && WEXITSTATUS(status) == 0)) {
       const std::filesystem::path log = logDir_ / ("rank" + std::to_string(k + 1) + ".log");
-      std::ifstream in(log);
-      std::string line, last;
-      while (std::getline(in, line)) {
-        if (!line.empty()) last = line;
-      }
-      failure = "rank " + std::to_string(k + 1) + " failed: " + last + " (log: " + log.string() + ")";
+      failure = "rank " + std::to_string(k + 1) + " failed: " + lastLine(log) + " (log: " + log.string() + ")";
     }
   }
   children_.clear();

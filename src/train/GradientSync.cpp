@@ -2,6 +2,7 @@
 
 #include <torch/csrc/distributed/c10d/TCPStore.hpp>
 
+#include <algorithm>
 #include <string>
 
 #include "winnav/core/Error.h"
@@ -56,13 +57,14 @@ std::vector<double> GradientSync::averageGradients(const std::vector<torch::Tens
     totalRows += rows[i];
   }
   torch::Tensor flags = torch::zeros({totalRows + static_cast<int64_t>(n + k)}, torch::kFloat64);
+  double* defined = flags.data_ptr<double>() + totalRows;
   for (size_t i = 0; i < n; ++i) {
     const torch::Tensor& g = parameters[i].grad();
     if (!g.defined()) continue;
     flags.narrow(0, rowOffset[i], rows[i]).copy_(g.reshape({rows[i], -1}).ne(0).any(1));
-    flags[totalRows + static_cast<int64_t>(i)] = 1.0;
+    defined[i] = 1.0;
   }
-  for (size_t j = 0; j < k; ++j) flags[totalRows + static_cast<int64_t>(n + j)] = scalars[j];
+  std::copy(scalars.begin(), scalars.end(), defined + n);
   allreduce(flags, "gradient row");
   const double* f = flags.data_ptr<double>();
   // Round 2 (float32): the touched rows of every gradient, packed; summed, then divided.
