@@ -1,7 +1,7 @@
 winnav_add_module(core SOURCES core/Error.cpp core/Log.cpp core/Parallel.cpp core/ChildProcess.cpp core/Paths.cpp core/PhaseClock.cpp core/RoomTypes.cpp
                   DEPS Threads::Threads spdlog::spdlog)
 winnav_add_module(io SOURCES io/JsonReader.cpp io/Connectivity.cpp io/Episodes.cpp
-                  io/ReverieObjects.cpp io/RoomLabels.cpp io/DatasetPaths.cpp
+                  io/ReverieObjects.cpp io/RoomLabels.cpp io/DatasetPaths.cpp io/CategoryMapping.cpp
                   DEPS winnav_core nlohmann_json::nlohmann_json)
 winnav_add_module(graph SOURCES graph/NavGraph.cpp graph/GraphSet.cpp DEPS winnav_io)
 winnav_add_module(sim SOURCES sim/Views.cpp sim/Navigation.cpp sim/CandidateTable.cpp
@@ -21,7 +21,7 @@ set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS
 winnav_add_module(world SOURCES world/House.cpp world/Camera.cpp world/Calibration.cpp
                   world/HouseGenerator.cpp world/SceneGraph.cpp world/WorldDataset.cpp
                   ${CMAKE_CURRENT_BINARY_DIR}/CalibrationAsset.cpp world/Renderer.cpp
-                  world/Instructions.cpp
+                  world/Instructions.cpp world/Augment.cpp
                   DEPS winnav_graph ${OpenCV_LIBS})
 target_include_directories(winnav_world SYSTEM PRIVATE ${OpenCV_INCLUDE_DIRS})
 

@@ -40,7 +40,7 @@ winnav_add_test(eval winnav_eval eval/test_metrics.cpp eval/test_submission.cpp 
                 eval/test_reward.cpp)
 winnav_add_test(agents winnav_agents agents/test_agents.cpp agents/test_explored_graph.cpp)
 winnav_add_test(world winnav_world world/test_house.cpp world/test_renderer.cpp
-                world/test_instructions.cpp world/test_world_dataset.cpp)
+                world/test_instructions.cpp world/test_world_dataset.cpp world/test_augment.cpp)
 target_link_libraries(test_world PRIVATE winnav_agents winnav_viz)
 winnav_add_test(knowledge winnav_knowledge knowledge/test_locality_map.cpp knowledge/test_label_knowledge.cpp
                 knowledge/test_image_knowledge.cpp)

@@ -16,7 +16,9 @@
 #include "winnav/io/Connectivity.h"
 #include "winnav/io/DatasetPaths.h"
 #include "winnav/io/Episodes.h"
+#include "winnav/io/JsonReader.h"
 #include "winnav/viz/PlanDrawing.h"
+#include "winnav/world/Augment.h"
 #include "winnav/world/Calibration.h"
 #include "winnav/world/Renderer.h"
 #include "winnav/world/WorldDataset.h"
@@ -71,6 +73,28 @@ size_t viewpointIndex(const LoadedScan& s, const std::string& viewpoint) {
 
 double percent(double part, int64_t total) {
   return 100.0 * part / static_cast<double>(std::max<int64_t>(1, total));
+}
+
+struct AugmentOptions {
+  std::string data;
+  std::filesystem::path out;
+  world::AugmentConfig config;
+};
+
+void augment(const AugmentOptions& o) {
+  const std::string root = resolveDataRoot(o.data);
+  const Timer timer;
+  const world::AugmentReport r = world::writeAugmented(root, o.config, o.out, [](int32_t done, int32_t total) {
+    countProgress("describing train scans", done, total);
+  });
+  std::printf("%s: %lld paths, %lld instructions (%.1f words each) over %zu train scans in %.1f s\n",
+              o.out.string().c_str(), static_cast<long long>(r.paths), static_cast<long long>(r.instructions),
+              r.instructions > 0 ? static_cast<double>(r.words) / static_cast<double>(r.instructions) : 0.0, r.scans.size(), timer.seconds());
+  const io::Json written = io::readJsonFile(o.out);
+  for (size_t k = 0; k < std::min<size_t>(3, written.size()); ++k) {
+    std::printf("  %s: %s\n", written[k]["scan"].get<std::string>().c_str(),
+                written[k]["instructions"][0].get<std::string>().c_str());
+  }
 }
 
 }  // namespace
@@ -260,6 +284,14 @@ void registerWorldCommands(CLI::App& app) {
   statsCmd->add_option("--compare", stats->compare,
                        "reference dataset root (default: the embedded Matterport3D calibration)");
   statsCmd->callback([stats] { worldStats(*stats); });
+
+  auto aug = std::make_shared<AugmentOptions>();
+  auto* augCmd = app.add_subcommand(
+      "augment", "Write augmented R2R instruction-path pairs for the train scans of a dataset root");
+  augCmd->add_option("--data", aug->data, "dataset root (default ../shared/data/mp3d)");
+  augCmd->add_option("--out", aug->out, "R2R JSON file to write")->required();
+  addConfigFlags(augCmd, aug->config);
+  augCmd->callback([aug] { augment(*aug); });
 }
 
 void registerWorldBench(CLI::App& bench) {

@@ -16,6 +16,7 @@
 #include "winnav/core/Rng.h"
 #include "winnav/core/RoomTypes.h"
 #include "winnav/core/ViewGrid.h"
+#include "winnav/io/CategoryMapping.h"
 #include "winnav/io/Connectivity.h"
 #include "winnav/io/DatasetPaths.h"
 #include "winnav/io/ReverieObjects.h"
@@ -46,51 +47,6 @@ void normalise(std::array<double, kNumRoomTypes>& room) {
   if (sum > 0) {
     for (double& v : room) v /= sum;
   }
-}
-
-// raw Matterport3D category → mpcat40 index, from metadata/category_mapping.tsv.
-std::unordered_map<std::string, int32_t> loadCategoryMapping(const std::filesystem::path& file) {
-  std::ifstream in(file);
-  WINNAV_CHECK(in.good(), file.string(), ": cannot open the raw → mpcat40 category mapping");
-  std::string line;
-  WINNAV_CHECK(static_cast<bool>(std::getline(in, line)), file.string(), ": empty file");
-  auto split = [](const std::string& text) {
-    std::vector<std::string> cells;
-    std::string cell;
-    std::istringstream stream(text);
-    while (std::getline(stream, cell, '\t')) cells.push_back(cell);
-    if (!text.empty() && text.back() == '\t') cells.emplace_back();
-    for (std::string& c : cells) {
-      if (!c.empty() && c.back() == '\r') c.pop_back();
-    }
-    return cells;
-  };
-  const std::vector<std::string> header = split(line);
-  auto column = [&](const std::string& name) {
-    const auto it = std::find(header.begin(), header.end(), name);
-    WINNAV_CHECK(it != header.end(), file.string(), ": header lacks the column '", name, "'");
-    return static_cast<size_t>(it - header.begin());
-  };
-  const size_t rawCol = column("raw_category"), indexCol = column("mpcat40index"),
-               nameCol = column("mpcat40");
-  std::unordered_map<std::string, int32_t> mapping;
-  int64_t lineNo = 1;
-  while (std::getline(in, line)) {
-    ++lineNo;
-    if (line.empty() || line == "\r") continue;
-    const std::vector<std::string> cells = split(line);
-    const size_t needed = std::max({rawCol, indexCol, nameCol}) + 1;
-    WINNAV_CHECK(cells.size() >= needed, file.string(), ": line ", lineNo, ": expected at least ",
-                 needed, " columns, got ", cells.size());
-    const int32_t index = mpcat40Index(cells[nameCol]);
-    WINNAV_CHECK(index >= 0, file.string(), ": line ", lineNo,
-                 ": column 'mpcat40': unknown category '", cells[nameCol], "'");
-    WINNAV_CHECK(cells[indexCol] == std::to_string(index), file.string(), ": line ", lineNo,
-                 ": column 'mpcat40index': '", cells[indexCol], "' disagrees with category '",
-                 cells[nameCol], "' (index ", index, ")");
-    mapping[cells[rawCol]] = index;
-  }
-  return mapping;
 }
 
 // Sightings per view of one viewpoint's BBox file; `category` maps an object to mpcat40.
@@ -336,7 +292,7 @@ std::unique_ptr<InMemoryStore> buildSemanticFeatures(
 
   std::optional<io::RoomLabels> labels;
   std::vector<int32_t> labelToRoom;  // file label index → room-part index
-  std::optional<std::unordered_map<std::string, int32_t>> mapping;
+  std::optional<io::CategoryMapping> mapping;
   const std::filesystem::path mappingFile = root / "metadata" / "category_mapping.tsv";
   if (anyMatterport) {
     labels = io::loadRoomLabels(paths.roomLabels());
@@ -345,7 +301,7 @@ std::unique_ptr<InMemoryStore> buildSemanticFeatures(
       WINNAV_CHECK(labelToRoom.back() >= 0, paths.roomLabels().string(), ": label code '", code,
                    "' is not one of the 30 Matterport3D region codes");
     }
-    if (std::filesystem::exists(mappingFile)) mapping = loadCategoryMapping(mappingFile);
+    if (std::filesystem::exists(mappingFile)) mapping = io::CategoryMapping::load(mappingFile);
   }
 
   auto store = std::make_unique<InMemoryStore>(semanticDim(), "semantic sensor: " + root.string());
@@ -388,13 +344,10 @@ std::unique_ptr<InMemoryStore> buildSemanticFeatures(
       }
       WINNAV_CHECK(mapping.has_value(), file.string(), ": object ", o.objId,
                    ": cannot map its category without ", mappingFile.string());
-      std::string raw = o.name;
-      std::replace(raw.begin(), raw.end(), '#', ' ');
-      auto it = mapping->find(raw);
-      if (it == mapping->end()) it = mapping->find(o.name);
-      WINNAV_CHECK(it != mapping->end(), file.string(), ": object ", o.objId, ": field 'name': '",
-                   o.name, "' is not in ", mappingFile.string());
-      return it->second;
+      const int32_t cat = mapping->find(o.name);
+      WINNAV_CHECK(cat >= 0, file.string(), ": object ", o.objId, ": field 'name': '", o.name, "' is not in ",
+                   mappingFile.string());
+      return cat;
     };
 
     std::vector<float> values, depth;

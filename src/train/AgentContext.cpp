@@ -1,9 +1,13 @@
 #include "AgentContext.h"
 
+#include <algorithm>
+#include <numeric>
 #include <tuple>
 
 #include "RunFolder.h"
 #include "winnav/core/Error.h"
+#include "winnav/core/Rng.h"
+#include "winnav/io/Episodes.h"
 #include "winnav/io/JsonReader.h"
 
 namespace winnav::train::detail {
@@ -22,8 +26,52 @@ models::NavAgentOptions agentOptions(const AgentContext& c) {
   return o;
 }
 
+namespace {
+
+// Token ids and instructed room types of episodes [from, size).
+void tokenize(const AgentContext& c, AgentSplit& d, size_t from) {
+  for (size_t i = from; i < d.task.episodes.size(); ++i) {
+    const sim::Episode& ep = d.task.episodes[i];
+    const std::string& instr = d.task.episodes.records()[ep.record].instructions[ep.instruction];
+    const auto enc = c.tokenizer->encode(instr, c.config.maxInstrTokens);
+    d.ids.emplace_back(enc.ids.begin(), enc.ids.end());
+    d.roomType.push_back(knowledge::instructedRoomType(instr));
+  }
+}
+
+// Element k of the per-epoch seeded permutations of [0, n): epoch k / n, position k % n.
+size_t permuted(uint64_t seed, size_t k, size_t n) {
+  std::vector<size_t> order(n);
+  std::iota(order.begin(), order.end(), 0);
+  Rng rng = Rng::forItem(seed, k / n);
+  std::shuffle(order.begin(), order.end(), rng.engine());
+  return order[k % n];
+}
+
+}  // namespace
+
+// Without an augmented file A = 0 and every slot is the train split's, as before augmentation.
+std::vector<size_t> iterationBatch(int32_t iteration, const AgentTrainConfig& config, const AgentSplit& train,
+                                   const RankSpec& ranks) {
+  const size_t perRank = static_cast<size_t>(config.batchSize);
+  const size_t perIteration = perRank * static_cast<size_t>(ranks.worldSize);
+  const size_t augmented = static_cast<size_t>(config.augmentedPerIteration(static_cast<int32_t>(perIteration)));
+  const size_t numTrain = train.firstAugmented, numAugmented = train.numAugmented();
+  const size_t before = static_cast<size_t>(iteration - 1);
+  std::vector<size_t> out;
+  for (size_t slot = static_cast<size_t>(ranks.rank) * perRank; out.size() < perRank; ++slot) {
+    if (slot < augmented) {
+      out.push_back(numTrain + permuted(config.seed * 7 + 5, before * augmented + slot, numAugmented));
+    } else {
+      out.push_back(permuted(config.seed * 7 + 3, before * (perIteration - augmented) + slot - augmented, numTrain));
+    }
+  }
+  return out;
+}
+
 AgentSplit loadAgentSplit(const AgentContext& c, const std::string& split, int32_t maxEpisodes) {
-  AgentSplit d{eval::TaskData::load(c.root, io::Task::kR2R, split), {}, {}};
+  AgentSplit d;
+  d.task = eval::TaskData::load(c.root, io::Task::kR2R, split);
   if (maxEpisodes > 0 && d.task.episodes.size() > static_cast<size_t>(maxEpisodes)) {
     std::vector<io::EpisodeRecord> records;
     // Keep whole records (all instructions of a path) up to the limit.
@@ -37,13 +85,33 @@ AgentSplit loadAgentSplit(const AgentContext& c, const std::string& split, int32
                                                d.task.graphs);
   }
   WINNAV_CHECK(d.task.episodes.size() > 0, d.task.episodesFile.string(), ": no instructions");
-  for (size_t i = 0; i < d.task.episodes.size(); ++i) {
-    const sim::Episode& ep = d.task.episodes[i];
-    const std::string& instr = d.task.episodes.records()[ep.record].instructions[ep.instruction];
-    const auto enc = c.tokenizer->encode(instr, c.config.maxInstrTokens);
-    d.ids.emplace_back(enc.ids.begin(), enc.ids.end());
-    d.roomType.push_back(knowledge::instructedRoomType(instr));
+  tokenize(c, d, 0);
+  d.firstAugmented = d.task.episodes.size();
+  return d;
+}
+
+AgentSplit loadTrainSplit(const AgentContext& c) {
+  AgentSplit d = loadAgentSplit(c, "train", c.config.maxTrainEpisodes);
+  if (c.config.aug.empty()) return d;
+  const fs::path& file = c.config.aug;
+  WINNAV_CHECK(fs::exists(file), file.string(), ": no such augmented file (write one with: winnav augment --data ",
+               c.root.string(), " --out ", file.string(), ")");
+  std::vector<io::EpisodeRecord> augmented = io::loadR2R(file);
+  WINNAV_CHECK(!augmented.empty(), file.string(), ": no augmented paths");
+  for (size_t r = 0; r < augmented.size(); ++r) {
+    WINNAV_CHECK(d.task.graphs.find(augmented[r].scan).has_value(), file.string(), ": entry ", r, ": field 'scan': '",
+                 augmented[r].scan, "' is not a scan of ", d.task.episodesFile.string(),
+                 " (augmented paths must lie in train houses)");
   }
+  // Paths and viewpoints checked against the graphs under the augmented file's own name.
+  (void)sim::EpisodeSet::resolve(augmented, io::Task::kR2R, file.string(), d.task.graphs);
+  std::vector<io::EpisodeRecord> records = d.task.episodes.records();
+  records.insert(records.end(), augmented.begin(), augmented.end());
+  const size_t first = d.task.episodes.size();
+  d.task.episodes = sim::EpisodeSet::resolve(std::move(records), io::Task::kR2R,
+                                             d.task.episodesFile.string() + " + " + file.string(), d.task.graphs);
+  tokenize(c, d, first);
+  d.firstAugmented = first;
   return d;
 }
 

@@ -27,6 +27,9 @@ struct AgentSplit {
   eval::TaskData task;
   std::vector<std::vector<int64_t>> ids;  ///< WordPiece ids with [CLS]/[SEP]
   std::vector<int32_t> roomType;          ///< instructed room type, or a negative value for none
+  /// Episodes [firstAugmented, size) come from the run's augmented file (train only).
+  size_t firstAugmented = 0;
+  size_t numAugmented() const { return task.episodes.size() - firstAugmented; }
 };
 
 struct AgentContext {
@@ -46,6 +49,16 @@ AgentContext loadAgentContext(const std::filesystem::path& root, const AgentTrai
 /// The R2R split `split` of the context's root, tokenized; maxEpisodes > 0 keeps whole paths
 /// up to that many instructions.
 AgentSplit loadAgentSplit(const AgentContext& c, const std::string& split, int32_t maxEpisodes);
+/// The train split as above, followed by the instructions of config.aug when it names a file.
+/// Throws Error naming the augmented file, entry and scan when an entry is not on a train scan.
+AgentSplit loadTrainSplit(const AgentContext& c);
+/// The instructions (indices into train) of this rank's part of iteration `iteration`'s batch
+/// of P = worldSize·batchSize: its first A = config.augmentedPerIteration(P) slots are the next
+/// A of per-epoch seeded permutations of the augmented instructions, the other P − A the next
+/// of the train split's; rank r gets slots [r·batchSize, (r + 1)·batchSize). Everything
+/// derives from (seed, iteration), so a resumed run draws the same batches.
+std::vector<size_t> iterationBatch(int32_t iteration, const AgentTrainConfig& config, const AgentSplit& train,
+                                   const RankSpec& ranks);
 /// The network shape the context's config and store call for.
 models::NavAgentOptions agentOptions(const AgentContext& c);
 /// A network of that shape with the weights of `file`, on the context's device.

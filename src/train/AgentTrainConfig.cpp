@@ -1,5 +1,8 @@
 #include "winnav/train/AgentTrainConfig.h"
 
+#include <algorithm>
+#include <cmath>
+
 #include "winnav/io/ConfigJson.h"
 
 namespace winnav::train {
@@ -8,6 +11,21 @@ void AgentTrainConfig::validate() const {
   validateFields(*this, "train");
   WINNAV_CHECK(ilWeight > 0 || rlWeight > 0 || historyTeacherWeight > 0,
                "train: ilWeight, rlWeight and historyTeacherWeight are all 0: nothing to learn from");
+}
+
+double AgentTrainConfig::learningRate(int32_t iteration) const {
+  const double ramp = warmup > 0 ? std::min(1.0, static_cast<double>(iteration) / warmup) : 1.0;
+  const double span = std::max(1, iterations - warmup);
+  const double done = std::clamp((iteration - warmup) / span, 0.0, 1.0);
+  double factor = 1.0;
+  if (lrSchedule == LrSchedule::kLinear) factor = 1.0 - (1.0 - lrFinal) * done;
+  if (lrSchedule == LrSchedule::kCosine) factor = lrFinal + (1.0 - lrFinal) * 0.5 * (1.0 + std::cos(M_PI * done));
+  return lr * ramp * factor;
+}
+
+int32_t AgentTrainConfig::augmentedPerIteration(int32_t perIteration) const {
+  if (aug.empty()) return 0;
+  return static_cast<int32_t>(std::lround(augRatio * perIteration));
 }
 
 io::Json AgentTrainConfig::toJson() const { return io::configToJson(*this); }

@@ -27,24 +27,6 @@ namespace {
 
 const char* const kSelectionRule = "best val_unseen SPL over validations (ties: the earlier)";
 
-// Iteration i takes the next `perIteration` instructions of a per-epoch seeded permutation; rank
-// r of `ranks` gets the r-th slice of batchSize.
-std::vector<size_t> batchFor(int32_t iteration, const AgentTrainConfig& config, size_t numTrain, const RankSpec& ranks) {
-  const size_t perRank = static_cast<size_t>(config.batchSize);
-  const size_t perIteration = perRank * static_cast<size_t>(ranks.worldSize);
-  std::vector<size_t> out;
-  const size_t first = static_cast<size_t>(iteration - 1) * perIteration + static_cast<size_t>(ranks.rank) * perRank;
-  for (size_t k = first; k < first + perRank; ++k) {
-    const size_t epoch = k / numTrain;
-    std::vector<size_t> order(numTrain);
-    std::iota(order.begin(), order.end(), 0);
-    Rng rng = Rng::forItem(config.seed * 7 + 3, epoch);
-    std::shuffle(order.begin(), order.end(), rng.engine());
-    out.push_back(order[k % numTrain]);
-  }
-  return out;
-}
-
 // The RNG stream of (iteration, rank): rank 0's is the single process's.
 uint64_t streamOf(int32_t iteration, const RankSpec& ranks) {
   return static_cast<uint64_t>(iteration) + (static_cast<uint64_t>(ranks.rank) << 32);
@@ -97,7 +79,7 @@ AgentTrainReport trainAgent(const fs::path& root, const fs::path& runDir, const 
   const AgentTrainConfig& config = start.config;
   setTorchThreads(config.threads);
   const detail::AgentContext c = detail::loadAgentContext(root, config, say);
-  const detail::AgentSplit train = detail::loadAgentSplit(c, "train", config.maxTrainEpisodes);
+  const detail::AgentSplit train = detail::loadTrainSplit(c);
   const detail::AgentSplit valSeen = detail::loadAgentSplit(c, "val_seen", config.maxEvalEpisodes);
   const detail::AgentSplit valUnseen = detail::loadAgentSplit(c, "val_unseen", config.maxEvalEpisodes);
   std::unique_ptr<detail::GradientSync> sync;
@@ -109,6 +91,10 @@ AgentTrainReport trainAgent(const fs::path& root, const fs::path& runDir, const 
   if (!config.textWeights.empty()) net->textEncoder()->loadNamedWeights(config.textWeights);
   net->to(c.device);
   torch::optim::AdamW optimizer(net->parameters(), torch::optim::AdamWOptions(config.lr).weight_decay(config.weightDecay));
+  if (!config.init.empty() && !session.resume) {
+    detail::RunFolder(config.init.parent_path())
+        .loadModel(net, config.init.filename().string(), "initial model (--init)", "give a run's best.pt or last.pt");
+  }
   if (session.resume) {
     run.loadLast(net, optimizer);
   } else if (lead) {
@@ -125,7 +111,12 @@ AgentTrainReport trainAgent(const fs::path& root, const fs::path& runDir, const 
     const std::string kind = models::agentKindName(config.agent);
     say("agent " + kind + (models::usesLocality(config.agent) ? std::string(" (map ") + enumName(config.map) + ")" : "") +
         ", profile " + enumName(config.profile) + ": " + std::to_string(params) + " parameters; " +
-        std::to_string(train.task.episodes.size()) + " train / " + std::to_string(valSeen.task.episodes.size()) +
+        std::to_string(train.firstAugmented) + " train " +
+        (train.numAugmented() > 0 ? "+ " + std::to_string(train.numAugmented()) + " augmented (" +
+                                        std::to_string(config.augmentedPerIteration(config.batchSize * ranks.worldSize)) +
+                                        " per iteration) "
+                                  : std::string()) +
+        "/ " + std::to_string(valSeen.task.episodes.size()) +
         " val_seen / " + std::to_string(valUnseen.task.episodes.size()) + " val_unseen instructions" +
         (ranks.distributed() ? "; " + std::to_string(ranks.worldSize) + " ranks of " +
                                    std::to_string(config.batchSize) + " instructions each"
@@ -150,9 +141,9 @@ AgentTrainReport trainAgent(const fs::path& root, const fs::path& runDir, const 
     const Timer iterationTime;
     phases::enable(session.profile);
     torch::manual_seed(config.seed * 1000003ull + streamOf(it, ranks));
-    const std::vector<size_t> batch = batchFor(it, config, train.task.episodes.size(), ranks);
+    const std::vector<size_t> batch = detail::iterationBatch(it, config, train, ranks);
     net->train();
-    const double lrNow = config.warmup > 0 ? config.lr * std::min(1.0, static_cast<double>(it) / config.warmup) : config.lr;
+    const double lrNow = config.learningRate(it);
     for (auto& group : optimizer.param_groups()) static_cast<torch::optim::AdamWOptions&>(group.options()).lr(lrNow);
     {
       const phases::PhaseScope phase("optimizer (zero, clip, AdamW)");
@@ -273,6 +264,14 @@ AgentTrainReport trainAgent(const fs::path& root, const fs::path& runDir, const 
   report.bestIteration = start.bestIteration;
   report.seconds = total.seconds();
   if (session.profile) report.phases = phases::take();
+  if (lead) {
+    run.appendSession(io::Json{{"first_iteration", start.firstIteration},
+                               {"last_iteration", report.lastIteration},
+                               {"seconds", report.seconds},
+                               {"processes", ranks.worldSize},
+                               {"threads", config.threads},
+                               {"stopped_early", !report.finished}});
+  }
   if (!report.finished) {
     if (say) {
       say("stopped at iteration " + std::to_string(report.lastIteration) + " of " + std::to_string(config.iterations) +

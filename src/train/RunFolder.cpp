@@ -19,6 +19,7 @@ void RunFolder::start(const io::Json& config) const {
   fs::create_directories(dir_);
   atomicWriteText(file("config.json"), config.dump(1) + "\n");
   std::ofstream(file("log.jsonl"), std::ios::trunc);
+  std::ofstream(file("sessions.jsonl"), std::ios::trunc);
 }
 
 io::Json RunFolder::readConfig(const std::string& hint) const {
@@ -37,8 +38,8 @@ io::Json RunFolder::readLast() const {
   return io::readJsonFile(f);
 }
 
-void RunFolder::appendLog(const io::Json& line) const {
-  std::ofstream log(file("log.jsonl"), std::ios::app);
+void RunFolder::appendLine(const std::string& name, const io::Json& line) const {
+  std::ofstream log(file(name), std::ios::app);
   log << line.dump() << "\n";
 }
 

@@ -1,7 +1,8 @@
 #pragma once
 // Internal to winnav_train: the run folder every trainer writes, in one place. A run folder
 // holds config.json (what rebuilds the run), log.jsonl (one JSON line per validation or
-// epoch), the latest checkpoint as last.pt / last.optim.pt / last.json and the best model as
+// epoch), sessions.jsonl (one line per training call: iterations, seconds, processes), the
+// latest checkpoint as last.pt / last.optim.pt / last.json and the best model as
 // best.pt. Every file is written atomically (a temporary file, then a rename), so a kill never
 // leaves a half-written file under the real name; last.json is written last, so it names a
 // complete checkpoint.
@@ -52,7 +53,10 @@ class RunFolder {
   /// last.json; throws "<dir>/last.json: missing (nothing to resume: the run never checkpointed)".
   io::Json readLast() const;
   /// One line of log.jsonl.
-  void appendLog(const io::Json& line) const;
+  void appendLog(const io::Json& line) const { appendLine("log.jsonl", line); }
+  /// One line of sessions.jsonl: what one call of the trainer ran, on how many processes and
+  /// threads, and for how long (a run's minutes and cores are the sum and the maximum).
+  void appendSession(const io::Json& line) const { appendLine("sessions.jsonl", line); }
 
   /// The latest checkpoint: last.pt, last.optim.pt, then last.json (`state`, one line).
   template <typename Net, typename Optimizer>
@@ -89,6 +93,7 @@ class RunFolder {
   }
 
  private:
+  void appendLine(const std::string& name, const io::Json& line) const;
   std::filesystem::path dir_;
 };
 

@@ -1088,4 +1088,15 @@ Instruction describeRemoteObject(const House& house, const Object& goal, Rng& rn
   return ins;
 }
 
+std::vector<PathStep> joinSameTypeRooms(const House& house, std::vector<PathStep> steps) {
+  const auto valid = [&](int32_t room) { return room >= 0 && room < static_cast<int32_t>(house.rooms.size()); };
+  for (size_t k = 1; k < steps.size(); ++k) {
+    if (!valid(steps[k - 1].room) || !valid(steps[k].room)) continue;  // describePath names the bad id
+    const Room& previous = house.rooms[static_cast<size_t>(steps[k - 1].room)];
+    const Room& room = house.rooms[static_cast<size_t>(steps[k].room)];
+    if (previous.type == room.type && previous.floor == room.floor) steps[k].room = steps[k - 1].room;
+  }
+  return steps;
+}
+
 }  // namespace winnav::world

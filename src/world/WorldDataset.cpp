@@ -60,6 +60,12 @@ std::pair<House, Scene> generateValidHouse(const WorldConfig& config, int32_t in
        " times (disconnected graph or rooms without viewpoints)");
 }
 
+bool isR2RPathShape(const graph::NavGraph& g, const std::vector<graph::NodeId>& path) {
+  if (path.size() < 4 || path.size() > 7) return false;
+  const double d = g.distanceM(path.front(), path.back());
+  return d >= 5.0 && d <= 20.0;
+}
+
 namespace {
 
 struct R2REpisode {
@@ -94,21 +100,9 @@ std::vector<PathStep> stepsOf(const House& house, const Scene& scene,
   std::vector<PathStep> steps;
   for (const graph::NodeId n : path) {
     const SceneViewpoint& v = scene.viewpoints[n];
-    int32_t room = v.room;
-    // Two hallway rooms in a row are one hallway to a person giving directions.
-    if (!steps.empty() && house.rooms[steps.back().room].type == house.rooms[room].type &&
-        house.rooms[steps.back().room].floor == house.rooms[room].floor) {
-      room = steps.back().room;
-    }
-    steps.push_back({v.x, v.y, v.z, room});
+    steps.push_back({v.x, v.y, v.z, v.room});
   }
-  return steps;
-}
-
-bool pathShapeOk(const graph::NavGraph& g, const std::vector<graph::NodeId>& path) {
-  if (path.size() < 4 || path.size() > 7) return false;
-  const double d = g.distanceM(path.front(), path.back());
-  return d >= 5.0 && d <= 20.0;
+  return joinSameTypeRooms(house, std::move(steps));
 }
 
 std::vector<std::string> texts(const std::vector<Instruction>& instructions) {
@@ -126,7 +120,7 @@ void sampleR2R(const HouseOutput& out, const graph::NavGraph& g, int32_t count, 
     const auto t = static_cast<graph::NodeId>(rng.uniformInt(0, n - 1));
     if (s == t || used.count({s, t})) continue;
     const auto path = g.shortestPath(s, t);
-    if (!pathShapeOk(g, path)) continue;
+    if (!isR2RPathShape(g, path)) continue;
     used.insert({s, t});
     R2REpisode ep;
     ep.pathId = firstId + static_cast<int64_t>(episodes.size());
@@ -159,7 +153,7 @@ void sampleReverie(const HouseOutput& out, const graph::NavGraph& g, int32_t cou
     const auto s = static_cast<graph::NodeId>(rng.uniformInt(0, n - 1));
     if (used.count({s, obj})) continue;
     const auto path = g.shortestPath(s, goal);
-    if (!pathShapeOk(g, path)) continue;
+    if (!isR2RPathShape(g, path)) continue;
     used.insert({s, obj});
     ReverieEpisode ep;
     ep.pathId = firstId + static_cast<int64_t>(episodes.size());

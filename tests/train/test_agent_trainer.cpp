@@ -26,10 +26,12 @@
 #include "winnav/io/Episodes.h"
 #include "winnav/io/JsonReader.h"
 #include "winnav/text/Tokenizer.h"
+#include "AgentContext.h"
 #include "AgentLosses.h"
 #include "winnav/train/AgentTrainer.h"
 #include "winnav/train/Distributed.h"
 #include "winnav/train/LocalityTrainer.h"
+#include "winnav/world/Augment.h"
 #include "winnav/world/WorldDataset.h"
 
 namespace winnav::train {
@@ -392,6 +394,140 @@ TEST_F(AgentTrainerFiles, MaxMinutesStopsAtACheckpointThatResumesExactly) {
   hurry.maxMinutes = -1;
   EXPECT_NE(test::errorMessage([&] { trainAgent(root(), dir_->path() / "neg", c, hurry); }).find("max-minutes"),
             std::string::npos);
+}
+
+TEST_F(AgentTrainerFiles, AugmentedInstructionsFillTheirShareOfEveryBatch) {
+  const fs::path augFile = dir_->path() / "aug.json";
+  world::AugmentConfig ac;
+  ac.paths = 30;
+  const world::AugmentReport written = world::writeAugmented(root(), ac, augFile);
+  AgentTrainConfig c = tiny("tdstp");
+  c.aug = augFile;
+  c.augRatio = 0.125;  // 1 of 8
+  const detail::AgentContext ctx = detail::loadAgentContext(root(), c, {});
+  const detail::AgentSplit train = detail::loadTrainSplit(ctx);
+  ASSERT_EQ(train.numAugmented(), static_cast<size_t>(written.instructions));
+  ASSERT_EQ(train.ids.size(), train.task.episodes.size());
+  RankSpec one;
+  std::map<size_t, int> augmentedSeen;
+  ASSERT_GT(written.instructions, 10);
+  for (int32_t it = 1; it <= written.instructions; ++it) {
+    const std::vector<size_t> batch = detail::iterationBatch(it, c, train, one);
+    ASSERT_EQ(batch.size(), 8u);
+    int augmented = 0;
+    for (const size_t i : batch) {
+      ASSERT_LT(i, train.task.episodes.size());
+      if (i >= train.firstAugmented) ++augmented, ++augmentedSeen[i];
+    }
+    EXPECT_EQ(augmented, 1) << "iteration " << it;
+    // Two ranks of 4 split the same 8 instructions.
+    AgentTrainConfig half = c;
+    half.batchSize = 4;
+    RankSpec r0, r1;
+    r0.worldSize = r1.worldSize = 2;
+    r1.rank = 1;
+    std::vector<size_t> joined = detail::iterationBatch(it, half, train, r0);
+    const std::vector<size_t> second = detail::iterationBatch(it, half, train, r1);
+    joined.insert(joined.end(), second.begin(), second.end());
+    EXPECT_EQ(joined, batch) << "iteration " << it;
+  }
+  // One epoch of the augmented instructions: each exactly once.
+  EXPECT_EQ(augmentedSeen.size(), static_cast<size_t>(written.instructions));
+  for (const auto& [i, n] : augmentedSeen) EXPECT_EQ(n, 1) << i;
+  // A short run trains on the mix.
+  c.iterations = 2;
+  c.validateEvery = 2;
+  EXPECT_TRUE(trainAgent(root(), dir_->path() / "aug_run", c, false).finished);
+  // An augmented path in an evaluation house is refused with the file, entry and scan named.
+  const std::vector<io::EpisodeRecord> unseen =
+      io::loadR2R(io::DatasetPaths::open(root()).episodes(io::Task::kR2R, "val_unseen"));
+  io::Json bad = io::readJsonFile(augFile);
+  bad[1]["scan"] = unseen.front().scan;
+  std::ofstream(dir_->path() / "aug_bad.json") << bad.dump();
+  c.aug = dir_->path() / "aug_bad.json";
+  const std::string m = test::errorMessage([&] { trainAgent(root(), dir_->path() / "aug_bad", c, false); });
+  EXPECT_THAT(m, ::testing::HasSubstr("aug_bad.json: entry 1: field 'scan': '" + unseen.front().scan + "'"));
+  EXPECT_THAT(m, ::testing::HasSubstr("train houses"));
+  c.aug = dir_->path() / "aug_missing.json";
+  EXPECT_THAT(test::errorMessage([&] { trainAgent(root(), dir_->path() / "aug_bad", c, false); }),
+              ::testing::HasSubstr("winnav augment"));
+}
+
+TEST(LearningRate, WarmUpThenTheSchedule) {
+  AgentTrainConfig c;
+  c.lr = 1e-3;
+  c.iterations = 110;
+  c.warmup = 10;
+  EXPECT_DOUBLE_EQ(c.learningRate(5), 5e-4);
+  EXPECT_DOUBLE_EQ(c.learningRate(60), 1e-3);
+  EXPECT_DOUBLE_EQ(c.learningRate(110), 1e-3);
+  c.lrFinal = 0.1;
+  c.lrSchedule = LrSchedule::kLinear;
+  EXPECT_DOUBLE_EQ(c.learningRate(10), 1e-3);
+  EXPECT_NEAR(c.learningRate(60), 1e-3 * (1 - 0.9 * 0.5), 1e-15);
+  EXPECT_NEAR(c.learningRate(110), 1e-4, 1e-15);
+  c.lrSchedule = LrSchedule::kCosine;
+  EXPECT_DOUBLE_EQ(c.learningRate(10), 1e-3);
+  EXPECT_NEAR(c.learningRate(60), 1e-3 * (0.1 + 0.9 * 0.5), 1e-15);
+  EXPECT_NEAR(c.learningRate(110), 1e-4, 1e-15);
+  EXPECT_NEAR(c.learningRate(500), 1e-4, 1e-15);  // an extended run stays at the end
+  for (int32_t it = 11; it <= 110; ++it) EXPECT_LE(c.learningRate(it), c.learningRate(it - 1)) << it;
+}
+
+TEST_F(AgentTrainerFiles, InitStartsFromAnotherRunsModel) {
+  AgentTrainConfig c = tiny("tdstp");
+  c.iterations = 3;
+  c.validateEvery = 3;
+  const fs::path base = dir_->path() / "init_base", tuned = dir_->path() / "init_tuned";
+  trainAgent(root(), base, c, false);
+  AgentTrainConfig f = c;
+  f.init = base / "best.pt";
+  f.lr = 1e-12;  // one step that moves nothing: best.pt is the model it started from
+  f.weightDecay = 0;
+  f.iterations = 1;
+  f.validateEvery = 1;
+  trainAgent(root(), tuned, f, false);
+  EXPECT_LT(maxDifference(base / "best.pt", tuned / "best.pt"), 1e-8);
+  // Without --init the same seed starts from fresh weights, three steps away from best.pt.
+  f.init.clear();
+  trainAgent(root(), dir_->path() / "init_none", f, false);
+  EXPECT_GT(maxDifference(base / "best.pt", dir_->path() / "init_none" / "best.pt"), 1e-5);
+  // A model of another shape is refused with its file named.
+  f.init = base / "best.pt";
+  f.agent = models::AgentKind::kVlnBert;
+  const std::string m = test::errorMessage([&] { trainAgent(root(), dir_->path() / "init_bad", f, false); });
+  EXPECT_THAT(m, ::testing::HasSubstr("best.pt"));
+  EXPECT_THAT(m, ::testing::HasSubstr("--init"));
+}
+
+TEST_F(AgentTrainerFiles, RunFoldersWrittenBeforeNewerFieldsStillResume) {
+  AgentTrainConfig c = tiny("tdstp");
+  c.iterations = 3;
+  c.validateEvery = 3;
+  const fs::path run = dir_->path() / "older";
+  trainAgent(root(), run, c, false);
+  io::Json cfg = io::readJsonFile(run / "config.json");
+  for (const char* added : {"lrSchedule", "lrFinal", "aug", "augRatio", "init"}) {
+    ASSERT_TRUE(cfg["train"].contains(added)) << added;
+    cfg["train"].erase(added);
+  }
+  std::ofstream(run / "config.json") << cfg.dump(1);
+  c.iterations = 4;
+  const AgentTrainReport r = trainAgent(root(), run, c, true);
+  EXPECT_TRUE(r.finished);
+  EXPECT_EQ(r.config.lrSchedule, LrSchedule::kConstant);
+  EXPECT_TRUE(r.config.aug.empty());
+  // A line per training call: which iterations, how long, on how many processes.
+  std::ifstream in(run / "sessions.jsonl");
+  std::vector<io::Json> sessions;
+  for (std::string line; std::getline(in, line);) sessions.push_back(io::Json::parse(line));
+  ASSERT_EQ(sessions.size(), 2u);
+  EXPECT_EQ(sessions[0].at("first_iteration"), 1);
+  EXPECT_EQ(sessions[0].at("last_iteration"), 3);
+  EXPECT_EQ(sessions[1].at("first_iteration"), 4);
+  EXPECT_EQ(sessions[1].at("last_iteration"), 4);
+  EXPECT_EQ(sessions[1].at("processes"), 1);
+  EXPECT_GT(sessions[1].at("seconds").get<double>(), 0);
 }
 
 TEST(RankEnvironment, TorchrunVariablesAreReadAndChecked) {

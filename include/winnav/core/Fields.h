@@ -30,9 +30,13 @@ struct Field {
   double min = -std::numeric_limits<double>::infinity();
   double max = std::numeric_limits<double>::infinity();
   bool minExclusive = false, maxExclusive = false;
+  /// A field added after files were written with the config: reading a file without it keeps
+  /// the default (io/ConfigJson.h), so older run folders still load and resume.
+  bool optionalInFiles = false;
 
   constexpr Field(const char* fieldName, const char* helpText) : name(fieldName), help(helpText) {}
   constexpr Field flag(const char* f) const { Field c = *this; c.cliFlag = f; return c; }
+  constexpr Field addedLater() const { Field c = *this; c.optionalInFiles = true; return c; }
   /// value >= lo
   constexpr Field atLeast(double lo) const { Field c = *this; c.min = lo; return c; }
   /// value > lo

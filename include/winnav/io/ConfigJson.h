@@ -1,7 +1,8 @@
 #pragma once
 /// JSON of a config declared once with core/Fields.h: every field under its name, paths
 /// written absolute ("" when empty), enum classes by name (core/EnumNames.h).
-/// configFromJson requires every field, checks its JSON type, that an integer fits the
+/// configFromJson requires every field (except those marked Field::addedLater, which keep
+/// their default when absent), checks its JSON type, that an integer fits the
 /// field's type and that an enum name is known, and names the file and field on error; the
 /// caller then validates the values.
 #include <filesystem>
@@ -38,6 +39,7 @@ Config configFromJson(const Json& j, const JsonWhere& where) {
   Config config;
   Config::fields(config, [&](const Field& f, auto& value) {
     using T = std::decay_t<decltype(value)>;
+    if (f.optionalInFiles && (!j.is_object() || !j.contains(f.name))) return;
     const Json& v = requireField(j, f.name, where);
     const JsonWhere at = where.field(f.name);
     if constexpr (std::is_same_v<T, bool>) {

@@ -39,6 +39,15 @@ inline const NameTable<Device, 2>& names(Device) {
   return kNames;
 }
 
+/// How the learning rate moves after the warm-up: kept, or decayed to lrFinal·lr at the last
+/// iteration along a straight line or a half cosine.
+enum class LrSchedule { kConstant, kLinear, kCosine };
+inline const NameTable<LrSchedule, 3>& names(LrSchedule) {
+  static constexpr NameTable<LrSchedule, 3> kNames{
+      {{LrSchedule::kConstant, "constant"}, {LrSchedule::kLinear, "linear"}, {LrSchedule::kCosine, "cosine"}}};
+  return kNames;
+}
+
 struct AgentTrainConfig {
   models::AgentKind agent = models::AgentKind::kTdStp;
   MapSource map = MapSource::kPredicted;  ///< WIN agents
@@ -48,6 +57,9 @@ struct AgentTrainConfig {
   std::filesystem::path locality;     ///< Locality Predictor run folder (WIN agents)
   std::filesystem::path vocab;        ///< WordPiece vocabulary; empty: bert-base-uncased
   std::filesystem::path textWeights;  ///< converted BERT weights for the text encoder; empty: none
+  /// A model of the same shape to start from (another run's best.pt or last.pt: fine-tuning,
+  /// or pre-training on a procedural world); the optimizer starts fresh. Empty: random weights.
+  std::filesystem::path init;
   int32_t iterations = 3000;
   int32_t batchSize = 8;
   int32_t validateEvery = 500;
@@ -55,6 +67,8 @@ struct AgentTrainConfig {
   int32_t maxInstrTokens = 80;
   double lr = 3e-4;
   int32_t warmup = 0;  ///< iterations of linear learning-rate warm-up
+  LrSchedule lrSchedule = LrSchedule::kConstant;
+  double lrFinal = 0.1;  ///< the decayed schedules end at lrFinal·lr
   double weightDecay = 0.01;
   double gradClip = 40.0;
   double ilWeight = 1.0;  ///< λ_IL
@@ -66,6 +80,11 @@ struct AgentTrainConfig {
   double dropout = 0.1;
   double featureDropout = 0.3;
   int32_t maxTrainEpisodes = 0;  ///< 0: all train instructions, else the first N (whole paths)
+  /// Augmented R2R file (`winnav augment`) over train scans of the root; empty: none. Each
+  /// iteration then takes round(augRatio·batch) of its instructions from it, the rest from
+  /// the train split.
+  std::filesystem::path aug;
+  double augRatio = 0.5;
   int32_t maxEvalEpisodes = 0;   ///< 0: all instructions of a validation split
   uint64_t seed = 0;
   int32_t threads = 1;
@@ -82,6 +101,10 @@ struct AgentTrainConfig {
     visit(Field("locality", "Locality Predictor run folder (WIN agents)").flag("--locality"), c.locality);
     visit(Field("vocab", "WordPiece vocabulary (default: bert-base-uncased)").flag("--vocab"), c.vocab);
     visit(Field("textWeights", "converted BERT weights for the text encoder").flag("--text-weights"), c.textWeights);
+    visit(Field("init", "start from this model (a run's best.pt or last.pt; the optimizer starts fresh)")
+              .flag("--init")
+              .addedLater(),
+          c.init);
     visit(Field("iterations", "training iterations").flag("--iterations").atLeast(1), c.iterations);
     visit(Field("batchSize", "instructions per iteration").flag("--batch").atLeast(1), c.batchSize);
     visit(Field("validateEvery", "iterations between validations").flag("--validate-every").atLeast(1),
@@ -90,6 +113,15 @@ struct AgentTrainConfig {
     visit(Field("maxInstrTokens", "instruction tokens kept").flag("--max-instr-tokens").in(2, 512), c.maxInstrTokens);
     visit(Field("lr", "AdamW learning rate").flag("--lr").above(0), c.lr);
     visit(Field("warmup", "iterations of linear learning-rate warm-up").flag("--warmup").atLeast(0), c.warmup);
+    visit(Field("lrSchedule", "learning rate after the warm-up: constant, or decayed to lr-final x lr")
+              .flag("--lr-schedule")
+              .addedLater(),
+          c.lrSchedule);
+    visit(Field("lrFinal", "the decayed schedules' last learning rate, as a fraction of lr")
+              .flag("--lr-final")
+              .in(0, 1)
+              .addedLater(),
+          c.lrFinal);
     visit(Field("weightDecay", "AdamW weight decay").flag("--weight-decay").atLeast(0), c.weightDecay);
     visit(Field("gradClip", "maximum gradient norm").flag("--grad-clip").above(0), c.gradClip);
     visit(Field("ilWeight", "lambda_IL").flag("--il-weight").atLeast(0), c.ilWeight);
@@ -108,6 +140,9 @@ struct AgentTrainConfig {
               .flag("--max-train")
               .atLeast(0),
           c.maxTrainEpisodes);
+    visit(Field("aug", "augmented R2R file of train scans (winnav augment)").flag("--aug").addedLater(), c.aug);
+    visit(Field("augRatio", "share of each batch taken from --aug").flag("--aug-ratio").in(0, 1).addedLater(),
+          c.augRatio);
     visit(Field("maxEvalEpisodes", "validate on the first paths up to N instructions (whole paths)")
               .flag("--max-eval")
               .atLeast(0),
@@ -115,6 +150,12 @@ struct AgentTrainConfig {
     visit(Field("seed", "random seed").flag("--seed"), c.seed);
     visit(Field("threads", "LibTorch threads").flag("--threads").atLeast(1), c.threads);
   }
+
+  /// The learning rate of iteration `iteration` (1-based): the warm-up's linear ramp, then
+  /// the schedule over the remaining iterations.
+  double learningRate(int32_t iteration) const;
+  /// Instructions of an iteration's `perIteration` taken from the augmented file.
+  int32_t augmentedPerIteration(int32_t perIteration) const;
 
   /// Throws Error naming the field and value.
   void validate() const;

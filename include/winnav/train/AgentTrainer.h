@@ -13,15 +13,18 @@
 ///  - STP agents: the target-cell loss (the scene cell nearest the goal) in both passes.
 /// ilWeight 0 skips the teacher-forcing pass: the sampled pass's history-teacher loss is then
 /// the imitation signal (student forcing, Anderson et al.'s better-generalising variant).
-/// AdamW, gradient clipping, dropout and feature dropout in the model. Every `validateEvery`
+/// AdamW with a linear warm-up and a constant, linear or cosine learning rate after it
+/// (AgentTrainConfig::learningRate), gradient clipping, dropout and feature dropout in the
+/// model. With config.aug, round(augRatio·batch) instructions of every iteration come from an
+/// augmented file of train scans (`winnav augment`), the rest from the train split. Every `validateEvery`
 /// iterations the model runs greedily on val_seen and val_unseen; best.pt is the model of
 /// the best val_unseen SPL (ties: the earlier), the selection rule recorded in config.json.
 ///
 /// A run folder holds config.json, log.jsonl (a line per iteration with its scalars under
 /// "train": the loss terms, the sampled pass's train SR, episodes/s, the learning rate; and a
 /// line per validation with "val_seen" and "val_unseen"), last.pt,
-/// last.optim.pt, last.json (iteration, best SPL; written atomically, last.json last) and
-/// best.pt; at the end report.json (best iteration and the scores of best.pt on both
+/// last.optim.pt, last.json (iteration, best SPL; written atomically, last.json last),
+/// best.pt and sessions.jsonl (a line per call: iterations, seconds, processes, threads); at the end report.json (best iteration and the scores of best.pt on both
 /// validation splits). All randomness of iteration i (batch order, dropout, sampling) derives from
 /// (seed, i), so the checkpoint's iteration is the whole RNG state and a resumed run repeats
 /// an uninterrupted one exactly.

@@ -43,6 +43,10 @@ struct Instruction {
 std::vector<Instruction> describePath(const House& house, const std::vector<PathStep>& path,
                                       double startHeadingRad, int32_t count, Rng& rng);
 
+/// Consecutive steps in two rooms of the same type on one floor read as one room, as a person
+/// giving directions would say it (two hallway rooms in a row are one hallway).
+std::vector<PathStep> joinSameTypeRooms(const House& house, std::vector<PathStep> steps);
+
 /// A REVERIE-style high-level instruction naming the goal's room (by type name, plus its floor
 /// when the house has several: "on level 2", "on the second floor", "upstairs") and the goal
 /// object with a task verb that fits it ("clean the sink", "bring me the pillow", "turn off the

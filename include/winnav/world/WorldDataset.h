@@ -7,7 +7,9 @@
 #include <functional>
 #include <map>
 #include <string>
+#include <vector>
 
+#include "winnav/graph/NavGraph.h"
 #include "winnav/world/HouseGenerator.h"
 #include "winnav/world/Renderer.h"
 #include "winnav/world/SceneGraph.h"
@@ -74,6 +76,10 @@ std::string houseSplit(const WorldConfig& config, int32_t index);
 /// connected and every room has a viewpoint. Throws Error after 50 failed draws.
 std::pair<House, Scene> generateValidHouse(const WorldConfig& config, int32_t index,
                                            int32_t* attempts = nullptr);
+
+/// Whether a shortest path has the shape of an R2R path: 4–7 viewpoints, its ends 5–20 m apart
+/// along the graph.
+bool isR2RPathShape(const graph::NavGraph& g, const std::vector<graph::NodeId>& path);
 
 /// Generates the world into `root` (created if missing). Refuses a non-empty folder that is
 /// not an earlier winnav world (no `world.json`), so nothing of a user's is overwritten.

@@ -1,0 +1,367 @@
+#include "winnav/world/Augment.h"
+
+#include <algorithm>
+#include <cmath>
+#include <fstream>
+#include <map>
+#include <mutex>
+#include <optional>
+#include <set>
+#include <sstream>
+#include <unordered_map>
+
+#include "winnav/core/Angles.h"
+#include "winnav/core/Error.h"
+#include "winnav/core/Parallel.h"
+#include "winnav/core/Rng.h"
+#include "winnav/core/RoomTypes.h"
+#include "winnav/graph/NavGraph.h"
+#include "winnav/io/DatasetPaths.h"
+#include "winnav/io/Episodes.h"
+#include "winnav/io/JsonReader.h"
+#include "winnav/world/WorldDataset.h"
+
+namespace winnav::world {
+namespace fs = std::filesystem;
+
+namespace {
+
+constexpr double kRoomMarginM = 0.5;
+constexpr double kFloorGapM = 2.0;
+constexpr double kDoorWidthM = 0.9;
+constexpr double kObjectHalfSizeM = 0.3;
+
+struct LabelledNode {
+  size_t viewpoint;
+  int32_t region;     // region instance in the scan
+  std::string code;   // region code
+  std::array<double, 3> position;
+};
+
+}  // namespace
+
+DescribedScan describeMatterportScan(const io::ScanConnectivity& scan, const io::RoomLabels& labels,
+                                     const std::vector<io::ViewpointObjects>& objects,
+                                     const io::ObjectPositions& positions, const io::CategoryMapping* mapping) {
+  DescribedScan out;
+  out.house.scan = scan.scan;
+  const size_t n = scan.viewpoints.size();
+  out.steps.assign(n, PathStep{});
+
+  // Rooms: one per labelled region instance, in order of first appearance.
+  std::vector<LabelledNode> labelled;
+  std::map<int32_t, int32_t> roomOfRegion;
+  std::vector<std::vector<size_t>> roomNodes;
+  for (size_t v = 0; v < n; ++v) {
+    const io::ViewpointRecord& vp = scan.viewpoints[v];
+    const io::RoomLabel* label = labels.find(scan.scan, vp.id);
+    if (!vp.included || label == nullptr || label->regionIndex < 0 || roomTypeIndex(label->code) < 0) continue;
+    labelled.push_back({v, label->regionIndex, label->code, vp.position()});
+    auto [it, fresh] = roomOfRegion.emplace(label->regionIndex, static_cast<int32_t>(out.house.rooms.size()));
+    if (fresh) {
+      Room room;
+      room.id = it->second;
+      room.type = label->code;
+      out.house.rooms.push_back(room);
+      roomNodes.emplace_back();
+    }
+    roomNodes[static_cast<size_t>(it->second)].push_back(v);
+  }
+  WINNAV_CHECK(!labelled.empty(), "scan '", scan.scan, "': no viewpoint has a room label in regions/vp2room_label.json");
+  for (size_t v = 0; v < n; ++v) {
+    const auto p = scan.viewpoints[v].position();
+    out.steps[v] = {p[0], p[1], p[2], -1};
+  }
+  for (const LabelledNode& l : labelled) out.steps[l.viewpoint].room = roomOfRegion[l.region];
+  // Unlabelled included viewpoints: the room of the nearest labelled one.
+  for (size_t v = 0; v < n; ++v) {
+    if (!scan.viewpoints[v].included || out.steps[v].room >= 0) continue;
+    double best = 1e300;
+    for (const LabelledNode& l : labelled) {
+      const double d = std::hypot(out.steps[v].x - l.position[0], out.steps[v].y - l.position[1],
+                                  2.0 * (out.steps[v].z - l.position[2]));
+      if (d < best) best = d, out.steps[v].room = roomOfRegion[l.region];
+    }
+  }
+
+  // Rectangles and heights; floors from the sorted room heights.
+  std::vector<double> roomZ(out.house.rooms.size());
+  for (size_t r = 0; r < out.house.rooms.size(); ++r) {
+    Rect box{1e300, 1e300, -1e300, -1e300};
+    std::vector<double> zs;
+    for (const size_t v : roomNodes[r]) {
+      box.x0 = std::min(box.x0, out.steps[v].x), box.x1 = std::max(box.x1, out.steps[v].x);
+      box.y0 = std::min(box.y0, out.steps[v].y), box.y1 = std::max(box.y1, out.steps[v].y);
+      zs.push_back(out.steps[v].z);
+    }
+    std::nth_element(zs.begin(), zs.begin() + static_cast<std::ptrdiff_t>(zs.size() / 2), zs.end());
+    roomZ[r] = zs[zs.size() / 2];
+    out.house.rooms[r].rect = {box.x0 - kRoomMarginM, box.y0 - kRoomMarginM, box.x1 + kRoomMarginM,
+                               box.y1 + kRoomMarginM};
+  }
+  std::vector<size_t> byHeight(out.house.rooms.size());
+  for (size_t r = 0; r < byHeight.size(); ++r) byHeight[r] = r;
+  std::sort(byHeight.begin(), byHeight.end(), [&](size_t a, size_t b) { return roomZ[a] < roomZ[b]; });
+  int32_t floor = 0;
+  std::vector<double> floorCameraZ{roomZ[byHeight[0]]};
+  for (size_t k = 0; k < byHeight.size(); ++k) {
+    if (k > 0 && roomZ[byHeight[k]] - roomZ[byHeight[k - 1]] > kFloorGapM) {
+      ++floor;
+      floorCameraZ.push_back(roomZ[byHeight[k]]);
+    }
+    out.house.rooms[byHeight[k]].floor = floor;
+  }
+  out.house.numFloors = floor + 1;
+  if (out.house.numFloors > 1) {
+    out.house.floorHeightM = (floorCameraZ.back() - floorCameraZ.front()) / (out.house.numFloors - 1);
+  }
+
+  // Doors: where a navigable edge joins two rooms of one floor.
+  std::set<std::pair<int32_t, int32_t>> joined;
+  for (size_t a = 0; a < n; ++a) {
+    if (!scan.viewpoints[a].included) continue;
+    for (size_t b = a + 1; b < n; ++b) {
+      if (!scan.viewpoints[a].unobstructed[b] || !scan.viewpoints[b].included) continue;
+      const int32_t ra = out.steps[a].room, rb = out.steps[b].room;
+      if (ra == rb || out.house.rooms[ra].floor != out.house.rooms[rb].floor) continue;
+      if (!joined.insert({std::min(ra, rb), std::max(ra, rb)}).second) continue;
+      Door d;
+      d.id = static_cast<int32_t>(out.house.doors.size());
+      d.roomA = std::min(ra, rb), d.roomB = std::max(ra, rb);
+      d.floor = out.house.rooms[ra].floor;
+      const double mx = 0.5 * (out.steps[a].x + out.steps[b].x), my = 0.5 * (out.steps[a].y + out.steps[b].y);
+      const double h = 0.5 * kDoorWidthM;
+      if (std::abs(out.steps[b].x - out.steps[a].x) > std::abs(out.steps[b].y - out.steps[a].y)) {
+        d.x0 = d.x1 = mx, d.y0 = my - h, d.y1 = my + h;  // walking along x crosses a wall along y
+      } else {
+        d.y0 = d.y1 = my, d.x0 = mx - h, d.x1 = mx + h;
+      }
+      out.house.doors.push_back(d);
+    }
+  }
+
+  // Objects: REVERIE's, in the room of the nearest viewpoint that sees them.
+  const auto scanPositions = positions.find(scan.scan);
+  std::unordered_map<std::string, size_t> indexOf;
+  for (size_t v = 0; v < n; ++v) indexOf[scan.viewpoints[v].id] = v;
+  struct Seen {
+    std::string name;
+    std::vector<size_t> from;
+  };
+  std::map<int64_t, Seen> seen;
+  for (const io::ViewpointObjects& record : objects) {
+    if (record.scan != scan.scan) continue;
+    const auto it = indexOf.find(record.viewpoint);
+    if (it == indexOf.end() || out.steps[it->second].room < 0) continue;
+    for (const io::BBoxObject& o : record.objects) {
+      Seen& s = seen[o.objId];
+      s.name = o.name;
+      s.from.push_back(it->second);
+    }
+  }
+  for (const auto& [objId, s] : seen) {
+    if (scanPositions == positions.end()) break;
+    const auto p = scanPositions->second.find(objId);
+    if (p == scanPositions->second.end()) continue;
+    const auto& [x, y, z] = p->second;
+    size_t nearest = s.from.front();
+    double best = 1e300;
+    for (const size_t v : s.from) {
+      const double d = std::hypot(out.steps[v].x - x, out.steps[v].y - y, out.steps[v].z - z);
+      if (d < best) best = d, nearest = v;
+    }
+    Object o;
+    o.objId = objId;
+    o.name = s.name;
+    const int32_t category = mapping != nullptr ? mapping->find(s.name) : -1;
+    o.category = category >= 0 ? mpcat40Names()[static_cast<size_t>(category)] : "";
+    o.room = out.steps[nearest].room;
+    o.floor = out.house.rooms[static_cast<size_t>(o.room)].floor;
+    o.footprint = {x - kObjectHalfSizeM, y - kObjectHalfSizeM, x + kObjectHalfSizeM, y + kObjectHalfSizeM};
+    // Heights above the room's floor: its viewpoints stand a camera height above it.
+    const double floorZ = out.steps[nearest].z - scan.viewpoints[nearest].heightM;
+    o.z0 = z - floorZ - kObjectHalfSizeM;
+    o.z1 = z - floorZ + kObjectHalfSizeM;
+    o.blocksWalking = false;
+    out.house.objects.push_back(std::move(o));
+  }
+  return out;
+}
+
+namespace {
+
+// The scans of the root's R2R train split that no val_unseen or test split uses, sorted.
+std::vector<std::string> trainScans(const io::DatasetPaths& paths) {
+  std::set<std::string> train, held;
+  for (const io::EpisodeRecord& r : io::loadR2R(paths.episodes(io::Task::kR2R, "train"))) train.insert(r.scan);
+  for (const char* split : {"val_unseen", "test"}) {
+    const fs::path file = paths.root() / "R2R" / (std::string("R2R_") + split + ".json");
+    if (!fs::exists(file)) continue;
+    for (const io::EpisodeRecord& r : io::loadR2R(file)) held.insert(r.scan);
+  }
+  std::vector<std::string> out;
+  for (const std::string& s : train)
+    if (!held.count(s)) out.push_back(s);
+  return out;
+}
+
+// Shares of `total` proportional to `weights` (largest remainders), summing to total.
+std::vector<int64_t> shares(int64_t total, const std::vector<double>& weights) {
+  double sum = 0;
+  for (double w : weights) sum += w;
+  std::vector<int64_t> out(weights.size());
+  std::vector<std::pair<double, size_t>> remainders;
+  int64_t given = 0;
+  for (size_t i = 0; i < weights.size(); ++i) {
+    const double exact = static_cast<double>(total) * weights[i] / sum;
+    out[i] = static_cast<int64_t>(std::floor(exact));
+    given += out[i];
+    remainders.push_back({exact - static_cast<double>(out[i]), i});
+  }
+  std::stable_sort(remainders.begin(), remainders.end(), [](const auto& a, const auto& b) { return a.first > b.first; });
+  for (size_t k = 0; given < total; ++k, ++given) ++out[remainders[k % remainders.size()].second];
+  return out;
+}
+
+struct ScanPaths {
+  std::vector<io::EpisodeRecord> records;
+  int64_t words = 0;
+};
+
+}  // namespace
+
+AugmentReport writeAugmented(const fs::path& root, const AugmentConfig& config, const fs::path& out,
+                             const std::function<void(int32_t, int32_t)>& progress) {
+  config.validate();
+  const io::DatasetPaths paths = io::DatasetPaths::open(root);
+  AugmentReport report;
+  report.scans = trainScans(paths);
+  WINNAV_CHECK(!report.scans.empty(), paths.episodes(io::Task::kR2R, "train").string(),
+               ": no train scan that val_unseen and test leave out");
+  const io::RoomLabels labels = io::loadRoomLabels(paths.roomLabels());
+  auto houseFile = [&](const std::string& scan) { return root / "houses" / (scan + ".json"); };
+  bool anyMatterport = false;
+  for (const std::string& s : report.scans) anyMatterport |= !fs::exists(houseFile(s));
+  std::optional<io::ObjectPositions> positions;
+  std::optional<io::CategoryMapping> mapping;
+  std::map<std::string, std::vector<io::ViewpointObjects>> objectsOf;  // Matterport3D scans
+  if (anyMatterport) {
+    std::vector<std::string> matterport;
+    for (const std::string& s : report.scans)
+      if (!fs::exists(houseFile(s))) matterport.push_back(s);
+    if (fs::exists(paths.bboxDir())) {
+      for (io::ViewpointObjects& v : io::loadBBoxDir(paths.bboxDir(), matterport)) objectsOf[v.scan].push_back(std::move(v));
+    }
+    positions = fs::exists(paths.objectPositions()) ? io::loadObjectPositions(paths.objectPositions())
+                                                    : io::ObjectPositions{};
+    const fs::path mappingFile = root / "metadata" / "category_mapping.tsv";
+    if (fs::exists(mappingFile)) mapping = io::CategoryMapping::load(mappingFile);
+  }
+  // R2R's own (start, goal) pairs are left to R2R.
+  std::set<std::pair<std::string, std::string>> taken;
+  for (const io::EpisodeRecord& r : io::loadR2R(paths.episodes(io::Task::kR2R, "train"))) {
+    taken.insert({r.scan + "/" + r.path.front(), r.path.back()});
+  }
+
+  std::vector<io::ScanConnectivity> scans;
+  std::vector<double> sizes;
+  for (const std::string& s : report.scans) {
+    scans.push_back(io::loadConnectivity(paths.connectivity(s)));
+    double included = 0;
+    for (const auto& vp : scans.back().viewpoints) included += vp.included ? 1 : 0;
+    sizes.push_back(included);
+  }
+  const std::vector<int64_t> quota = shares(config.paths, sizes);
+  const auto total = static_cast<int32_t>(scans.size());
+  std::vector<ScanPaths> perScan(scans.size());
+  std::mutex mutex;
+  int32_t done = 0;
+  parallelFor(
+      total,
+      [&](int64_t index) {
+        const io::ScanConnectivity& sc = scans[static_cast<size_t>(index)];
+        DescribedScan described;
+        if (fs::exists(houseFile(sc.scan))) {
+          described.house = readHouse(houseFile(sc.scan));
+          for (const io::ViewpointRecord& vp : sc.viewpoints) {
+            const io::RoomLabel* label = labels.find(sc.scan, vp.id);
+            WINNAV_CHECK(!vp.included || (label != nullptr && label->regionIndex >= 0 &&
+                                          label->regionIndex < static_cast<int32_t>(described.house.rooms.size())),
+                         paths.roomLabels().string(), ": scan '", sc.scan, "' viewpoint '", vp.id,
+                         "': no region_index of a room in ", houseFile(sc.scan).string());
+            const auto p = vp.position();
+            described.steps.push_back({p[0], p[1], p[2], label != nullptr ? label->regionIndex : -1});
+          }
+        } else {
+          const auto objects = objectsOf.find(sc.scan);
+          described = describeMatterportScan(sc, labels, objects != objectsOf.end() ? objects->second : std::vector<io::ViewpointObjects>{},
+                                             *positions, mapping ? &*mapping : nullptr);
+        }
+        const graph::NavGraph g = graph::NavGraph::build(sc);
+        std::unordered_map<std::string, size_t> record;
+        for (size_t v = 0; v < sc.viewpoints.size(); ++v) record[sc.viewpoints[v].id] = v;
+        Rng rng = Rng::forItem(config.seed, static_cast<uint64_t>(index));
+        const int64_t want = quota[static_cast<size_t>(index)];
+        std::set<std::pair<graph::NodeId, graph::NodeId>> used;
+        ScanPaths& mine = perScan[static_cast<size_t>(index)];
+        const int32_t nodes = g.numNodes();
+        for (int64_t tries = 0; tries < 200 * want + 1000 && static_cast<int64_t>(mine.records.size()) < want; ++tries) {
+          const auto s = static_cast<graph::NodeId>(rng.uniformInt(0, nodes - 1));
+          const auto t = static_cast<graph::NodeId>(rng.uniformInt(0, nodes - 1));
+          if (s == t || used.count({s, t})) continue;
+          const std::vector<graph::NodeId> path = g.shortestPath(s, t);
+          if (!isR2RPathShape(g, path)) continue;
+          if (taken.count({sc.scan + "/" + g.viewpointId(s), g.viewpointId(t)})) continue;
+          used.insert({s, t});
+          std::vector<PathStep> steps;
+          io::EpisodeRecord r;
+          r.scan = sc.scan;
+          for (const graph::NodeId node : path) {
+            r.path.push_back(g.viewpointId(node));
+            steps.push_back(described.steps[record.at(g.viewpointId(node))]);
+          }
+          r.headingRad = rng.uniform() * kTwoPi;
+          r.distanceM = g.distanceM(s, t);
+          for (const Instruction& i :
+               describePath(described.house, joinSameTypeRooms(described.house, steps), r.headingRad,
+                            config.instructions, rng)) {
+            r.instructions.push_back(i.text);
+            mine.words += static_cast<int64_t>(std::count(i.text.begin(), i.text.end(), ' ')) + 1;
+          }
+          mine.records.push_back(std::move(r));
+        }
+        if (progress) {
+          const std::lock_guard<std::mutex> lock(mutex);
+          progress(++done, total);
+        }
+      },
+      config.threads);
+
+  io::Json file = io::Json::array();
+  int64_t pathId = kAugmentPathIdBase;
+  for (const ScanPaths& s : perScan) {
+    for (const io::EpisodeRecord& r : s.records) {
+      file.push_back({{"path_id", pathId++},
+                      {"scan", r.scan},
+                      {"path", r.path},
+                      {"heading", r.headingRad},
+                      {"distance", *r.distanceM},
+                      {"instructions", r.instructions}});
+      ++report.paths;
+      report.instructions += static_cast<int64_t>(r.instructions.size());
+    }
+    report.words += s.words;
+  }
+  if (out.has_parent_path()) fs::create_directories(out.parent_path());
+  const fs::path tmp = out.string() + ".tmp";
+  {
+    std::ofstream o(tmp);
+    WINNAV_CHECK(o.good(), tmp.string(), ": cannot open for writing");
+    o << file.dump() << "\n";
+    WINNAV_CHECK(o.good(), tmp.string(), ": write failed (disk full?)");
+  }
+  fs::rename(tmp, out);
+  return report;
+}
+
+}  // namespace winnav::world
