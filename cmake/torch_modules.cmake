@@ -39,7 +39,8 @@ winnav_add_module(experiments SOURCES ${CMAKE_SOURCE_DIR}/src/experiments/Table.
                   ${CMAKE_SOURCE_DIR}/src/experiments/BenchTables.cpp
                   ${CMAKE_SOURCE_DIR}/src/experiments/TrainJobs.cpp
                   ${CMAKE_SOURCE_DIR}/src/experiments/Demo.cpp
-                  DEPS winnav_train winnav_bench winnav_agents winnav_eval)
+                  ${CMAKE_SOURCE_DIR}/src/experiments/ResultsFile.cpp
+                  DEPS winnav_train winnav_bench winnav_agents winnav_eval winnav_viz)
 
 # Every benchmark in one module: the simulator and metrics against their references, and the
 # LibTorch models on synthetic inputs.

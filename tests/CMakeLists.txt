@@ -51,6 +51,10 @@ target_include_directories(test_features SYSTEM PRIVATE ${HDF5_C_INCLUDE_DIRS})
 target_include_directories(test_world SYSTEM PRIVATE ${OpenCV_INCLUDE_DIRS})
 target_link_libraries(test_world PRIVATE ${OpenCV_LIBS})
 
+# The README's results tables are generated from docs/results/*.json (winnav results readme).
+add_test(NAME Docs.ResultsTablesMatchTheirFiles
+         COMMAND $<TARGET_FILE:winnav> results readme --readme ${CMAKE_SOURCE_DIR}/README.md
+                 --results ${CMAKE_SOURCE_DIR}/docs/results --check)
 # The command-line contract (shapes, JSON keys, one-line errors) on the checked-in tiny root.
 add_test(NAME Cli.Contract COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/test_cli.sh
                                    $<TARGET_FILE:winnav> ${CMAKE_SOURCE_DIR})

@@ -26,7 +26,7 @@ namespace winnav::cli {
 
 /// sim inspect, agent run, eval, baselines (Commands.cpp).
 void registerSimCommands(CLI::App& app);
-/// world generate | render | plan | calibrate | stats (WorldCommands.cpp).
+/// world generate | render | plan | calibrate | stats, and augment (WorldCommands.cpp).
 void registerWorldCommands(CLI::App& app);
 /// features build | train-cnn | eval-cnn | info | convert (FeatureCommands.cpp, CnnCommands.cpp).
 void registerFeatureCommands(CLI::App& app);
@@ -42,6 +42,8 @@ void registerLocalityCommands(CLI::App& app);
 void registerAgentCommands(CLI::App& app);
 /// demo (DemoCommands.cpp).
 void registerDemoCommands(CLI::App& app);
+/// results collect | table | readme | curves (ResultsCommands.cpp).
+void registerResultsCommands(CLI::App& app);
 /// The `bench` group's subcommands, each next to the commands it measures: env and eval
 /// (Commands.cpp), features, agent, locality, world.
 void registerSimBenches(CLI::App& bench);

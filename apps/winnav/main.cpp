@@ -24,6 +24,7 @@ int main(int argc, char** argv) {
   registerLocalityCommands(app);
   registerAgentCommands(app);
   registerDemoCommands(app);
+  registerResultsCommands(app);
   auto* bench = app.add_subcommand("bench", "Benchmarks against reference implementations");
   bench->require_subcommand(1);
   registerSimBenches(*bench);

@@ -8,6 +8,7 @@
 
 #include "winnav/core/Error.h"
 #include "winnav/core/Timer.h"
+#include "winnav/experiments/ResultsFile.h"
 #include "winnav/experiments/ResultsTable.h"
 #include "winnav/experiments/Scores.h"
 #include "winnav/io/JsonReader.h"
@@ -130,7 +131,7 @@ DemoResult runDemo(const DemoOptions& o, const DemoSteps& steps, const fs::path&
   std::vector<ResultRow> rows;
   rows.push_back({"random walk", {}});
   for (const auto& s : specs) rows.push_back({s.label, {}});
-  io::Json runs = io::Json::array();
+  std::vector<RunRecord> records;
   std::vector<TrainJob> jobs;
   for (int32_t k = 0; k < o.seeds; ++k) {
     const uint64_t seed = o.seed + static_cast<uint64_t>(k);
@@ -166,7 +167,7 @@ DemoResult runDemo(const DemoOptions& o, const DemoSteps& steps, const fs::path&
       const train::AgentScores unseen = scoresFromJson(io::requireField(r, "val_unseen", where), file.string());
       rows[i + 1].add(seen);
       rows[i + 1].add(unseen);
-      runs.push_back({{"agent", s.agent}, {"map", s.map}, {"seed", seed}, {"run", run.string()}, {"report", r}});
+      records.push_back(readRunRecord(run, s.label));
     }
   }
   DemoResult result;
@@ -181,7 +182,10 @@ DemoResult runDemo(const DemoOptions& o, const DemoSteps& steps, const fs::path&
      << " iterations, locality map " << mapSize << ".\n\n"
      << result.table.markdown();
   md.close();
-  const io::Json results{{"data", root}, {"seeds", o.seeds}, {"iterations", iterations}, {"grid", grid}, {"runs", runs}};
+  // The docs/results/ schema (ResultsFile.h), so `winnav results table` reads it and a copy
+  // under docs/results/ feeds a README table.
+  io::Json results = resultsJson("demo", result.caption, records);
+  results["data"] = root;
   std::ofstream(out / "results.json") << results.dump(1) << "\n";
   result.seconds = timer.seconds();
   return result;

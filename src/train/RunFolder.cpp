@@ -2,18 +2,12 @@
 
 #include <fstream>
 
+#include "winnav/core/AtomicFile.h"
+
 namespace winnav::train::detail {
 namespace fs = std::filesystem;
 
-void atomicWriteText(const fs::path& file, const std::string& text) {
-  const fs::path tmp = file.string() + ".tmp";
-  {
-    std::ofstream out(tmp, std::ios::binary);
-    out << text;
-    WINNAV_CHECK(out.good(), tmp.string(), ": cannot write");
-  }
-  fs::rename(tmp, file);
-}
+void atomicWriteText(const fs::path& file, const std::string& text) { writeFileAtomically(file, text); }
 
 void RunFolder::start(const io::Json& config) const {
   fs::create_directories(dir_);

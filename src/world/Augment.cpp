@@ -2,7 +2,6 @@
 
 #include <algorithm>
 #include <cmath>
-#include <fstream>
 #include <map>
 #include <mutex>
 #include <optional>
@@ -11,6 +10,7 @@
 #include <unordered_map>
 
 #include "winnav/core/Angles.h"
+#include "winnav/core/AtomicFile.h"
 #include "winnav/core/Error.h"
 #include "winnav/core/Parallel.h"
 #include "winnav/core/Rng.h"
@@ -352,15 +352,7 @@ AugmentReport writeAugmented(const fs::path& root, const AugmentConfig& config, 
     }
     report.words += s.words;
   }
-  if (out.has_parent_path()) fs::create_directories(out.parent_path());
-  const fs::path tmp = out.string() + ".tmp";
-  {
-    std::ofstream o(tmp);
-    WINNAV_CHECK(o.good(), tmp.string(), ": cannot open for writing");
-    o << file.dump() << "\n";
-    WINNAV_CHECK(o.good(), tmp.string(), ": write failed (disk full?)");
-  }
-  fs::rename(tmp, out);
+  writeFileAtomically(out, file.dump() + "\n");
   return report;
 }
 

@@ -33,7 +33,8 @@ for cmd in "" "sim" "sim inspect" "agent" "agent run" "eval" "baselines" "bench"
            "world calibrate" "features" "features build" "features train-cnn" "features eval-cnn" "features info" "features convert" \
            "knowledge" "knowledge build" "knowledge adjacency" "knowledge map" "knowledge score" \
            "locality" "locality train" "locality eval" "locality show" "bench locality" "tokenize" \
-           "train" "demo" "bench agent" "bench train"; do
+           "train" "demo" "bench agent" "bench train" "augment" "results" "results collect" "results table" \
+           "results readme" "results curves"; do
   # shellcheck disable=SC2086
   check "--help for '$cmd'" "$W" $cmd --help >/dev/null
 done
@@ -126,6 +127,20 @@ check "train --max-minutes negative" one_error_line "max-minutes" "$W" train --d
 check "train --resume past the end" bash -c "'$W' train --data '$T/world' --out '$T/agent' --resume > /dev/null 2>&1"
 check "train win-stp without a predictor" one_error_line "--locality" "$W" train --data "$T/world" --features sem --agent win-stp --vocab "$T/agentvocab.txt" --out "$T/x"
 check "train missing features" one_error_line "nope.hdf5" "$W" train --data "$T/world" --features nope --vocab "$T/agentvocab.txt" --out "$T/x"
+# Augmented instructions, mixed into training; the results files and their README blocks.
+check "augment" bash -c "'$W' augment --data '$T/world' --out '$T/aug.json' --paths 20 2>/dev/null | grep -q 'train scans' && test -s '$T/aug.json'"
+check "augment --paths 0" one_error_line "paths" "$W" augment --data "$T/world" --out "$T/x.json" --paths 0
+check "train --aug" bash -c "'$W' train --data '$T/world' --features sem --agent tdstp --iterations 2 --validate-every 2 --max-eval 6 --vocab '$T/agentvocab.txt' --aug '$T/aug.json' --aug-ratio 0.5 --lr-schedule cosine --out '$T/agentaug' > '$T/trainaug.txt' 2>&1 && grep -q 'augmented (4 per iteration)' '$T/trainaug.txt' && test -s '$T/agentaug/sessions.jsonl'"
+check "train --aug missing" one_error_line "winnav augment" "$W" train --data "$T/world" --features sem --vocab "$T/agentvocab.txt" --aug "$T/none.json" --out "$T/x"
+check "train --init of another shape" one_error_line "--init" "$W" train --data "$T/world" --features sem --agent vlnbert --iterations 1 --vocab "$T/agentvocab.txt" --init "$T/agent/best.pt" --out "$T/x2"
+check "results collect" bash -c "'$W' results collect --out '$T/res/main.json' --run 'TD-STP=$T/agent' --run 'TD-STP + aug=$T/agentaug' > /dev/null"
+check "results file keys" json_keys "$T/res/main.json" caption experiment rows
+check "results table" bash -c "'$W' results table '$T/res/main.json' | grep -q '| TD-STP + aug | val_unseen | 2 | 1 |'"
+printf '# r\n<!-- results:main -->\nstale\n<!-- /results:main -->\n' > "$T/README.md"
+check "results readme --check on a stale table" one_error_line "differ" "$W" results readme --readme "$T/README.md" --results "$T/res" --check
+check "results readme" bash -c "'$W' results readme --readme '$T/README.md' --results '$T/res' > /dev/null && '$W' results readme --readme '$T/README.md' --results '$T/res' --check > /dev/null"
+check "results curves" bash -c "'$W' results curves --run '$T/agent' --out '$T/curves.png' > /dev/null && test -s '$T/curves.png'"
+check "results collect bad --run" one_error_line "LABEL=RUN_DIR" "$W" results collect --out "$T/x.json" --run "$T/agent"
 # The demo checks earlier runs in --out before any work; the error also shows its default
 # budget: 3000 iterations with --data, 600 on the procedural world.
 mkdir -p "$T/demo/runs/tdstp/seed0" "$T/demop/runs/tdstp/seed0"

@@ -1,14 +1,17 @@
 // The experiments module: the table layout every printed table and results.md share (exact
 // bytes), mean ± std over seeds, the results table's columns, and the child-process job pool
-// (log files, the failure naming the job and its log's last line).
+// (log files, the failure naming the job and its log's last line), and the results files
+// collected from run folders with the README blocks generated from them.
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <cmath>
 #include <fstream>
 #include <iterator>
 
 #include "../TestUtil.h"
 #include "winnav/core/Error.h"
+#include "winnav/experiments/ResultsFile.h"
 #include "winnav/experiments/ResultsTable.h"
 #include "winnav/experiments/Table.h"
 #include "winnav/experiments/TrainJobs.h"
@@ -53,6 +56,105 @@ TEST(ResultsTable, ColumnsPerSplitAndADashWhereARowHasNoScores) {
                                                  "val_seen SPL", "val_seen nDTW"}));
   EXPECT_EQ(t.rows[0], (std::vector<std::string>{"TD-STP", "9.50", "7.25", "30.0", "28.0", "45.0"}));
   EXPECT_EQ(t.rows[1], (std::vector<std::string>{"random walk", "-", "-", "-", "-", "-"}));
+}
+
+// A run folder as the trainer leaves it: config.json, last.json, sessions.jsonl, and either
+// report.json (finished) or only validation lines in log.jsonl.
+void writeRun(const fs::path& dir, const fs::path& data, uint64_t seed, double sr, bool finished) {
+  fs::create_directories(dir);
+  train::AgentTrainConfig c;
+  c.seed = seed;
+  c.rlWeight = 0.5;
+  std::ofstream(dir / "config.json") << io::Json{{"train", c.toJson()}, {"data", data.string()}}.dump(1);
+  std::ofstream(dir / "last.json") << io::Json{{"iteration", 3000}}.dump();
+  std::ofstream(dir / "sessions.jsonl") << io::Json{{"seconds", 600.0}, {"processes", 2}, {"threads", 1}}.dump() << "\n"
+                                        << io::Json{{"seconds", 300.0}, {"processes", 1}, {"threads", 1}}.dump() << "\n";
+  auto scores = [&](const std::string& split, double value) {
+    train::AgentScores s;
+    s.split = split;
+    s.episodes = 10;
+    s.summary = {{"tl", 9.0}, {"ne", 6.0}, {"sr", value}, {"osr", value}, {"spl", value - 2},
+                 {"ndtw", 50.0}, {"sdtw", 20.0}, {"cls", 40.0}};
+    return s.toJson();
+  };
+  if (finished) {
+    std::ofstream(dir / "report.json") << io::Json{{"val_seen", scores("val_seen", sr + 1)},
+                                                   {"val_unseen", scores("val_unseen", sr)},
+                                                   {"seconds", 1.0}}
+                                              .dump();
+  } else {
+    std::ofstream log(dir / "log.jsonl");
+    for (int k = 1; k <= 3; ++k) {
+      log << io::Json{{"iteration", 1000 * k}, {"train", {{"loss", 1.0}}}}.dump() << "\n";
+      log << io::Json{{"iteration", 1000 * k},
+                      {"loss", 4.0 - k},
+                      {"val_seen", scores("val_seen", sr + k)},
+                      {"val_unseen", scores("val_unseen", k == 2 ? sr : sr - 5)}}
+                 .dump()
+          << "\n";
+    }
+  }
+}
+
+TEST(ResultsFile, SeedsShareARowAndTheReadmeBlockIsGeneratedFromTheFile) {
+  test::TempDir dir;
+  fs::create_directories(dir.path() / "world");
+  std::ofstream(dir.path() / "world" / "world.json") << "{}";
+  writeRun(dir.path() / "a0", dir.path() / "world", 0, 40.0, true);
+  writeRun(dir.path() / "a1", dir.path() / "world", 1, 44.0, true);
+  writeRun(dir.path() / "b", dir.path() / "mp3d", 0, 30.0, false);
+  const std::vector<RunRecord> runs = {readRunRecord(dir.path() / "a0", "TD-STP"),
+                                       readRunRecord(dir.path() / "a1", "TD-STP"),
+                                       readRunRecord(dir.path() / "b", "TD-STP + RL")};
+  EXPECT_EQ(runs[0].world, "procedural");
+  EXPECT_EQ(runs[2].world, "mp3d");
+  EXPECT_DOUBLE_EQ(runs[0].minutes, 15.0);
+  EXPECT_EQ(runs[0].cores, 2);
+  // An unfinished run reports its best validation (val_unseen SPL), not its last.
+  EXPECT_EQ(runs[2].scoresFrom, "log.jsonl@2000");
+  EXPECT_DOUBLE_EQ(runs[2].valUnseen.get("sr"), 30.0);
+  const io::Json j = resultsJson("main", "caption line", runs);
+  ASSERT_EQ(j.at("rows").size(), 4u);  // two labels × two splits
+  const io::Json& unseen = j.at("rows")[1];
+  EXPECT_EQ(unseen.at("split"), "val_unseen");
+  EXPECT_EQ(unseen.at("seeds"), io::Json::array({0, 1}));
+  EXPECT_DOUBLE_EQ(unseen.at("sr").at("mean").get<double>(), 42.0);
+  EXPECT_NEAR(unseen.at("sr").at("std").get<double>(), std::sqrt(8.0), 1e-12);
+  EXPECT_DOUBLE_EQ(unseen.at("spl").at("mean").get<double>(), 40.0);
+  EXPECT_EQ(unseen.at("iterations"), 3000);
+  EXPECT_EQ(unseen.at("task"), "r2r");
+  EXPECT_EQ(unseen.at("map"), "none");
+  EXPECT_DOUBLE_EQ(unseen.at("recipe").at("rl_weight").get<double>(), 0.5);
+  EXPECT_EQ(unseen.at("recipe").at("batch"), 16);  // 8 per process, 2 processes
+  const std::string md = resultsMarkdown(j, "main.json");
+  EXPECT_NE(md.find("| TD-STP | val_unseen | 3000 | 2 | 42.0 ± 2.8 | 40.0 ± 2.8 | 6.00 ± 0.00 | 50.0 ± 0.0 | 15 | 2 |"),
+            std::string::npos)
+      << md;
+
+  // The README block: rewritten from the file, then in step with it.
+  fs::create_directories(dir.path() / "results");
+  std::ofstream(dir.path() / "results" / "main.json") << j.dump();
+  const fs::path readme = dir.path() / "README.md";
+  std::ofstream(readme) << "# t\n\nbefore\n<!-- results:main -->\nold table\n<!-- /results:main -->\nafter\n";
+  ReadmeUpdate u = updateReadmeTables(readme, dir.path() / "results", false);
+  EXPECT_EQ(u.blocks, 1);
+  EXPECT_EQ(u.stale, std::vector<std::string>{"main"});
+  u = updateReadmeTables(readme, dir.path() / "results", true);
+  std::ifstream in(readme);
+  const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  EXPECT_EQ(text, "# t\n\nbefore\n<!-- results:main -->\n" + md + "<!-- /results:main -->\nafter\n");
+  EXPECT_TRUE(updateReadmeTables(readme, dir.path() / "results", false).stale.empty());
+  // A block whose file is missing, or that never closes, is named.
+  std::ofstream(readme) << "<!-- results:gone -->\n<!-- /results:gone -->\n";
+  EXPECT_NE(test::errorMessage([&] { updateReadmeTables(readme, dir.path() / "results", false); }).find("gone.json"),
+            std::string::npos);
+  std::ofstream(readme) << "<!-- results:main -->\n";
+  EXPECT_NE(test::errorMessage([&] { updateReadmeTables(readme, dir.path() / "results", false); })
+                .find("'main' has no <!-- /results:main -->"),
+            std::string::npos);
+  // A folder that is not a run is refused by name.
+  EXPECT_NE(test::errorMessage([&] { readRunRecord(dir.path() / "results", "x"); }).find("config.json"),
+            std::string::npos);
 }
 
 TEST(TrainJobsFiles, EveryJobWritesItsLogAndAFailureNamesItsLastLine) {

@@ -1,0 +1,93 @@
+// `winnav results`: the results files under docs/results/ (experiments/ResultsFile.h) collected
+// from run folders, printed as tables, written into the README, and drawn as learning curves.
+#include <CLI/CLI.hpp>
+#include <cstdio>
+#include <iostream>
+
+#include "Commands.h"
+#include "winnav/core/AtomicFile.h"
+#include "winnav/core/Error.h"
+#include "winnav/experiments/ResultsFile.h"
+
+namespace winnav::cli {
+namespace {
+
+struct CollectOptions {
+  std::filesystem::path out;
+  std::string experiment, caption;
+  std::vector<std::string> runs;  ///< LABEL=RUN_DIR
+};
+
+void collect(const CollectOptions& o) {
+  std::vector<experiments::RunRecord> records;
+  for (const std::string& spec : o.runs) {
+    const size_t eq = spec.find('=');
+    WINNAV_CHECK(eq != std::string::npos && eq > 0 && eq + 1 < spec.size(), "results collect: --run '", spec,
+                 "' is not LABEL=RUN_DIR");
+    records.push_back(experiments::readRunRecord(spec.substr(eq + 1), spec.substr(0, eq)));
+  }
+  const std::string experiment = o.experiment.empty() ? o.out.stem().string() : o.experiment;
+  const io::Json results = experiments::resultsJson(experiment, o.caption, records);
+  writeFileAtomically(o.out, results.dump(1) + "\n");
+  std::cout << experiments::resultsMarkdown(results, o.out.string());
+  std::cout << "written to " << o.out.string() << " (" << results["rows"].size() << " rows)\n";
+}
+
+struct ReadmeOptions {
+  std::filesystem::path readme = "README.md", results = "docs/results";
+  bool check = false;
+};
+
+void readme(const ReadmeOptions& o) {
+  const experiments::ReadmeUpdate u = experiments::updateReadmeTables(o.readme, o.results, !o.check);
+  if (o.check) {
+    WINNAV_CHECK(u.stale.empty(), o.readme.string(), ": ", u.stale.size(), " of ", u.blocks,
+                 " results tables differ from their files under ", o.results.string(), " (first: '", u.stale.front(),
+                 "'); run: winnav results readme");
+    std::cout << o.readme.string() << ": all " << u.blocks << " results tables match " << o.results.string() << "\n";
+    return;
+  }
+  std::cout << o.readme.string() << ": " << u.stale.size() << " of " << u.blocks << " results tables rewritten\n";
+}
+
+}  // namespace
+
+void registerResultsCommands(CLI::App& app) {
+  auto* group = app.add_subcommand("results", "Results files (docs/results/*.json), their tables and curves");
+  group->require_subcommand(1);
+
+  auto c = std::make_shared<CollectOptions>();
+  auto* collectCmd = group->add_subcommand("collect", "Write a results file from agent run folders");
+  collectCmd->add_option("--out", c->out, "results JSON to write (e.g. docs/results/r2r_main.json)")->required();
+  collectCmd->add_option("--run", c->runs, "LABEL=RUN_DIR, once per run (runs sharing a label are seeds)")
+      ->required();
+  collectCmd->add_option("--experiment", c->experiment, "experiment name (default: the file's stem)");
+  collectCmd->add_option("--caption", c->caption, "one line above the table");
+  collectCmd->callback([c] { collect(*c); });
+
+  auto table = std::make_shared<std::filesystem::path>();
+  auto* tableCmd = group->add_subcommand("table", "Print a results file as a Markdown table");
+  tableCmd->add_option("file", *table, "results JSON")->required();
+  tableCmd->callback([table] {
+    std::cout << experiments::resultsMarkdown(io::readJsonFile(*table), table->string());
+  });
+
+  auto r = std::make_shared<ReadmeOptions>();
+  auto* readmeCmd = group->add_subcommand(
+      "readme", "Regenerate the README's results tables (<!-- results:NAME --> blocks) from docs/results/NAME.json");
+  readmeCmd->add_option("--readme", r->readme, "README to update")->capture_default_str();
+  readmeCmd->add_option("--results", r->results, "folder of the results files")->capture_default_str();
+  readmeCmd->add_flag("--check", r->check, "change nothing; fail when a table differs from its file");
+  readmeCmd->callback([r] { readme(*r); });
+
+  auto curves = std::make_shared<std::pair<std::filesystem::path, std::filesystem::path>>();
+  auto* curvesCmd = group->add_subcommand("curves", "Draw a run's learning curves (val_unseen SR, train loss) to PNG");
+  curvesCmd->add_option("--run", curves->first, "agent run folder")->required();
+  curvesCmd->add_option("--out", curves->second, "PNG file")->required();
+  curvesCmd->callback([curves] {
+    experiments::drawRunCurves(curves->first, curves->second);
+    std::cout << "learning curves of " << curves->first.string() << " written to " << curves->second.string() << "\n";
+  });
+}
+
+}  // namespace winnav::cli

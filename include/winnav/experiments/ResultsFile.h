@@ -1,0 +1,73 @@
+#pragma once
+/// The results files under docs/results/ (`winnav results`): one JSON file per experiment,
+/// collected from agent run folders, and the README tables generated from them.
+///
+/// A file is {"experiment", "caption", "rows": [...]} with one row per label × agent × map ×
+/// grid × world × split:
+///   {"label", "world": "mp3d"|"procedural", "task": "r2r", "split", "agent", "map", "grid",
+///    "iterations", "seeds": [...], "sr": {"mean", "std", "values"}, "spl", "ne", "ndtw",
+///    "minutes", "cores", "recipe": {...}, "runs": [run folders], "scores_from": [...]}
+/// Runs that share label, agent, map, grid, world and iterations are the seeds of one row;
+/// std is the sample std (0 for one seed); minutes is the mean over seeds of each run's
+/// summed training sessions, cores the most any of them used (processes × threads).
+///
+/// A README block between `<!-- results:NAME -->` and `<!-- /results:NAME -->` holds the
+/// Markdown table of docs/results/NAME.json; updateReadmeTables rewrites every block.
+#include <cstdint>
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include "winnav/io/JsonReader.h"
+#include "winnav/train/AgentTrainer.h"
+
+namespace winnav::experiments {
+
+/// One trained agent run as a results row sees it.
+struct RunRecord {
+  std::filesystem::path dir;
+  std::string label;        ///< the row's name ("TD-STP + RL")
+  std::string world;        ///< "mp3d" or "procedural" (the data root has world.json)
+  std::string agent, map;   ///< CLI names; map "none" for agents without a locality map
+  int32_t grid = 0;         ///< the locality map's grid (0: none)
+  int32_t iterations = 0;   ///< of the run's last checkpoint
+  uint64_t seed = 0;
+  double minutes = 0;       ///< summed sessions (sessions.jsonl; else report.json's seconds)
+  int32_t cores = 0;        ///< processes × threads, the most of any session
+  train::AgentScores valSeen, valUnseen;
+  /// "report.json" (best.pt of a finished run) or "log.jsonl@<iteration>" (the best
+  /// validation of a run that has not finished).
+  std::string scoresFrom;
+  io::Json recipe;          ///< the training recipe: weights, augmentation, schedule, init
+};
+
+/// Reads config.json, last.json, sessions.jsonl and report.json (or log.jsonl) of `run`.
+/// Throws Error naming the file and field when one is missing or malformed.
+RunRecord readRunRecord(const std::filesystem::path& run, const std::string& label);
+
+/// The results file of `runs` (rows in first-appearance order, val_seen before val_unseen).
+io::Json resultsJson(const std::string& experiment, const std::string& caption, const std::vector<RunRecord>& runs);
+
+/// The Markdown table of a results file: label, split, iterations, seeds, SR, SPL, NE, nDTW,
+/// minutes and cores ("-" where the runs recorded no sessions), mean ± std where there are
+/// several seeds, preceded by its caption.
+/// Throws Error naming `file` and the field of a malformed row.
+std::string resultsMarkdown(const io::Json& results, const std::string& file);
+
+struct ReadmeUpdate {
+  int32_t blocks = 0;               ///< results blocks found
+  std::vector<std::string> stale;   ///< names of blocks whose text differed from their file
+};
+
+/// Regenerates every results block of `readme` from `resultsDir`/NAME.json; writes the file
+/// only when `write` and something changed. Throws Error naming the README and the block for
+/// an unclosed block or a missing results file.
+ReadmeUpdate updateReadmeTables(const std::filesystem::path& readme, const std::filesystem::path& resultsDir,
+                                bool write);
+
+/// Learning curves of an agent run: val_unseen SR (left axis) and the training loss (right)
+/// at each validation of log.jsonl, as a PNG. Throws Error naming log.jsonl when it has no
+/// validation.
+void drawRunCurves(const std::filesystem::path& run, const std::filesystem::path& png);
+
+}  // namespace winnav::experiments

@@ -1,0 +1,260 @@
+#include "winnav/experiments/ResultsFile.h"
+
+#include <algorithm>
+#include <cmath>
+#include <fstream>
+#include <map>
+#include <sstream>
+#include <tuple>
+
+#include "winnav/core/AtomicFile.h"
+#include "winnav/core/Error.h"
+#include "winnav/experiments/ResultsTable.h"
+#include "winnav/experiments/Scores.h"
+#include "winnav/experiments/Table.h"
+#include "winnav/viz/Curves.h"
+
+namespace winnav::experiments {
+namespace fs = std::filesystem;
+using io::Json;
+
+namespace {
+
+const std::vector<std::string> kSplits = {"val_seen", "val_unseen"};
+const std::vector<std::string> kRowMetrics = {"sr", "spl", "ne", "ndtw"};
+
+std::vector<Json> jsonLines(const fs::path& file) {
+  std::vector<Json> out;
+  std::ifstream in(file);
+  int64_t lineNo = 0;
+  for (std::string line; std::getline(in, line);) {
+    ++lineNo;
+    if (line.empty()) continue;
+    try {
+      out.push_back(Json::parse(line));
+    } catch (const Json::exception&) {
+      fail(file.string(), ": line ", lineNo, ": not valid JSON");
+    }
+  }
+  return out;
+}
+
+Json statistics(const std::vector<double>& values) {
+  double mean = 0;
+  for (double v : values) mean += v;
+  mean /= static_cast<double>(values.size());
+  double var = 0;
+  for (double v : values) var += (v - mean) * (v - mean);
+  const double std = values.size() > 1 ? std::sqrt(var / static_cast<double>(values.size() - 1)) : 0.0;
+  return Json{{"mean", mean}, {"std", std}, {"values", values}};
+}
+
+}  // namespace
+
+RunRecord readRunRecord(const fs::path& run, const std::string& label) {
+  RunRecord r;
+  r.dir = run;
+  r.label = label;
+  const fs::path configFile = run / "config.json";
+  WINNAV_CHECK(fs::exists(configFile), configFile.string(), ": missing (not an agent run folder)");
+  const Json config = io::readJsonFile(configFile);
+  const io::JsonWhere where(configFile.string());
+  const train::AgentTrainConfig c =
+      train::AgentTrainConfig::fromJson(io::requireField(config, "train", where), configFile.string());
+  const fs::path data = io::asString(io::requireField(config, "data", where), where.field("data"));
+  r.world = fs::exists(data / "world.json") ? "procedural" : "mp3d";
+  r.agent = models::agentKindName(c.agent);
+  const bool local = models::usesLocality(c.agent);
+  r.map = local ? enumName(c.map) : "none";
+  if (local && fs::exists(c.locality / "config.json")) {
+    const Json lc = io::readJsonFile(c.locality / "config.json");
+    if (lc.contains("train") && lc["train"].contains("grid")) r.grid = lc["train"]["grid"].get<int32_t>();
+  }
+  r.seed = c.seed;
+  const fs::path lastFile = run / "last.json";
+  WINNAV_CHECK(fs::exists(lastFile), lastFile.string(), ": missing (the run never checkpointed)");
+  const Json last = io::readJsonFile(lastFile);
+  const io::JsonWhere lastWhere(lastFile.string());
+  r.iterations = static_cast<int32_t>(io::asInt(io::requireField(last, "iteration", lastWhere), lastWhere.field("iteration")));
+
+  int32_t processes = 1;
+  const fs::path sessions = run / "sessions.jsonl";
+  if (fs::exists(sessions)) {
+    double seconds = 0;
+    for (const Json& s : jsonLines(sessions)) {
+      const io::JsonWhere at(sessions.string());
+      seconds += io::asFiniteNumber(io::requireField(s, "seconds", at), at.field("seconds"));
+      const auto p = static_cast<int32_t>(io::asInt(io::requireField(s, "processes", at), at.field("processes")));
+      const auto t = static_cast<int32_t>(io::asInt(io::requireField(s, "threads", at), at.field("threads")));
+      r.cores = std::max(r.cores, p * t);
+      processes = std::max(processes, p);
+    }
+    r.minutes = seconds / 60;
+  }
+  const fs::path reportFile = run / "report.json";
+  if (fs::exists(reportFile)) {
+    const Json report = io::readJsonFile(reportFile);
+    const io::JsonWhere at(reportFile.string());
+    r.valSeen = scoresFromJson(io::requireField(report, "val_seen", at), reportFile.string());
+    r.valUnseen = scoresFromJson(io::requireField(report, "val_unseen", at), reportFile.string());
+    r.scoresFrom = "report.json";
+    if (!fs::exists(sessions)) {
+      r.minutes = io::asFiniteNumber(io::requireField(report, "seconds", at), at.field("seconds")) / 60;
+      r.cores = c.threads;
+    }
+  } else {
+    // Not finished: the best validation so far (the rule best.pt follows).
+    const fs::path log = run / "log.jsonl";
+    const Json* best = nullptr;
+    std::vector<Json> lines = jsonLines(log);
+    for (const Json& line : lines) {
+      if (!line.contains("val_unseen")) continue;
+      if (best == nullptr || line["val_unseen"].value("spl", -1.0) > (*best)["val_unseen"].value("spl", -1.0)) best = &line;
+    }
+    WINNAV_CHECK(best != nullptr, log.string(), ": no validation yet (nothing to report)");
+    r.valSeen = scoresFromJson((*best)["val_seen"], log.string());
+    r.valUnseen = scoresFromJson((*best)["val_unseen"], log.string());
+    r.scoresFrom = "log.jsonl@" + std::to_string((*best)["iteration"].get<int64_t>());
+  }
+  r.recipe = Json{{"il_weight", c.ilWeight},
+                  {"rl_weight", c.rlWeight},
+                  {"aug", c.aug.empty() ? "" : c.aug.filename().string()},
+                  {"aug_ratio", c.aug.empty() ? 0.0 : c.augRatio},
+                  {"lr", c.lr},
+                  {"lr_schedule", enumName(c.lrSchedule)},
+                  {"batch", c.batchSize * processes},
+                  {"init", c.init.empty() ? "" : c.init.string()},
+                  {"profile", enumName(c.profile)}};
+  return r;
+}
+
+Json resultsJson(const std::string& experiment, const std::string& caption, const std::vector<RunRecord>& runs) {
+  using Key = std::tuple<std::string, std::string, std::string, int32_t, std::string, int32_t>;
+  std::vector<Key> order;
+  std::map<Key, std::vector<const RunRecord*>> groups;
+  for (const RunRecord& r : runs) {
+    const Key key{r.label, r.agent, r.map, r.grid, r.world, r.iterations};
+    if (!groups.count(key)) order.push_back(key);
+    groups[key].push_back(&r);
+  }
+  Json rows = Json::array();
+  for (const Key& key : order) {
+    const auto& group = groups[key];
+    for (const std::string& split : kSplits) {
+      Json row{{"label", std::get<0>(key)}, {"world", std::get<4>(key)}, {"task", "r2r"},  {"split", split},
+               {"agent", std::get<1>(key)}, {"map", std::get<2>(key)},   {"grid", std::get<3>(key)},
+               {"iterations", std::get<5>(key)}};
+      Json seeds = Json::array(), dirs = Json::array(), from = Json::array();
+      std::map<std::string, std::vector<double>> values;
+      double minutes = 0;
+      int32_t cores = 0;
+      for (const RunRecord* r : group) {
+        seeds.push_back(r->seed);
+        dirs.push_back(fs::absolute(r->dir).lexically_normal().string());
+        from.push_back(r->scoresFrom);
+        const train::AgentScores& s = split == "val_seen" ? r->valSeen : r->valUnseen;
+        for (const std::string& m : kRowMetrics) values[m].push_back(s.get(m));
+        minutes += r->minutes;
+        cores = std::max(cores, r->cores);
+      }
+      row["seeds"] = seeds;
+      for (const std::string& m : kRowMetrics) row[m] = statistics(values[m]);
+      row["minutes"] = minutes / static_cast<double>(group.size());
+      row["cores"] = cores;
+      row["recipe"] = group.front()->recipe;
+      row["runs"] = dirs;
+      row["scores_from"] = from;
+      rows.push_back(std::move(row));
+    }
+  }
+  return Json{{"experiment", experiment}, {"caption", caption}, {"rows", rows}};
+}
+
+std::string resultsMarkdown(const Json& results, const std::string& file) {
+  const io::JsonWhere where(file);
+  const Json& rows = io::asArray(io::requireField(results, "rows", where), where.field("rows"));
+  Table table{{"run", "split", "iterations", "seeds", "SR", "SPL", "NE", "nDTW", "minutes", "cores"}, {}};
+  for (size_t i = 0; i < rows.size(); ++i) {
+    const Json& row = rows[i];
+    const io::JsonWhere at = where.field("rows").element(i);
+    const int64_t cores = io::asInt(io::requireField(row, "cores", at), at.field("cores"));  // 0: not recorded
+    auto cell = [&](const std::string& metric, int digits) {
+      const Json& m = io::requireField(row, metric, at);
+      const Json& values = io::asArray(io::requireField(m, "values", at.field(metric)), at.field(metric).field("values"));
+      std::vector<double> v;
+      for (size_t k = 0; k < values.size(); ++k) v.push_back(io::asFiniteNumber(values[k], at.field(metric).element(k)));
+      WINNAV_CHECK(!v.empty(), at.field(metric).str(), ": no values");
+      return meanStd(v, digits);
+    };
+    table.rows.push_back(
+        {io::asString(io::requireField(row, "label", at), at.field("label")),
+         io::asString(io::requireField(row, "split", at), at.field("split")),
+         std::to_string(io::asInt(io::requireField(row, "iterations", at), at.field("iterations"))),
+         std::to_string(io::asArray(io::requireField(row, "seeds", at), at.field("seeds")).size()), cell("sr", 1),
+         cell("spl", 1), cell("ne", 2), cell("ndtw", 1),
+         cores > 0 ? fixed(io::asFiniteNumber(io::requireField(row, "minutes", at), at.field("minutes")), 0) : "-",
+         cores > 0 ? std::to_string(cores) : "-"});
+  }
+  std::string caption = results.contains("caption") && results["caption"].is_string() ? results["caption"].get<std::string>() : "";
+  return (caption.empty() ? "" : caption + "\n\n") + table.markdown();
+}
+
+ReadmeUpdate updateReadmeTables(const fs::path& readme, const fs::path& resultsDir, bool write) {
+  std::ifstream in(readme, std::ios::binary);
+  WINNAV_CHECK(in.good(), readme.string(), ": cannot open");
+  std::stringstream buffer;
+  buffer << in.rdbuf();
+  const std::string text = buffer.str();
+  in.close();
+  const std::string open = "<!-- results:", close = "<!-- /results:";
+  ReadmeUpdate update;
+  std::string out;
+  size_t pos = 0;
+  while (true) {
+    const size_t start = text.find(open, pos);
+    if (start == std::string::npos) break;
+    const size_t nameEnd = text.find(" -->", start);
+    WINNAV_CHECK(nameEnd != std::string::npos, readme.string(), ": unterminated results marker at byte ", start);
+    const std::string name = text.substr(start + open.size(), nameEnd - start - open.size());
+    const std::string closing = close + name + " -->";
+    const size_t end = text.find(closing, nameEnd);
+    WINNAV_CHECK(end != std::string::npos, readme.string(), ": results block '", name, "' has no ", closing);
+    const fs::path file = resultsDir / (name + ".json");
+    WINNAV_CHECK(fs::exists(file), readme.string(), ": results block '", name, "': ", file.string(), " is missing");
+    const std::string body = "\n" + resultsMarkdown(io::readJsonFile(file), file.string());
+    const size_t bodyStart = nameEnd + 4;
+    if (text.compare(bodyStart, end - bodyStart, body) != 0) update.stale.push_back(name);
+    out += text.substr(pos, bodyStart - pos) + body + closing;
+    pos = end + closing.size();
+    ++update.blocks;
+  }
+  out += text.substr(pos);
+  if (write && !update.stale.empty()) writeFileAtomically(readme, out);
+  return update;
+}
+
+void drawRunCurves(const fs::path& run, const fs::path& png) {
+  const fs::path log = run / "log.jsonl";
+  WINNAV_CHECK(fs::exists(log), log.string(), ": missing (not an agent run folder)");
+  viz::Curve sr{"val_unseen SR (%)", {}, {30, 90, 200}}, loss{"train loss", {}, {220, 120, 30}};
+  int64_t firstIteration = 0, every = 0;
+  for (const Json& line : jsonLines(log)) {
+    if (!line.contains("val_unseen")) continue;
+    const int64_t it = line.value("iteration", int64_t{0});
+    if (firstIteration == 0) {
+      firstIteration = it;
+    } else if (every == 0) {
+      every = it - firstIteration;
+    }
+    sr.values.push_back(line["val_unseen"].value("sr", 0.0));
+    loss.values.push_back(line.value("loss", 0.0));
+  }
+  WINNAV_CHECK(!sr.values.empty(), log.string(), ": no validation line");
+  const std::string x = every == 0 || every == firstIteration
+                            ? "validation (every " + std::to_string(firstIteration) + " it.)"
+                            : "validation (from it. " + std::to_string(firstIteration) + ", every " +
+                                  std::to_string(every) + ")";
+  viz::drawCurves(sr, loss, x, png);
+}
+
+}  // namespace winnav::experiments
