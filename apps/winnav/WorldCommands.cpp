@@ -16,7 +16,6 @@
 #include "winnav/io/Connectivity.h"
 #include "winnav/io/DatasetPaths.h"
 #include "winnav/io/Episodes.h"
-#include "winnav/io/JsonReader.h"
 #include "winnav/viz/PlanDrawing.h"
 #include "winnav/world/Augment.h"
 #include "winnav/world/Calibration.h"
@@ -90,11 +89,7 @@ void augment(const AugmentOptions& o) {
   std::printf("%s: %lld paths, %lld instructions (%.1f words each) over %zu train scans in %.1f s\n",
               o.out.string().c_str(), static_cast<long long>(r.paths), static_cast<long long>(r.instructions),
               r.instructions > 0 ? static_cast<double>(r.words) / static_cast<double>(r.instructions) : 0.0, r.scans.size(), timer.seconds());
-  const io::Json written = io::readJsonFile(o.out);
-  for (size_t k = 0; k < std::min<size_t>(3, written.size()); ++k) {
-    std::printf("  %s: %s\n", written[k]["scan"].get<std::string>().c_str(),
-                written[k]["instructions"][0].get<std::string>().c_str());
-  }
+  for (const auto& [scan, text] : r.examples) std::printf("  %s: %s\n", scan.c_str(), text.c_str());
 }
 
 }  // namespace

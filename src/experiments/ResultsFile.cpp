@@ -1,7 +1,6 @@
 #include "winnav/experiments/ResultsFile.h"
 
 #include <algorithm>
-#include <cmath>
 #include <fstream>
 #include <map>
 #include <sstream>
@@ -40,13 +39,8 @@ std::vector<Json> jsonLines(const fs::path& file) {
 }
 
 Json statistics(const std::vector<double>& values) {
-  double mean = 0;
-  for (double v : values) mean += v;
-  mean /= static_cast<double>(values.size());
-  double var = 0;
-  for (double v : values) var += (v - mean) * (v - mean);
-  const double std = values.size() > 1 ? std::sqrt(var / static_cast<double>(values.size() - 1)) : 0.0;
-  return Json{{"mean", mean}, {"std", std}, {"values", values}};
+  const MeanStd s = sampleMeanStd(values);
+  return Json{{"mean", s.mean}, {"std", s.std}, {"values", values}};
 }
 
 }  // namespace

@@ -10,14 +10,21 @@ void ResultRow::add(const train::AgentScores& scores) {
   for (const std::string& m : kResultMetrics) values[scores.split][m].push_back(scores.get(m));
 }
 
-std::string meanStd(const std::vector<double>& values, int digits) {
-  double mean = 0;
-  for (double x : values) mean += x;
-  mean /= static_cast<double>(values.size());
-  if (values.size() < 2) return fixed(mean, digits);
+MeanStd sampleMeanStd(const std::vector<double>& values) {
+  MeanStd s;
+  for (double x : values) s.mean += x;
+  s.mean /= static_cast<double>(values.size());
+  if (values.size() < 2) return s;
   double var = 0;
-  for (double x : values) var += (x - mean) * (x - mean);
-  return fixed(mean, digits) + " ± " + fixed(std::sqrt(var / static_cast<double>(values.size() - 1)), digits);
+  for (double x : values) var += (x - s.mean) * (x - s.mean);
+  s.std = std::sqrt(var / static_cast<double>(values.size() - 1));
+  return s;
+}
+
+std::string meanStd(const std::vector<double>& values, int digits) {
+  const MeanStd s = sampleMeanStd(values);
+  if (values.size() < 2) return fixed(s.mean, digits);
+  return fixed(s.mean, digits) + " ± " + fixed(s.std, digits);
 }
 
 Table resultsTable(const std::vector<ResultRow>& rows, const std::vector<std::string>& splits) {

@@ -15,6 +15,7 @@
 #include "Rollout.h"
 #include "RunFolder.h"
 #include "winnav/train/Threads.h"
+#include "winnav/core/AtomicFile.h"
 #include "winnav/core/PhaseClock.h"
 #include "winnav/core/ProgressBar.h"
 #include "winnav/core/Rng.h"
@@ -284,12 +285,11 @@ AgentTrainReport trainAgent(const fs::path& root, const fs::path& runDir, const 
   report.valSeen = detail::scoreSplit(c, best, valSeen);
   report.valUnseen = detail::scoreSplit(c, best, valUnseen);
   report.seconds = total.seconds();
-  detail::atomicWriteText(run.file("report.json"), io::Json{{"best_iteration", report.bestIteration},
-                                                            {"val_seen", report.valSeen.toJson()},
-                                                            {"val_unseen", report.valUnseen.toJson()},
-                                                            {"seconds", report.seconds}}
-                                                           .dump(1) +
-                                                       "\n");
+  const io::Json reportJson{{"best_iteration", report.bestIteration},
+                            {"val_seen", report.valSeen.toJson()},
+                            {"val_unseen", report.valUnseen.toJson()},
+                            {"seconds", report.seconds}};
+  writeFileAtomically(run.file("report.json"), reportJson.dump(1) + "\n");
   return report;
 }
 

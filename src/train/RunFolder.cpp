@@ -2,16 +2,12 @@
 
 #include <fstream>
 
-#include "winnav/core/AtomicFile.h"
-
 namespace winnav::train::detail {
 namespace fs = std::filesystem;
 
-void atomicWriteText(const fs::path& file, const std::string& text) { writeFileAtomically(file, text); }
-
 void RunFolder::start(const io::Json& config) const {
   fs::create_directories(dir_);
-  atomicWriteText(file("config.json"), config.dump(1) + "\n");
+  writeFileAtomically(file("config.json"), config.dump(1) + "\n");
   std::ofstream(file("log.jsonl"), std::ios::trunc);
   std::ofstream(file("sessions.jsonl"), std::ios::trunc);
 }
@@ -23,7 +19,7 @@ io::Json RunFolder::readConfig(const std::string& hint) const {
 }
 
 void RunFolder::rewriteConfig(const io::Json& config) const {
-  atomicWriteText(file("config.json"), config.dump(1) + "\n");
+  writeFileAtomically(file("config.json"), config.dump(1) + "\n");
 }
 
 io::Json RunFolder::readLast() const {

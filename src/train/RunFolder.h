@@ -12,13 +12,11 @@
 #include <string>
 #include <utility>
 
+#include "winnav/core/AtomicFile.h"
 #include "winnav/core/Error.h"
 #include "winnav/io/JsonReader.h"
 
 namespace winnav::train::detail {
-
-/// Writes `text` to `file` atomically; throws Error naming the file when it cannot.
-void atomicWriteText(const std::filesystem::path& file, const std::string& text);
 
 /// A module or optimizer, via torch::save, atomically.
 template <typename T>
@@ -63,7 +61,7 @@ class RunFolder {
   void saveLast(const Net& net, const Optimizer& optimizer, const io::Json& state) const {
     atomicTorchSave(net, file("last.pt"));
     atomicTorchSave(optimizer, file("last.optim.pt"));
-    atomicWriteText(file("last.json"), state.dump() + "\n");
+    writeFileAtomically(file("last.json"), state.dump() + "\n");
   }
   template <typename Net>
   void saveBest(const Net& net) const {

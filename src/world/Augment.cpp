@@ -1,12 +1,13 @@
 #include "winnav/world/Augment.h"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <map>
 #include <mutex>
 #include <optional>
 #include <set>
-#include <sstream>
+#include <tuple>
 #include <unordered_map>
 
 #include "winnav/core/Angles.h"
@@ -33,8 +34,7 @@ constexpr double kObjectHalfSizeM = 0.3;
 
 struct LabelledNode {
   size_t viewpoint;
-  int32_t region;     // region instance in the scan
-  std::string code;   // region code
+  int32_t region;  // region instance in the scan
   std::array<double, 3> position;
 };
 
@@ -56,7 +56,7 @@ DescribedScan describeMatterportScan(const io::ScanConnectivity& scan, const io:
     const io::ViewpointRecord& vp = scan.viewpoints[v];
     const io::RoomLabel* label = labels.find(scan.scan, vp.id);
     if (!vp.included || label == nullptr || label->regionIndex < 0 || roomTypeIndex(label->code) < 0) continue;
-    labelled.push_back({v, label->regionIndex, label->code, vp.position()});
+    labelled.push_back({v, label->regionIndex, vp.position()});
     auto [it, fresh] = roomOfRegion.emplace(label->regionIndex, static_cast<int32_t>(out.house.rooms.size()));
     if (fresh) {
       Room room;
@@ -190,17 +190,17 @@ DescribedScan describeMatterportScan(const io::ScanConnectivity& scan, const io:
 
 namespace {
 
-// The scans of the root's R2R train split that no val_unseen or test split uses, sorted.
-std::vector<std::string> trainScans(const io::DatasetPaths& paths) {
-  std::set<std::string> train, held;
-  for (const io::EpisodeRecord& r : io::loadR2R(paths.episodes(io::Task::kR2R, "train"))) train.insert(r.scan);
+// The scans of `train` (the root's R2R train split) that no val_unseen or test split uses, sorted.
+std::vector<std::string> trainScans(const io::DatasetPaths& paths, const std::vector<io::EpisodeRecord>& train) {
+  std::set<std::string> scans, held;
+  for (const io::EpisodeRecord& r : train) scans.insert(r.scan);
   for (const char* split : {"val_unseen", "test"}) {
     const fs::path file = paths.root() / "R2R" / (std::string("R2R_") + split + ".json");
     if (!fs::exists(file)) continue;
     for (const io::EpisodeRecord& r : io::loadR2R(file)) held.insert(r.scan);
   }
   std::vector<std::string> out;
-  for (const std::string& s : train)
+  for (const std::string& s : scans)
     if (!held.count(s)) out.push_back(s);
   return out;
 }
@@ -235,7 +235,8 @@ AugmentReport writeAugmented(const fs::path& root, const AugmentConfig& config, 
   config.validate();
   const io::DatasetPaths paths = io::DatasetPaths::open(root);
   AugmentReport report;
-  report.scans = trainScans(paths);
+  const std::vector<io::EpisodeRecord> r2rTrain = io::loadR2R(paths.episodes(io::Task::kR2R, "train"));
+  report.scans = trainScans(paths, r2rTrain);
   WINNAV_CHECK(!report.scans.empty(), paths.episodes(io::Task::kR2R, "train").string(),
                ": no train scan that val_unseen and test leave out");
   const io::RoomLabels labels = io::loadRoomLabels(paths.roomLabels());
@@ -257,11 +258,9 @@ AugmentReport writeAugmented(const fs::path& root, const AugmentConfig& config, 
     const fs::path mappingFile = root / "metadata" / "category_mapping.tsv";
     if (fs::exists(mappingFile)) mapping = io::CategoryMapping::load(mappingFile);
   }
-  // R2R's own (start, goal) pairs are left to R2R.
-  std::set<std::pair<std::string, std::string>> taken;
-  for (const io::EpisodeRecord& r : io::loadR2R(paths.episodes(io::Task::kR2R, "train"))) {
-    taken.insert({r.scan + "/" + r.path.front(), r.path.back()});
-  }
+  // R2R's own (scan, start, goal) triples are left to R2R.
+  std::set<std::tuple<std::string, std::string, std::string>> taken;
+  for (const io::EpisodeRecord& r : r2rTrain) taken.insert({r.scan, r.path.front(), r.path.back()});
 
   std::vector<io::ScanConnectivity> scans;
   std::vector<double> sizes;
@@ -311,7 +310,7 @@ AugmentReport writeAugmented(const fs::path& root, const AugmentConfig& config, 
           if (s == t || used.count({s, t})) continue;
           const std::vector<graph::NodeId> path = g.shortestPath(s, t);
           if (!isR2RPathShape(g, path)) continue;
-          if (taken.count({sc.scan + "/" + g.viewpointId(s), g.viewpointId(t)})) continue;
+          if (taken.count({sc.scan, g.viewpointId(s), g.viewpointId(t)})) continue;
           used.insert({s, t});
           std::vector<PathStep> steps;
           io::EpisodeRecord r;
@@ -349,6 +348,7 @@ AugmentReport writeAugmented(const fs::path& root, const AugmentConfig& config, 
                       {"instructions", r.instructions}});
       ++report.paths;
       report.instructions += static_cast<int64_t>(r.instructions.size());
+      if (report.examples.size() < 3) report.examples.push_back({r.scan, r.instructions.front()});
     }
     report.words += s.words;
   }

@@ -21,6 +21,12 @@ struct ResultRow {
   void add(const train::AgentScores& scores);
 };
 
+/// The mean of `values` (not empty) and their sample std (0 for a single value).
+struct MeanStd {
+  double mean = 0, std = 0;
+};
+MeanStd sampleMeanStd(const std::vector<double>& values);
+
 /// "mean ± std" with `digits` decimals: the sample std over seeds; one seed gives the value alone.
 std::string meanStd(const std::vector<double>& values, int digits);
 

@@ -13,6 +13,7 @@
 #include <filesystem>
 #include <functional>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "winnav/core/Fields.h"
@@ -68,6 +69,8 @@ struct AugmentReport {
   int64_t paths = 0;
   int64_t instructions = 0;
   int64_t words = 0;
+  /// (scan, first instruction) of the first few paths written, to show what the file holds.
+  std::vector<std::pair<std::string, std::string>> examples;
 };
 
 /// Writes `out` (R2R JSON) for the train scans of `root`. `progress(done, total)` after each
