@@ -1,5 +1,6 @@
 #include "winnav/models/CrossModal.h"
 
+#include <algorithm>
 #include <cmath>
 
 #include "winnav/core/Error.h"
@@ -16,11 +17,30 @@ CrossAttentionImpl::CrossAttentionImpl(int64_t hidden, int64_t heads, double dro
   drop_ = register_module("drop", FastDropout(dropout));
 }
 
+HeadProjections HeadProjections::rows(const torch::Tensor& index, int64_t length) const {
+  auto pick = [&](const torch::Tensor& t) {
+    return t.defined() ? t.index_select(0, index).narrow(2, 0, std::min(length, t.size(2))) : t;
+  };
+  return {pick(query), pick(key), pick(value)};
+}
+
+HeadProjections CrossAttentionImpl::project(const torch::Tensor& x) {
+  const int64_t b = x.size(0), l = x.size(1), d = x.size(2) / heads_;
+  auto split = [&](const torch::Tensor& t) { return t.view({b, l, heads_, d}).transpose(1, 2); };
+  return {split(query_(x)), split(key_(x)), split(value_(x))};
+}
+
 torch::Tensor CrossAttentionImpl::forward(const torch::Tensor& x, const torch::Tensor& y, const torch::Tensor& additive) {
+  return forward(x, y, additive, {}, {});
+}
+
+torch::Tensor CrossAttentionImpl::forward(const torch::Tensor& x, const torch::Tensor& y, const torch::Tensor& additive,
+                                          const HeadProjections& xProjected, const HeadProjections& yProjected) {
   const int64_t b = x.size(0), lq = x.size(1), lk = y.size(1), h = x.size(2), d = h / heads_;
-  const torch::Tensor q = query_(x).view({b, lq, heads_, d}).transpose(1, 2);
-  const torch::Tensor k = key_(y).view({b, lk, heads_, d}).transpose(1, 2);
-  const torch::Tensor v = value_(y).view({b, lk, heads_, d}).transpose(1, 2);
+  auto split = [&](const torch::Tensor& t, int64_t n) { return t.view({b, n, heads_, d}).transpose(1, 2); };
+  const torch::Tensor q = xProjected.defined() ? xProjected.query : split(query_(x), lq);
+  const torch::Tensor k = yProjected.defined() ? yProjected.key : split(key_(y), lk);
+  const torch::Tensor v = yProjected.defined() ? yProjected.value : split(value_(y), lk);
   torch::Tensor scores = torch::matmul(q, k.transpose(-1, -2)) / std::sqrt(static_cast<double>(d));
   scores = scores + additive.unsqueeze(1);
   const torch::Tensor context =
@@ -40,15 +60,19 @@ std::pair<torch::Tensor, torch::Tensor> CrossModalLayerImpl::forward(const torch
                                                                      const torch::Tensor& visual,
                                                                      const torch::Tensor& visualKeyMask,
                                                                      const torch::Tensor& visualSelfMask,
-                                                                     bool updateText) {
+                                                                     bool updateText,
+                                                                     const HeadProjections& textProjected,
+                                                                     int64_t textQueries) {
   WINNAV_CHECK(visualSelfMask.dim() == 3 && visualSelfMask.size(1) == visual.size(1) &&
                    visualSelfMask.size(2) == visual.size(1),
                "CrossModalLayer: visualSelfMask must be [B, Lv, Lv]");
+  WINNAV_CHECK(!textProjected.defined() || textProjected.key.size(2) == text.size(1),
+               "CrossModalLayer: textProjected has ", textProjected.key.size(2), " tokens, the text ", text.size(1));
   // Both directions from the layer's inputs, through the one shared module.
-  const torch::Tensor v = cross_(visual, text, additiveKeyMask(textMask, visual.scalar_type()));
+  const torch::Tensor v = cross_->forward(visual, text, additiveKeyMask(textMask, visual.scalar_type()), {}, textProjected);
   if (!updateText) return {text, visualSelf_(v, visualSelfMask)};
-  const torch::Tensor t = cross_(text, visual, additiveKeyMask(visualKeyMask, text.scalar_type()));
-  return {textSelf_(t, textMask), visualSelf_(v, visualSelfMask)};
+  const torch::Tensor t = cross_->forward(text, visual, additiveKeyMask(visualKeyMask, text.scalar_type()), textProjected, {});
+  return {textSelf_(t, textMask, textQueries), visualSelf_(v, visualSelfMask)};
 }
 
 torch::Tensor historyConnectivityMask(const torch::Tensor& visualKeyMask, const torch::Tensor& adjacency,

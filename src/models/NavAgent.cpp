@@ -17,6 +17,11 @@ torch::nn::Sequential mlp(int64_t in, int64_t hidden, int64_t out, double dropou
                                FastDropout(dropout), torch::nn::Linear(hidden, out));
 }
 
+const HeadProjections& projectedText(const NavState& state, size_t layer) {
+  static const HeadProjections kNone;
+  return layer < state.textProjected.size() ? state.textProjected[layer] : kNone;
+}
+
 void checkShape(const torch::Tensor& t, std::initializer_list<int64_t> shape, const char* name) {
   WINNAV_CHECK(t.defined(), "NavAgent: input '", name, "' is missing");
   WINNAV_CHECK(t.sizes() == c10::IntArrayRef(shape), "NavAgent: input '", name, "' has shape ", t.sizes(),
@@ -89,6 +94,33 @@ NavAgentImpl::NavAgentImpl(const NavAgentOptions& options) : options_(options) {
   }
 }
 
+NavStepInput NavStepInput::rows(const torch::Tensor& index) const {
+  NavStepInput r = *this;
+  for (torch::Tensor* t : {&r.obsFeat, &r.obsAngle, &r.obsType, &r.obsPos, &r.obsMask, &r.obsAction, &r.histFeat,
+                           &r.histAngle, &r.histPos, &r.step, &r.histValid, &r.histAdjacency, &r.histAction,
+                           &r.sceneMap, &r.viewRoom, &r.roomPrior, &r.histPrior}) {
+    if (t->defined()) *t = t->index_select(0, index.to(t->device()));
+  }
+  return r;
+}
+
+NavState NavState::rows(const torch::Tensor& index) const {
+  NavState r;
+  const torch::Tensor idx = index.to(text.device());
+  r.textMask = textMask.index_select(0, idx);
+  // Instructions are left-aligned: everything after the longest kept one is padding.
+  const torch::Tensor used = r.textMask.any(0).nonzero();
+  const int64_t length = used.numel() == 0 ? 1 : used.max().item<int64_t>() + 1;
+  r.textMask = r.textMask.narrow(1, 0, length);
+  r.text = text.index_select(0, idx).narrow(1, 0, length);
+  for (auto [from, to] : {std::pair{&history, &r.history}, {&historyCls, &r.historyCls}, {&scene, &r.scene},
+                          {&state, &r.state}}) {
+    if (from->defined()) *to = from->index_select(0, idx);
+  }
+  for (const HeadProjections& p : textProjected) r.textProjected.push_back(p.rows(idx, length));
+  return r;
+}
+
 torch::Tensor NavAgentImpl::scenePositions() const {
   const SceneGrid grid{options_.sceneGrid, options_.sceneSpacingM};
   const int64_t g = grid.grid;
@@ -121,6 +153,10 @@ NavState NavAgentImpl::start(const torch::Tensor& ids, const torch::Tensor& mask
     s.scene = encodePosition(scenePositions().to(s.text.device())).unsqueeze(0) * cls.unsqueeze(1);
   } else {
     s.state = torch::tanh(stateInit_(cls));
+  }
+  if (shortcuts_) {
+    const size_t constantText = usesStp(options_.kind) ? 1 : layers_.size();
+    for (size_t i = 0; i < constantText; ++i) s.textProjected.push_back(layers_[i]->projectText(s.text));
   }
   return s;
 }
@@ -155,7 +191,9 @@ NavStepOutput NavAgentImpl::step(const NavStepInput& in, NavState& state) {
     // Recurrent VLN-BERT: the instruction is keys and values only; the state token carries it.
     {
       const phases::PhaseScope layers("model: cross-modal layers");
-      for (auto& layer : layers_) std::tie(t, v) = layer->forward(t, state.textMask, v, keyMask, selfMask, false);
+      for (size_t i = 0; i < layers_.size(); ++i) {
+        std::tie(t, v) = layers_[i]->forward(t, state.textMask, v, keyMask, selfMask, false, projectedText(state, i));
+      }
     }
     const torch::Tensor stateOut = v.select(1, 0);
     const torch::Tensor obsOut = v.narrow(1, 1, o);
@@ -205,7 +243,12 @@ NavStepOutput NavAgentImpl::step(const NavStepInput& in, NavState& state) {
   torch::Tensor t = state.text, v = visual;
   {
     const phases::PhaseScope layers("model: cross-modal layers");
-    for (auto& layer : layers_) std::tie(t, v) = layer->forward(t, state.textMask, v, keyMask, selfMask);
+    for (size_t i = 0; i < layers_.size(); ++i) {
+      // Only the last layer's [CLS] of the text stream is read below.
+      const int64_t textQueries = shortcuts_ && i + 1 == layers_.size() ? 1 : -1;
+      std::tie(t, v) =
+          layers_[i]->forward(t, state.textMask, v, keyMask, selfMask, true, projectedText(state, i), textQueries);
+    }
   }
   WINNAV_ASSERT(v.size(1) == 1 + n + o + g2);
   const torch::Tensor textCls = t.select(1, 0).unsqueeze(1);

@@ -1,5 +1,6 @@
 #include "winnav/models/TextEncoder.h"
 
+#include <algorithm>
 #include <cmath>
 #include <regex>
 
@@ -65,16 +66,20 @@ EncoderLayerImpl::EncoderLayerImpl(int64_t hidden, int64_t heads, int64_t interm
   drop_ = register_module("drop", FastDropout(dropout));
 }
 
-torch::Tensor EncoderLayerImpl::forward(const torch::Tensor& x, const torch::Tensor& mask) {
+torch::Tensor EncoderLayerImpl::forward(const torch::Tensor& x, const torch::Tensor& mask, int64_t queries) {
   const int64_t b = x.size(0), l = x.size(1), h = x.size(2), d = h / heads_;
-  auto split = [&](const torch::Tensor& t) { return t.view({b, l, heads_, d}).transpose(1, 2); };  // [B, heads, L, d]
-  const torch::Tensor q = split(query_(x)), k = split(key_(x)), v = split(value_(x));
+  const int64_t lq = queries < 0 ? l : std::min(queries, l);
+  // Queries (and the residual stream) are the first lq tokens; keys and values all l.
+  const torch::Tensor xq = lq == l ? x : x.narrow(1, 0, lq);
+  auto split = [&](const torch::Tensor& t, int64_t n) { return t.view({b, n, heads_, d}).transpose(1, 2); };
+  const torch::Tensor q = split(query_(xq), lq), k = split(key_(x), l), v = split(value_(x), l);
   torch::Tensor scores = torch::matmul(q, k.transpose(-1, -2)) / std::sqrt(static_cast<double>(d));
-  const torch::Tensor additive = mask.scalar_type() == torch::kBool ? additiveKeyMask(mask, scores.scalar_type()) : mask;
-  scores = scores + additive.unsqueeze(1);  // [B, 1, 1 or L, L] over heads
+  torch::Tensor additive = mask.scalar_type() == torch::kBool ? additiveKeyMask(mask, scores.scalar_type()) : mask;
+  if (additive.size(1) > 1 && additive.size(1) != lq) additive = additive.narrow(1, 0, lq);
+  scores = scores + additive.unsqueeze(1);  // [B, 1, 1 or lq, L] over heads
   const torch::Tensor attn = drop_(torch::softmax(scores, -1));
-  const torch::Tensor context = torch::matmul(attn, v).transpose(1, 2).reshape({b, l, h});
-  const torch::Tensor y = attnNorm_(x + drop_(attnOut_(context)));
+  const torch::Tensor context = torch::matmul(attn, v).transpose(1, 2).reshape({b, lq, h});
+  const torch::Tensor y = attnNorm_(xq + drop_(attnOut_(context)));
   return outNorm_(y + drop_(out_(torch::gelu(inter_(y)))));
 }
 

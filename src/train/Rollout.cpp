@@ -56,6 +56,7 @@ Rollout::Rollout(const AgentContext& c, models::NavAgent& net, const AgentSplit&
     }
   }
   state_ = net_->start(ids.to(c_.device), mask.to(c_.device));
+  for (int32_t b = 0; b < b_; ++b) live_.push_back(b);
   if (win_) {
     const EgoGrid egoGrid{c_.mapConfig.grid, c_.mapConfig.cellM};
     maps_.emplace(c_, b_, seed);
@@ -131,6 +132,35 @@ torch::Tensor Rollout::oscillationPenalty(int64_t historyTokens, int64_t actions
   return penalty;
 }
 
+models::NavStepOutput Rollout::decide(const models::NavStepInput& in) {
+  if (!net_->shortcuts()) return net_->step(in, state_);
+  const sim::BatchObservation& obs = env_->observation();
+  std::vector<int64_t> live, keep;  // batch items still navigating; their rows in state_
+  for (size_t k = 0; k < live_.size(); ++k) {
+    if (obs.active[live_[k]]) {
+      live.push_back(live_[k]);
+      keep.push_back(static_cast<int64_t>(k));
+    }
+  }
+  if (live.size() < live_.size()) {
+    state_ = state_.rows(torch::tensor(keep, torch::kInt64));
+    live_ = std::move(live);
+  }
+  if (static_cast<int32_t>(live_.size()) == b_) return net_->step(in, state_);
+  const torch::Tensor index = torch::tensor(live_, torch::kInt64).to(c_.device);
+  models::NavStepOutput part = net_->step(in.rows(index), state_);
+  models::NavStepOutput out = part;
+  const int64_t b = b_;
+  out.logits = torch::full({b, part.logits.size(1)}, models::kMaskedLogit, part.logits.options())
+                   .index_copy(0, index, part.logits);
+  out.value = torch::zeros({b}, part.value.options()).index_copy(0, index, part.value);
+  if (part.targetLogits.defined()) {
+    out.targetLogits =
+        torch::zeros({b, part.targetLogits.size(1)}, part.targetLogits.options()).index_copy(0, index, part.targetLogits);
+  }
+  return out;
+}
+
 RolloutResult Rollout::run() {
   const phases::PhaseScope phase("rollout: acting, teacher, losses, env");
   const sim::BatchObservation& obs = env_->observation();
@@ -153,7 +183,7 @@ RolloutResult Rollout::run() {
     for (torch::Tensor* t : {&in.obsFeat, &in.obsAngle, &in.obsType, &in.obsPos, &in.obsMask, &in.obsAction}) {
       *t = t->to(c_.device);
     }
-    const models::NavStepOutput out = net_->step(in, state_);
+    const models::NavStepOutput out = decide(in);
     const int64_t n = out.historyTokens, a = out.logits.size(1);
     // Anti-oscillation penalty of the global action space (STP). It shapes what is chosen;
     // the imitation losses read the unpenalised logits, so that a teacher target the penalty

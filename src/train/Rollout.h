@@ -49,6 +49,10 @@ class Rollout {
   };
   models::NavStepInput buildInput(int64_t cmax, const torch::Tensor& ego);
   torch::Tensor oscillationPenalty(int64_t historyTokens, int64_t actions) const;
+  /// One decision of the model. With the model's shortcuts on, only the items still
+  /// navigating are computed (state_ keeps their rows only, live_ says which); the outputs
+  /// come back for the whole batch, ended items' logits masked and their value 0.
+  models::NavStepOutput decide(const models::NavStepInput& in);
 
   const AgentContext& c_;
   models::NavAgent& net_;
@@ -61,6 +65,7 @@ class Rollout {
   std::vector<ItemHistory> histories_;  // one token per decision (STP)
   std::vector<int32_t> roomType_;
   models::NavState state_;
+  std::vector<int64_t> live_;  // the batch items state_'s rows stand for
   std::optional<EgoMaps> maps_;
   std::optional<EgoSectors> sectors_;
   std::optional<SceneMapAccumulator> scene_;

@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <string>
 #include <vector>
 
 #include "winnav/core/Error.h"
@@ -203,6 +204,94 @@ TEST(NavAgent, WinStpDecisionDependsOnTheSceneMapAndTdStpHasNone) {
     } else {
       EXPECT_TRUE(torch::equal(a, b));
     }
+  }
+}
+
+// Everything a decision gives back, for comparing two ways of computing it.
+std::vector<torch::Tensor> outputs(const NavStepOutput& out, const NavState& s) {
+  std::vector<torch::Tensor> r{out.logits, out.value};
+  if (out.targetLogits.defined()) r.push_back(out.targetLogits);
+  for (const torch::Tensor& t : {s.history, s.historyCls, s.scene, s.state}) {
+    if (t.defined()) r.push_back(t);
+  }
+  return r;
+}
+
+void expectSame(const std::vector<torch::Tensor>& a, const std::vector<torch::Tensor>& b, const std::string& what) {
+  ASSERT_EQ(a.size(), b.size()) << what;
+  for (size_t i = 0; i < a.size(); ++i) {
+    ASSERT_EQ(a[i].sizes(), b[i].sizes()) << what << " output " << i;
+    EXPECT_TRUE(torch::allclose(a[i], b[i], 1e-4, 1e-5))
+        << what << " output " << i << ": max difference " << (a[i] - b[i]).abs().max().item<double>();
+  }
+}
+
+NavAgentOptions twoLayerOptions(AgentKind kind) {
+  NavAgentOptions o = tinyOptions(kind);
+  o.crossLayers = 2;  // a first layer (reused text projections) and a last one ([CLS] only)
+  return o;
+}
+
+TEST(NavAgent, ShortcutsChangeNoOutputAndNoGradient) {
+  for (AgentKind kind : {AgentKind::kVlnBert, AgentKind::kWinVlnBert, AgentKind::kTdStp, AgentKind::kWinStp}) {
+    const NavAgentOptions o = twoLayerOptions(kind);
+    NavAgent fast = evalNet(o, 5), plain = evalNet(o, 5);
+    plain->setShortcuts(false);
+    torch::manual_seed(6);
+    const torch::Tensor ids = randomIds();
+    torch::Tensor mask = fullMask();
+    mask[1].narrow(0, 4, kTokens - 4).fill_(false);  // item 1 is shorter: padding in the batch
+    std::vector<NavStepInput> steps;
+    for (int64_t t = 0; t < 3; ++t) steps.push_back(input(o, t));
+    NavState sf = fast->start(ids, mask), sp = plain->start(ids, mask);
+    EXPECT_FALSE(sf.textProjected.empty());
+    EXPECT_TRUE(sp.textProjected.empty());
+    torch::Tensor lossF = torch::zeros({}), lossP = torch::zeros({});
+    for (int64_t t = 0; t < 3; ++t) {
+      const NavStepOutput of = fast->step(steps[t], sf), op = plain->step(steps[t], sp);
+      expectSame(outputs(of, sf), outputs(op, sp), std::string(agentKindName(kind)) + " step " + std::to_string(t));
+      // A loss that reads every output, so that every parameter's gradient is compared.
+      auto loss = [](const NavStepOutput& out) {
+        torch::Tensor l = torch::log_softmax(out.logits, 1).select(1, 0).sum() + out.value.pow(2).sum();
+        return out.targetLogits.defined() ? l + out.targetLogits.pow(2).sum() : l;
+      };
+      lossF = lossF + loss(of);
+      lossP = lossP + loss(op);
+    }
+    lossF.backward();
+    lossP.backward();
+    const auto pf = fast->named_parameters(), pp = plain->named_parameters();
+    for (const auto& p : pf) {
+      const torch::Tensor gf = p.value().grad(), gp = pp[p.key()].grad();
+      ASSERT_EQ(gf.defined(), gp.defined()) << agentKindName(kind) << " " << p.key();
+      if (!gf.defined()) continue;
+      EXPECT_TRUE(torch::allclose(gf, gp, 1e-3, 1e-5))
+          << agentKindName(kind) << " " << p.key() << ": max difference " << (gf - gp).abs().max().item<double>();
+    }
+  }
+}
+
+TEST(NavAgent, ARowSubsetOfTheBatchDecidesAsInTheWholeBatch) {
+  for (AgentKind kind : {AgentKind::kVlnBert, AgentKind::kWinStp}) {
+    const NavAgentOptions o = twoLayerOptions(kind);
+    NavAgent net = evalNet(o, 7);
+    torch::manual_seed(8);
+    const torch::Tensor ids = randomIds();
+    torch::Tensor mask = fullMask();
+    mask[1].narrow(0, 3, kTokens - 3).fill_(false);
+    NavState whole = net->start(ids, mask);
+    const NavStepInput first = input(o, 0), second = input(o, 1);
+    net->step(first, whole);
+    // Item 0 ends after the first decision; item 1 goes on alone, its text cut to 3 tokens.
+    const torch::Tensor one = torch::tensor({int64_t{1}});
+    NavState alone = whole.rows(one);
+    EXPECT_EQ(alone.text.sizes(), (c10::IntArrayRef{1, 3, 32}));
+    EXPECT_EQ(alone.textProjected.front().key.size(2), 3);
+    const NavStepOutput outAlone = net->step(second.rows(one), alone);
+    const NavStepOutput outWhole = net->step(second, whole);
+    std::vector<torch::Tensor> a = outputs(outAlone, alone), w = outputs(outWhole, whole);
+    for (torch::Tensor& t : w) t = t.index_select(0, one);
+    expectSame(a, w, agentKindName(kind));
   }
 }
 

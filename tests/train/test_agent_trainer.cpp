@@ -27,7 +27,9 @@
 #include "winnav/io/JsonReader.h"
 #include "winnav/text/Tokenizer.h"
 #include "AgentContext.h"
+#include "AgentEval.h"
 #include "AgentLosses.h"
+#include "Rollout.h"
 #include "winnav/train/AgentTrainer.h"
 #include "winnav/train/Distributed.h"
 #include "winnav/train/LocalityTrainer.h"
@@ -451,6 +453,44 @@ TEST_F(AgentTrainerFiles, AugmentedInstructionsFillTheirShareOfEveryBatch) {
   c.aug = dir_->path() / "aug_missing.json";
   EXPECT_THAT(test::errorMessage([&] { trainAgent(root(), dir_->path() / "aug_bad", c, false); }),
               ::testing::HasSubstr("winnav augment"));
+}
+
+// The model's shortcuts (reused text projections, [CLS]-only last text layer, only the items
+// still navigating computed) against the plain computation, on the same untrained weights: the
+// same greedy trajectories over a split whose episodes end at different steps, and the same
+// teacher-forcing losses.
+TEST_F(AgentTrainerFiles, ShortcutsChangeNoTrajectoryAndNoLoss) {
+  for (const char* agent : {"vlnbert", "tdstp", "win-stp"}) {
+    const detail::AgentContext c = detail::loadAgentContext(root(), tiny(agent), {});
+    const detail::AgentSplit split = detail::loadAgentSplit(c, "val_unseen", 32);
+    torch::manual_seed(3);
+    models::NavAgent net(detail::agentOptions(c));
+    net->eval();
+    std::vector<eval::Prediction> preds[2];
+    double il[2] = {0, 0}, target[2] = {0, 0};
+    std::vector<size_t> episodes;
+    for (size_t e = 0; e < 8; ++e) episodes.push_back(e);
+    for (int plain = 0; plain < 2; ++plain) {
+      net->setShortcuts(plain == 0);
+      preds[plain] = detail::runGreedy(c, net, split);
+      const detail::RolloutResult r =
+          detail::Rollout(c, net, split, episodes, detail::RolloutMode::kTeacher, 1).run();
+      il[plain] = r.ilLoss;
+      target[plain] = r.targetLoss;
+    }
+    ASSERT_EQ(preds[0].size(), preds[1].size());
+    std::set<size_t> lengths;
+    for (size_t i = 0; i < preds[0].size(); ++i) {
+      lengths.insert(preds[0][i].trajectory.size());
+      ASSERT_EQ(preds[0][i].trajectory.size(), preds[1][i].trajectory.size()) << agent << " " << preds[0][i].instrId;
+      for (size_t k = 0; k < preds[0][i].trajectory.size(); ++k) {
+        EXPECT_EQ(preds[0][i].trajectory[k].viewpoint, preds[1][i].trajectory[k].viewpoint) << agent << " " << i;
+      }
+    }
+    EXPECT_GT(lengths.size(), 1u) << agent << ": every episode ended at the same step; nothing was left out";
+    EXPECT_NEAR(il[0], il[1], 1e-4 * std::abs(il[1])) << agent;
+    EXPECT_NEAR(target[0], target[1], 1e-4 * std::abs(target[1]) + 1e-6) << agent;
+  }
 }
 
 TEST(LearningRate, WarmUpThenTheSchedule) {

@@ -32,6 +32,7 @@
 #include <cstdint>
 #include <string>
 #include <torch/torch.h>
+#include <vector>
 
 #include "winnav/models/AgentKind.h"
 #include "winnav/models/CrossModal.h"
@@ -108,6 +109,8 @@ struct NavStepInput {
   torch::Tensor viewRoom;   ///< [B, O, viewRoomDim] (kWinStp)
   torch::Tensor roomPrior;  ///< [B, O] in [0, 1] (WIN agents; 1 = no information)
   torch::Tensor histPrior;  ///< [B, N] in [0, 1] (kWinStp): roomPrior's stop slot at each history node
+  /// The items `index` [B'] (int64) of the batch, every defined tensor.
+  NavStepInput rows(const torch::Tensor& index) const;
 };
 
 /// Recurrent state of a batch between steps.
@@ -117,6 +120,12 @@ struct NavState {
   torch::Tensor historyCls;      ///< [B, 1, H]
   torch::Tensor scene;           ///< [B, G², H] STP
   torch::Tensor state;           ///< [B, H] VLN-BERT state token
+  /// The text's projections of the layers whose text input is state.text at every step (STP:
+  /// the first layer; VLN-BERT, whose text stays as is: every layer), made by start() when
+  /// the shortcuts are on; empty otherwise.
+  std::vector<HeadProjections> textProjected;
+  /// The items `index` [B'] (int64), the text cut to the longest of them (padding only goes).
+  NavState rows(const torch::Tensor& index) const;
 };
 
 struct NavStepOutput {
@@ -142,11 +151,21 @@ class NavAgentImpl : public torch::nn::Module {
   const NavAgentOptions& options() const { return options_; }
   TextEncoder textEncoder() const { return text_; }
 
+  /// Shortcuts that skip work whose result is unused or already known, and change no result
+  /// beyond float rounding (dropout draws aside): the text's projections of the layers whose
+  /// text input does not change are computed once per episode (start), the last layer's text
+  /// stream only at [CLS] (STP: the only text output read), and callers such as the trainer's
+  /// rollout step only the items still navigating. On by default; off gives the plain
+  /// computation, for tests and for `winnav bench train --no-shortcuts`. Not saved.
+  void setShortcuts(bool on) { shortcuts_ = on; }
+  bool shortcuts() const { return shortcuts_; }
+
  private:
   torch::Tensor embedObservation(const NavStepInput& in);
   torch::Tensor encodePosition(const torch::Tensor& pos);
 
   NavAgentOptions options_;
+  bool shortcuts_ = true;
   TextEncoder text_{nullptr};
   torch::nn::Linear featProj_{nullptr}, angleProj_{nullptr}, posProj_{nullptr};
   torch::nn::LayerNorm featNorm_{nullptr}, angleNorm_{nullptr}, posNorm_{nullptr}, tokNorm_{nullptr};

@@ -48,8 +48,10 @@ class EncoderLayerImpl : public torch::nn::Module {
  public:
   EncoderLayerImpl(int64_t hidden, int64_t heads, int64_t intermediate, double dropout, double eps);
   /// x [B, L, H]; keyMask [B, L] bool (true = attend) or an additive [B, 1 or L, L] float mask
-  /// (0 = attend, large negative = blocked). Returns [B, L, H].
-  torch::Tensor forward(const torch::Tensor& x, const torch::Tensor& mask);
+  /// (0 = attend, large negative = blocked). Returns [B, L, H]. With queries >= 0, only the
+  /// first `queries` tokens are computed ([B, queries, H]; they still attend to all L): the
+  /// same rows as the full call.
+  torch::Tensor forward(const torch::Tensor& x, const torch::Tensor& mask, int64_t queries = -1);
 
  private:
   int64_t heads_;
