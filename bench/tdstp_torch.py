@@ -6,8 +6,9 @@ The same architecture as models/NavAgent (STP branch), the same shapes as `winna
 candidates + stop + 36 views, 5x5 scene tokens, D = 74 features) and the same measurements:
 the mean decision latency at batch 1 (eval, no gradient) and teacher-forced training
 episodes/s at batch 8 (forward, cross-entropy, backward, AdamW), on one thread, after a
-warm-up. Then it runs `winnav bench agent --threads 1` in the same process tree, alternating
-rounds, and prints both and their ratio.
+warm-up. Then it runs `winnav bench agent --threads 1` in the same process tree, with and without
+the model's shortcuts (`--no-shortcuts`: the same computation as this Python model), alternating
+rounds, and prints all three and the ratios.
 
 Usage: bench/tdstp_torch.py [--winnav build/release/winnav] [--rounds 3]
 Needs Debian's python3-torch (the same libtorch 1.13 as winnav): run it with /usr/bin/python3.
@@ -207,8 +208,9 @@ def measure_python():
     return step_ms, 8 * 3 / (time.perf_counter() - t0), sum(p.numel() for p in net.parameters())
 
 
-def measure_winnav(binary):
-    out = subprocess.run([binary, "bench", "agent", "--threads", "1"], check=True, capture_output=True, text=True).stdout
+def measure_winnav(binary, shortcuts=True):
+    cmd = [binary, "bench", "agent", "--threads", "1"] + ([] if shortcuts else ["--no-shortcuts"])
+    out = subprocess.run(cmd, check=True, capture_output=True, text=True).stdout
     for line in out.splitlines():
         cols = line.split()
         if cols and cols[0] == "tdstp":
@@ -227,6 +229,7 @@ def main():
     for _ in range(args.rounds):  # alternate, so that a busy spell hits both sides alike
         rows.append(("python", *measure_python()))
         rows.append(("winnav", *measure_winnav(args.winnav)))
+        rows.append(("winnav_plain", *measure_winnav(args.winnav, shortcuts=False)))
     best = {}
     for who, step_ms, eps, params in rows:
         b = best.setdefault(who, [math.inf, 0.0, params])
@@ -235,19 +238,25 @@ def main():
                          "parameters": best["python"][2]},
               "winnav": {"step_ms": best["winnav"][0], "train_episodes_per_s": best["winnav"][1],
                          "parameters": best["winnav"][2]},
+              "winnav_plain": {"step_ms": best["winnav_plain"][0],
+                               "train_episodes_per_s": best["winnav_plain"][1],
+                               "parameters": best["winnav_plain"][2]},
               "rounds": args.rounds, "threads": 1, "torch": torch.__version__}
     result["train_ratio"] = result["winnav"]["train_episodes_per_s"] / result["python"]["train_episodes_per_s"]
     result["step_speedup"] = result["python"]["step_ms"] / result["winnav"]["step_ms"]
+    result["plain_train_ratio"] = result["winnav_plain"]["train_episodes_per_s"] / result["python"]["train_episodes_per_s"]
     if args.json:
         print(json.dumps(result))
         return
     print(f"TD-STP small profile, synthetic R2R-sized inputs, 1 thread, best of {args.rounds} alternating rounds "
           f"(torch {torch.__version__})")
     print(f"{'':10} {'parameters':>11} {'step ms (batch 1)':>18} {'train episodes/s (batch 8)':>27}")
-    for who in ("python", "winnav"):
+    for who in ("python", "winnav_plain", "winnav"):
         r = result[who]
         print(f"{who:10} {r['parameters']:>11} {r['step_ms']:>18.2f} {r['train_episodes_per_s']:>27.1f}")
-    print(f"winnav / python: training {result['train_ratio']:.2f}x, decision latency {result['step_speedup']:.2f}x faster")
+    print(f"winnav / python: training {result['train_ratio']:.2f}x, decision latency {result['step_speedup']:.2f}x faster; "
+          f"without the shortcuts (winnav_plain, the same computation as the Python model) training "
+          f"{result['plain_train_ratio']:.2f}x")
 
 
 if __name__ == "__main__":

@@ -54,6 +54,7 @@ train::RankSpec joinRanks(int32_t nproc, const std::filesystem::path& logDir, st
 struct BenchTrainOptions {
   std::string data, features;
   int32_t nproc = 1;
+  bool noShortcuts = false;
   train::AgentTrainConfig config;
 };
 
@@ -61,6 +62,7 @@ struct BenchAgentOptions {
   std::string profile = "small";
   int64_t dim = 74;
   int32_t threads = 2;
+  bool noShortcuts = false;
 };
 
 /// IL + A2C training of a navigation agent into a run folder.
@@ -103,6 +105,7 @@ void benchTrain(const BenchTrainOptions& o, bool iterationsGiven) {
   if (c.maxEvalEpisodes == 0) c.maxEvalEpisodes = 8;
   train::TrainSession session;
   session.profile = true;
+  session.shortcuts = !o.noShortcuts;
   const std::filesystem::path run =
       std::filesystem::temp_directory_path() / ("winnav_bench_train_" + std::to_string(getpid()));
   std::optional<train::LocalRanks> children;
@@ -114,10 +117,11 @@ void benchTrain(const BenchTrainOptions& o, bool iterationsGiven) {
   std::filesystem::remove_all(run, ec);
   const double perIteration = r.iterationSeconds / std::max(1, r.iterationsRun);
   const double episodes = static_cast<double>(c.batchSize) * session.ranks.worldSize;
-  std::printf("%s, %s profile, %s, batch %d x %d rank(s), %d thread(s) each: %.1f episodes/s (%d iterations, "
+  std::printf("%s, %s profile, %s%s, batch %d x %d rank(s), %d thread(s) each: %.1f episodes/s (%d iterations, "
               "%.1f s; rank 0's phases)\n",
               models::agentKindName(c.agent), enumName(c.profile),
-              c.rlWeight > 0 ? "teacher forcing + sampled pass" : "teacher forcing", c.batchSize,
+              c.rlWeight > 0 ? "teacher forcing + sampled pass" : "teacher forcing",
+              o.noShortcuts ? ", no shortcuts" : "", c.batchSize,
               session.ranks.worldSize, c.threads, episodes / perIteration, r.iterationsRun, r.iterationSeconds);
   std::vector<std::vector<std::string>> rows;
   double timed = 0;
@@ -136,9 +140,10 @@ void benchTrain(const BenchTrainOptions& o, bool iterationsGiven) {
 }
 
 void benchAgent(const BenchAgentOptions& o) {
-  const auto rows = bench::benchAgents(parseEnum<train::Profile>(o.profile, "bench agent", "profile"), o.dim, o.threads);
-  std::printf("agents, %s profile, %d threads, synthetic R2R-sized inputs (D=%lld)\n", o.profile.c_str(), o.threads,
-              static_cast<long long>(o.dim));
+  const auto rows = bench::benchAgents(parseEnum<train::Profile>(o.profile, "bench agent", "profile"), o.dim, o.threads,
+                                       !o.noShortcuts);
+  std::printf("agents, %s profile, %d threads, synthetic R2R-sized inputs (D=%lld)%s\n", o.profile.c_str(), o.threads,
+              static_cast<long long>(o.dim), o.noShortcuts ? ", no shortcuts" : "");
   std::cout << experiments::agentBenchTable(rows).text();
 }
 
@@ -176,6 +181,8 @@ void registerAgentBench(CLI::App& bench) {
   btCmd->add_option("--features", bt->features, "feature file, or NAME for ROOT/features/NAME.hdf5")->required();
   addConfigFlags(btCmd, bt->config);
   btCmd->add_option("--nproc", bt->nproc, "data-parallel ranks on this machine")->check(CLI::Range(1, 64));
+  btCmd->add_flag("--no-shortcuts", bt->noShortcuts,
+                  "compute everything the plain way (models/NavAgent.h setShortcuts), to measure what the shortcuts save");
   btCmd->callback([bt, btCmd] { benchTrain(*bt, btCmd->count("--iterations") > 0); });
 
   auto o = std::make_shared<BenchAgentOptions>();
@@ -183,6 +190,7 @@ void registerAgentBench(CLI::App& bench) {
   cmd->add_option("--profile", o->profile, "small | paper")->check(CLI::IsMember({"small", "paper"}));
   cmd->add_option("--dim", o->dim, "feature size D")->check(CLI::Range(1, 4096));
   cmd->add_option("--threads", o->threads, "threads")->check(CLI::Range(1, 256));
+  cmd->add_flag("--no-shortcuts", o->noShortcuts, "compute everything the plain way (models/NavAgent.h setShortcuts)");
   cmd->callback([o] { benchAgent(*o); });
 }
 

@@ -10,7 +10,7 @@
 
 namespace winnav::bench {
 
-std::vector<AgentBenchRow> benchAgents(train::Profile profile, int64_t featureDim, int32_t threads) {
+std::vector<AgentBenchRow> benchAgents(train::Profile profile, int64_t featureDim, int32_t threads, bool shortcuts) {
   train::setTorchThreads(threads);
   constexpr int64_t kTokens = 60, kCands = 5, kSteps = 6;
   std::vector<AgentBenchRow> rows;
@@ -20,6 +20,7 @@ std::vector<AgentBenchRow> benchAgents(train::Profile profile, int64_t featureDi
     models::NavAgentOptions o = profile == train::Profile::kPaper ? models::NavAgentOptions::paper(kind, featureDim)
                                                    : models::NavAgentOptions::small(kind, featureDim);
     models::NavAgent net(o);
+    net->setShortcuts(shortcuts);
     AgentBenchRow row;
     row.agent = models::agentKindName(kind);
     for (const auto& p : net->parameters()) row.parameters += p.numel();

@@ -89,6 +89,7 @@ AgentTrainReport trainAgent(const fs::path& root, const fs::path& runDir, const 
   if (lead) fs::create_directories(runDir);
   torch::manual_seed(config.seed);  // initial weights, the same on every rank (a resume overwrites them)
   models::NavAgent net(detail::agentOptions(c));
+  net->setShortcuts(session.shortcuts);
   if (!config.textWeights.empty()) net->textEncoder()->loadNamedWeights(config.textWeights);
   net->to(c.device);
   torch::optim::AdamW optimizer(net->parameters(), torch::optim::AdamWOptions(config.lr).weight_decay(config.weightDecay));

@@ -18,7 +18,8 @@ struct AgentBenchRow {
   double stepMs = 0, trainEpisodesPerS = 0;
   int64_t parameters = 0;
 };
-std::vector<AgentBenchRow> benchAgents(train::Profile profile, int64_t featureDim, int32_t threads);
+std::vector<AgentBenchRow> benchAgents(train::Profile profile, int64_t featureDim, int32_t threads,
+                                       bool shortcuts = true);
 
 /// Mean step time at batch 1 and steps/s at batch 32 of a Locality Predictor of the default
 /// shape at `grid` on random inputs, on `threads` threads.

@@ -90,6 +90,8 @@ struct TrainSession {
   RankSpec ranks;
   /// Time the phases of every iteration (AgentTrainReport::phases; `winnav bench train`).
   bool profile = false;
+  /// The model's shortcuts (NavAgentImpl::setShortcuts); off only to measure what they save.
+  bool shortcuts = true;
 };
 
 using AgentProgressFn = std::function<void(const std::string&)>;
