@@ -96,7 +96,7 @@ EvalBenchResult runEvalBench(const std::filesystem::path& root, const std::strin
   const std::string output = runCommand(
       result.python + " " + shellQuote(script.string()) + " --data " + shellQuote(root.string()) +
       " --split " + shellQuote(split) + " --preds " + shellQuote(preds.string()));
-  const io::Json py = io::Json::parse(output);
+  const io::Json py = io::parseJson(output, "bench/eval_networkx.py output");
   result.pythonScoreMs = py.at("score_ms").get<double>();
   result.pythonTotalMs = py.at("total_ms").get<double>();
   for (const auto& [key, value] : report.summary()) {

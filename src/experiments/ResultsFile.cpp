@@ -29,11 +29,7 @@ std::vector<Json> jsonLines(const fs::path& file) {
   for (std::string line; std::getline(in, line);) {
     ++lineNo;
     if (line.empty()) continue;
-    try {
-      out.push_back(Json::parse(line));
-    } catch (const Json::exception&) {
-      fail(file.string(), ": line ", lineNo, ": not valid JSON");
-    }
+    out.push_back(io::parseJson(line, file.string() + ": line " + std::to_string(lineNo)));
   }
   return out;
 }

@@ -8,6 +8,42 @@
 
 namespace winnav::io {
 
+Json parseJson(const std::string& text, const std::string& label) {
+  // Nesting outside strings, in one pass; nothing deep reaches the parser.
+  int32_t depth = 0;
+  bool inString = false, escaped = false;
+  for (size_t i = 0; i < text.size(); ++i) {
+    const char ch = text[i];
+    if (inString) {
+      if (escaped) {
+        escaped = false;
+      } else if (ch == '\\') {
+        escaped = true;
+      } else if (ch == '"') {
+        inString = false;
+      }
+    } else if (ch == '"') {
+      inString = true;
+    } else if (ch == '[' || ch == '{') {
+      WINNAV_CHECK(++depth <= kMaxJsonDepth, label, ": JSON nested more than ", kMaxJsonDepth,
+                   " levels deep at byte ", i, " of ", text.size());
+    } else if (ch == ']' || ch == '}') {
+      --depth;
+    }
+  }
+  try {
+    return Json::parse(text);
+  } catch (const Json::parse_error& e) {
+    // e.byte is the offset of the failure: report it so a truncated file is easy to recognise.
+    fail(label, ": not valid JSON at byte ", e.byte, " of ", text.size(), ": ", e.what());
+  } catch (const Json::exception& e) {
+    // e.g. out_of_range for a number beyond double range (1e400).
+    fail(label, ": unreadable JSON value: ", e.what());
+  } catch (const std::bad_alloc&) {
+    fail(label, ": not enough memory to parse this JSON (", text.size(), " bytes)");
+  }
+}
+
 Json readJsonFile(const std::filesystem::path& file) {
   std::ifstream in(file, std::ios::binary);
   WINNAV_CHECK(in.good(), file.string(), ": cannot open file");
@@ -20,18 +56,7 @@ Json readJsonFile(const std::filesystem::path& file) {
   buffer << in.rdbuf();
   const std::string text = buffer.str();
   WINNAV_CHECK(!text.empty(), file.string(), ": file is empty");
-  try {
-    return Json::parse(text);
-  } catch (const Json::parse_error& e) {
-    // e.byte is the offset of the failure: report it so a truncated file is easy to recognise.
-    fail(file.string(), ": not valid JSON at byte ", e.byte, " of ", text.size(), ": ", e.what());
-  } catch (const Json::exception& e) {
-    // e.g. out_of_range for a number beyond double range (1e400).
-    fail(file.string(), ": unreadable JSON value: ", e.what());
-  }
-  catch (const std::bad_alloc&) {
-    fail(file.string(), ": not enough memory to parse this file (", text.size(), " bytes)");
-  }
+  return parseJson(text, file.string());
 }
 
 std::string describe(const Json& value) {

@@ -22,6 +22,7 @@
 #include "winnav/io/ConfigJson.h"
 #include "winnav/io/Connectivity.h"
 #include "winnav/io/DatasetPaths.h"
+#include "winnav/io/JsonReader.h"
 #include "winnav/io/RoomLabels.h"
 #include "winnav/models/ViewCnn.h"
 #include "winnav/viz/Curves.h"
@@ -72,11 +73,9 @@ struct LoadedModel {
 
 LoadedModel loadModel(const fs::path& modelPath) {
   const fs::path sidecar = modelPath.string() + ".json";
-  std::ifstream in(sidecar);
-  WINNAV_CHECK(in.good(), sidecar.string(), ": cannot open the model's sidecar");
-  Json doc;
+  WINNAV_CHECK(std::filesystem::exists(sidecar), sidecar.string(), ": cannot open the model's sidecar");
+  const Json doc = io::readJsonFile(sidecar);
   try {
-    doc = Json::parse(in);
     const Json& o = doc.at("options");
     const Json& c = doc.at("config");
     LoadedModel m;

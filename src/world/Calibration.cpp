@@ -77,12 +77,7 @@ void writeRoomStatistics(const RoomStatistics& stats, const std::filesystem::pat
 }
 
 RoomStatistics parseRoomStatistics(const std::string& jsonText, const std::string& label) {
-  io::Json doc;
-  try {
-    doc = io::Json::parse(jsonText);
-  } catch (const io::Json::exception& e) {
-    fail(label, ": not valid JSON: ", e.what());
-  }
+  const io::Json doc = io::parseJson(jsonText, label);
   const io::JsonWhere where(label);
   RoomStatistics stats;
   stats.numHouses = static_cast<int32_t>(io::asInt(io::requireField(doc, "numHouses", where), where.field("numHouses")));

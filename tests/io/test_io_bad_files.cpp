@@ -1,5 +1,9 @@
 // Every loader rejects malformed input with a winnav::Error naming the file and the entry or
 // field (SPEC section 14). One broken file per case lives in tests/data/bad/.
+#include <functional>
+#include <utility>
+#include <vector>
+
 #include "TestUtil.h"
 #include "winnav/io/Connectivity.h"
 #include "winnav/io/Episodes.h"
@@ -307,6 +311,28 @@ TEST(JsonReader, AccessorsRejectWrongTypes) {
   EXPECT_THAT(errorMessage([&] { asInt(Json(1e300), at); }), HasSubstr("expected an integer"));
   EXPECT_EQ(asInt(Json::parse("9223372036854775807"), at), INT64_MAX);
   EXPECT_LE(describe(Json(std::string(200, 'x'))).size(), 60u);
+}
+
+// 100,000 levels of nesting in a value of the wrong type: refused before parsing, with the file
+// and the byte named, by every loader (they all read through readJsonFile / parseJson).
+TEST(JsonBadFiles, DeepNestingIsRefusedBeforeItIsParsed) {
+  test::TempDir dir;
+  const std::string deep = std::string(100000, '[') + std::string(100000, ']');
+  const fs::path r2r = dir.path() / "R2R_train.json", conn = dir.path() / "deep_connectivity.json";
+  test::writeText(r2r, "[{\"path_id\": " + deep + "}]");
+  test::writeText(conn, deep);
+  for (const auto& [file, load] : std::vector<std::pair<fs::path, std::function<void()>>>{
+           {r2r, [&] { loadR2R(r2r); }}, {conn, [&] { loadConnectivity(conn); }}}) {
+    const std::string msg = errorMessage(load);
+    EXPECT_THAT(msg, AllOf(HasSubstr(file.filename().string()), HasSubstr("nested more than 256 levels deep at byte")))
+        << msg;
+  }
+  // The limit counts brackets outside strings only, and allows exactly kMaxJsonDepth levels.
+  const std::string atLimit = std::string(kMaxJsonDepth, '[') + std::string(kMaxJsonDepth, ']');
+  EXPECT_EQ(parseJson(atLimit, "x").dump().size(), atLimit.size());
+  EXPECT_THAT(errorMessage([&] { parseJson("[" + atLimit + "]", "x.json"); }), HasSubstr("x.json: JSON nested more than"));
+  const Json quoted = parseJson("{\"a\": \"" + std::string(1000, '[') + "\\\"{\"}", "q");
+  EXPECT_EQ(quoted.at("a").get<std::string>(), std::string(1000, '[') + "\"{");
 }
 
 }  // namespace

@@ -31,8 +31,18 @@ class JsonWhere {
   std::string text_;
 };
 
-/// Reads and parses a whole file. Throws Error naming the file when it cannot be opened or is not
-/// valid JSON (including truncation).
+/// The deepest nesting of arrays and objects a winnav JSON input may have (real files nest at
+/// most 5 deep). Deeper documents are refused before they are parsed: printing or destroying a
+/// value nested 100,000 deep recurses once per level and overflows the stack.
+constexpr int32_t kMaxJsonDepth = 256;
+
+/// Parses `text`, whose origin `label` (a file name, "file: line 7") starts every error: not
+/// valid JSON (with the byte offset), nested deeper than kMaxJsonDepth (with the offset where
+/// the limit is crossed), a number out of range, or out of memory. Throws Error.
+Json parseJson(const std::string& text, const std::string& label);
+
+/// Reads and parses a whole file (parseJson). Throws Error naming the file when it cannot be
+/// opened, is larger than 1 GiB or is not valid JSON (including truncation).
 Json readJsonFile(const std::filesystem::path& file);
 
 /// A short, printable rendering of a value for error messages (type and up to ~40 characters).
