@@ -54,10 +54,17 @@ StartPoint startPoint(const detail::RunFolder& run, const AgentTrainConfig& requ
   s.config.iterations = std::max(stored.iterations, requested.iterations);
   const io::Json last = run.readLast();
   const io::JsonWhere where(run.file("last.json").string());
-  s.firstIteration = static_cast<int32_t>(io::asInt(io::requireField(last, "iteration", where), where.field("iteration"))) + 1;
+  // Checked before any narrowing: a checkpoint lies within the run it belongs to.
+  const int64_t iteration = io::asInt(io::requireField(last, "iteration", where), where.field("iteration"));
+  WINNAV_CHECK(iteration >= 1 && iteration <= stored.iterations, where.field("iteration").str(), ": ", iteration,
+               " is not an iteration of this run (1..", stored.iterations, ", config.json)");
+  const int64_t best = io::asInt(io::requireField(last, "best_iteration", where), where.field("best_iteration"));
+  WINNAV_CHECK(best >= 0 && best <= iteration, where.field("best_iteration").str(), ": ", best,
+               " is not an iteration up to the checkpoint's (0..", iteration, ")");
+  s.firstIteration = static_cast<int32_t>(iteration) + 1;
+  s.bestIteration = static_cast<int32_t>(best);
   s.bestSpl = io::asFiniteNumber(io::requireField(last, "best_spl", where), where.field("best_spl"));
-  s.bestIteration =
-      static_cast<int32_t>(io::asInt(io::requireField(last, "best_iteration", where), where.field("best_iteration")));
+  if (lead) run.rewindLog("iteration", iteration);  // lines a kill left after the checkpoint come again
   if (lead && s.config.iterations > stored.iterations) {  // an extended run: its record says how long it now trains
     storedRun.json["train"]["iterations"] = s.config.iterations;
     run.rewriteConfig(storedRun.json);
@@ -132,7 +139,8 @@ AgentTrainReport trainAgent(const fs::path& root, const fs::path& runDir, const 
                  io::Json{{"iteration", it},
                           {"best_spl", start.bestSpl},
                           {"best_iteration", start.bestIteration},
-                          {"rng", {{"seed", config.seed}, {"next_iteration", it + 1}}}});
+                          {"rng", {{"seed", config.seed}, {"next_iteration", it + 1}}}},
+                 it);
   };
   const double episodesPerIteration = static_cast<double>(config.batchSize) * ranks.worldSize;
   double lossSum = 0, successSum = 0;

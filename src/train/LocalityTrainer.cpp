@@ -59,9 +59,15 @@ LocalityEvalReport trainLocalityPredictor(const fs::path& root, const fs::path& 
     if (features.empty()) features = run.features;
     const io::Json last = folder.readLast();
     const io::JsonWhere where(folder.file("last.json").string());
-    firstEpoch = static_cast<int32_t>(io::asInt(io::requireField(last, "epoch", where), where.field("epoch"))) + 1;
+    const int64_t epoch = io::asInt(io::requireField(last, "epoch", where), where.field("epoch"));
+    WINNAV_CHECK(epoch >= 1 && epoch <= run.config.epochs, where.field("epoch").str(), ": ", epoch,
+                 " is not an epoch of this run (1..", run.config.epochs, ", config.json)");
+    const int64_t bad = io::asInt(io::requireField(last, "bad_epochs", where), where.field("bad_epochs"));
+    WINNAV_CHECK(bad >= 0 && bad <= epoch, where.field("bad_epochs").str(), ": ", bad, " is not in 0..", epoch);
+    firstEpoch = static_cast<int32_t>(epoch) + 1;
+    badEpochs = static_cast<int32_t>(bad);
     bestIoU = io::asFiniteNumber(io::requireField(last, "best_miou", where), where.field("best_miou"));
-    badEpochs = static_cast<int32_t>(io::asInt(io::requireField(last, "bad_epochs", where), where.field("bad_epochs")));
+    folder.rewindLog("epoch", epoch);
   }
   config.validate();
   setTorchThreads(config.threads);
@@ -141,7 +147,7 @@ LocalityEvalReport trainLocalityPredictor(const fs::path& root, const fs::path& 
     } else {
       ++badEpochs;
     }
-    folder.saveLast(net, optimizer, io::Json{{"epoch", epoch}, {"best_miou", bestIoU}, {"bad_epochs", badEpochs}});
+    folder.saveLast(net, optimizer, io::Json{{"epoch", epoch}, {"best_miou", bestIoU}, {"bad_epochs", badEpochs}}, epoch);
     const double seconds = epochTime.seconds();
     folder.appendLog(io::Json{{"epoch", epoch},
                               {"train_loss", lossSum / std::max(1.0, lossSteps)},

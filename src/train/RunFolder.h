@@ -2,13 +2,23 @@
 // Internal to winnav_train: the run folder every trainer writes, in one place. A run folder
 // holds config.json (what rebuilds the run), log.jsonl (one JSON line per validation or
 // epoch), sessions.jsonl (one line per training call: iterations, seconds, processes), the
-// latest checkpoint as last.pt / last.optim.pt / last.json and the best model as
-// best.pt. Every file is written atomically (a temporary file, then a rename), so a kill never
-// leaves a half-written file under the real name; last.json is written last, so it names a
-// complete checkpoint.
+// latest checkpoint and the best model as best.pt. Every file is written atomically (a
+// temporary file, then a rename), so a kill never leaves a half-written file under the real
+// name.
+//
+// The latest checkpoint is one set, whatever moment a kill or a full disk strikes: the model
+// and the optimizer are written into checkpoints/.<tag>.tmp/, synced, and that folder is
+// renamed to checkpoints/<tag>/; then last.json — the trainer's state plus the set's folder
+// and each file's size and FNV-1a 64 checksum — replaces the old one; only then are
+// last.pt / last.optim.pt (hard links to the set's files, for --init and for people) updated
+// and older sets removed. last.json therefore always names a complete set, and loadLast
+// verifies it before trusting it. Run folders from before the sets (no "checkpoint" in
+// last.json) load last.pt / last.optim.pt as they are.
 #include <torch/torch.h>
 
+#include <cstdint>
 #include <filesystem>
+#include <functional>
 #include <string>
 #include <utility>
 
@@ -18,13 +28,30 @@
 
 namespace winnav::train::detail {
 
-/// A module or optimizer, via torch::save, atomically.
+/// A module or optimizer, via torch::save, atomically (synced before the rename). Throws Error
+/// naming the file when it cannot be written (e.g. a full disk); the old file is kept.
 template <typename T>
 void atomicTorchSave(const T& object, const std::filesystem::path& file) {
   const std::filesystem::path tmp = file.string() + ".tmp";
-  torch::save(object, tmp.string());
-  std::filesystem::rename(tmp, file);
+  try {
+    torch::save(object, tmp.string());
+  } catch (const c10::Error& e) {
+    std::error_code ec;
+    std::filesystem::remove(tmp, ec);
+    throw Error(tmp.string() + ": cannot write (disk full?): " + e.what_without_backtrace() + "; " + file.string() +
+                " is unchanged");
+  }
+  syncFile(tmp);
+  std::error_code ec;
+  std::filesystem::rename(tmp, file, ec);
+  WINNAV_CHECK(!ec, file.string(), ": cannot replace it with ", tmp.string(), ": ", ec.message());
 }
+
+/// Where a checkpoint's files are being written (a test kills the process at each of them).
+enum class CheckpointStep { kModelWritten, kOptimizerWritten, kSetInPlace, kStateWritten, kLinksUpdated };
+/// Called after each step of every checkpoint written in this process, with its tag; tests
+/// only (the kill -9 test). Empty by default.
+void setCheckpointHook(std::function<void(CheckpointStep, int64_t tag)> hook);
 
 class RunFolder {
  public:
@@ -56,41 +83,70 @@ class RunFolder {
   /// threads, and for how long (a run's minutes and cores are the sum and the maximum).
   void appendSession(const io::Json& line) const { appendLine("sessions.jsonl", line); }
 
-  /// The latest checkpoint: last.pt, last.optim.pt, then last.json (`state`, one line).
+  /// The latest checkpoint, as one set (see above): `tag` is the iteration or epoch it holds,
+  /// `state` the trainer's own fields of last.json. Throws Error naming the file that could
+  /// not be written; the previous checkpoint then stays the latest.
   template <typename Net, typename Optimizer>
-  void saveLast(const Net& net, const Optimizer& optimizer, const io::Json& state) const {
-    atomicTorchSave(net, file("last.pt"));
-    atomicTorchSave(optimizer, file("last.optim.pt"));
-    writeFileAtomically(file("last.json"), state.dump() + "\n");
+  void saveLast(const Net& net, const Optimizer& optimizer, const io::Json& state, int64_t tag) const {
+    const std::filesystem::path staging = beginCheckpoint(tag);
+    writeCheckpointPart(net, staging / kModelFile, tag, CheckpointStep::kModelWritten);
+    writeCheckpointPart(optimizer, staging / kOptimizerFile, tag, CheckpointStep::kOptimizerWritten);
+    commitCheckpoint(staging, tag, state);
   }
   template <typename Net>
   void saveBest(const Net& net) const {
     atomicTorchSave(net, file("best.pt"));
   }
-  /// Loads last.pt and last.optim.pt; throws Error naming last.pt when they cannot be read.
+  /// Loads the model and optimizer of the set last.json names, after checking their sizes
+  /// and checksums; throws Error naming the damaged or unreadable file.
   template <typename Net, typename Optimizer>
   void loadLast(Net& net, Optimizer& optimizer) const {
-    try {
-      torch::load(net, file("last.pt").string());
-      torch::load(optimizer, file("last.optim.pt").string());
-    } catch (const c10::Error& e) {
-      throw Error(file("last.pt").string() + ": cannot load the checkpoint: " + e.what_without_backtrace());
-    }
+    const auto [model, optim] = verifiedCheckpoint(readLast());
+    loadFile(net, model, "checkpoint's model");
+    loadFile(optimizer, optim, "checkpoint's optimizer state");
   }
+  /// Drops the lines of log.jsonl whose `key` (e.g. "iteration") is above `value`: a run
+  /// resumed from its checkpoint at `value` logs those again.
+  void rewindLog(const std::string& key, int64_t value) const;
   /// Loads the model `name` (e.g. "best.pt"); throws "<file>: missing (<hint>)" or
   /// "<file>: cannot load the <what>: ...".
   template <typename Net>
   void loadModel(Net& net, const std::string& name, const std::string& what, const std::string& hint) const {
     const std::filesystem::path f = file(name);
     WINNAV_CHECK(std::filesystem::exists(f), f.string(), ": missing (", hint, ")");
+    loadFile(net, f, what);
+  }
+
+ private:
+  static constexpr const char* kModelFile = "model.pt";
+  static constexpr const char* kOptimizerFile = "optim.pt";
+  template <typename T>
+  static void loadFile(T& object, const std::filesystem::path& f, const std::string& what) {
     try {
-      torch::load(net, f.string());
+      torch::load(object, f.string());
     } catch (const c10::Error& e) {
       throw Error(f.string() + ": cannot load the " + what + ": " + e.what_without_backtrace());
     }
   }
-
- private:
+  template <typename T>
+  static void writeCheckpointPart(const T& object, const std::filesystem::path& f, int64_t tag, CheckpointStep step) {
+    try {
+      torch::save(object, f.string());
+    } catch (const c10::Error& e) {
+      std::error_code ec;
+      std::filesystem::remove_all(f.parent_path(), ec);
+      throw Error(f.string() + ": cannot write the checkpoint (disk full?): " + e.what_without_backtrace() +
+                  "; the previous checkpoint stays the latest");
+    }
+    syncFile(f);
+    checkpointStepDone(step, tag);
+  }
+  static void checkpointStepDone(CheckpointStep step, int64_t tag);
+  /// A fresh, empty checkpoints/.<tag>.tmp/.
+  std::filesystem::path beginCheckpoint(int64_t tag) const;
+  void commitCheckpoint(const std::filesystem::path& staging, int64_t tag, const io::Json& state) const;
+  /// The model and optimizer files of `last`, verified.
+  std::pair<std::filesystem::path, std::filesystem::path> verifiedCheckpoint(const io::Json& last) const;
   void appendLine(const std::string& name, const io::Json& line) const;
   std::filesystem::path dir_;
 };

@@ -14,6 +14,7 @@
 #include <functional>
 #include <map>
 #include <set>
+#include <tuple>
 
 #include "../TestUtil.h"
 #include "winnav/agents/RuleAgents.h"
@@ -30,6 +31,7 @@
 #include "AgentEval.h"
 #include "AgentLosses.h"
 #include "Rollout.h"
+#include "RunFolder.h"
 #include "winnav/train/AgentTrainer.h"
 #include "winnav/train/Distributed.h"
 #include "winnav/train/LocalityTrainer.h"
@@ -170,6 +172,94 @@ TEST_F(AgentTrainerFiles, ResumedRunRepeatsAnUninterruptedOne) {
   const io::Json last = io::readJsonFile(parts / "last.json");
   EXPECT_EQ(last.at("iteration").get<int64_t>(), 6);
   EXPECT_EQ(last.at("rng").at("next_iteration").get<int64_t>(), 7);
+}
+
+// kill -9 at every step of writing a checkpoint set (the model, the optimizer, the set's
+// folder, last.json, the last.pt links), then --resume: the run ends as the uninterrupted one,
+// every iteration logged once with the same loss.
+TEST_F(AgentTrainerFiles, KilledWhileCheckpointingResumesToTheUninterruptedRun) {
+  AgentTrainConfig c = tiny("tdstp");
+  c.validateEvery = 2;  // checkpoints at 2, 4 and 6; the kill comes while writing the one at 4
+  const fs::path whole = dir_->path() / "kill_whole";
+  trainAgent(root(), whole, c, false);
+  const auto expected = iterationLines(whole);
+  ASSERT_EQ(expected.size(), 6u);
+  for (detail::CheckpointStep step :
+       {detail::CheckpointStep::kModelWritten, detail::CheckpointStep::kOptimizerWritten,
+        detail::CheckpointStep::kSetInPlace, detail::CheckpointStep::kStateWritten,
+        detail::CheckpointStep::kLinksUpdated}) {
+    const fs::path run = dir_->path() / ("kill_" + std::to_string(static_cast<int>(step)));
+    const pid_t child = fork();
+    ASSERT_GE(child, 0);
+    if (child == 0) {
+      detail::setCheckpointHook([step](detail::CheckpointStep at, int64_t tag) {
+        if (at == step && tag == 4) raise(SIGKILL);
+      });
+      try {
+        trainAgent(root(), run, c, false);
+      } catch (...) {
+      }
+      _exit(3);  // not killed: the test fails below
+    }
+    int status = 0;
+    waitpid(child, &status, 0);
+    ASSERT_TRUE(WIFSIGNALED(status) && WTERMSIG(status) == SIGKILL) << "step " << static_cast<int>(step);
+    const int64_t resumedFrom = io::readJsonFile(run / "last.json").at("iteration").get<int64_t>();
+    EXPECT_EQ(resumedFrom, step >= detail::CheckpointStep::kStateWritten ? 4 : 2) << static_cast<int>(step);
+    trainAgent(root(), run, c, true);
+    const auto got = iterationLines(run);
+    ASSERT_EQ(got.size(), expected.size()) << "step " << static_cast<int>(step);
+    for (size_t i = 0; i < got.size(); ++i) {
+      EXPECT_EQ(got[i].at("iteration"), expected[i].at("iteration"));
+      EXPECT_DOUBLE_EQ(got[i].at("train").at("loss").get<double>(), expected[i].at("train").at("loss").get<double>())
+          << "step " << static_cast<int>(step) << ", iteration " << i + 1;
+    }
+    EXPECT_DOUBLE_EQ(logLines(run).back().at("val_unseen").at("spl").get<double>(),
+                     logLines(whole).back().at("val_unseen").at("spl").get<double>());
+    EXPECT_EQ(logLines(run).size(), 3u);
+    // One set is left, the one last.json names, and last.pt is its model.
+    std::vector<fs::path> sets;
+    for (const auto& e : fs::directory_iterator(run / "checkpoints")) sets.push_back(e.path().filename());
+    EXPECT_EQ(sets, std::vector<fs::path>{"6"});
+    EXPECT_EQ(fs::file_size(run / "last.pt"), fs::file_size(run / "checkpoints" / "6" / "model.pt"));
+  }
+}
+
+// A damaged or absurd checkpoint is refused by name, never trained on.
+TEST_F(AgentTrainerFiles, DamagedOrImpossibleCheckpointsAreRefused) {
+  AgentTrainConfig c = tiny("tdstp");
+  c.iterations = 2;
+  c.validateEvery = 2;
+  const fs::path run = dir_->path() / "damaged";
+  trainAgent(root(), run, c, false);
+  AgentTrainConfig more = c;
+  more.iterations = 4;
+  const fs::path model = run / "checkpoints" / "2" / "model.pt";
+  const std::string good = test::readText(model);
+  {
+    std::string bad = good;
+    for (size_t k = 0; k < 8; ++k) bad[bad.size() / 2 + k] ^= 0x5a;  // 8 flipped bytes inside the weights
+    fs::remove(model);  // last.pt is a hard link to it: write a new file, leave last.pt alone
+    test::writeText(model, bad);
+  }
+  EXPECT_THAT(test::errorMessage([&] { trainAgent(root(), run, more, true); }),
+              ::testing::AllOf(::testing::HasSubstr("model.pt: damaged"), ::testing::HasSubstr("checksum")));
+  fs::remove(model);
+  test::writeText(model, good);
+  const io::Json last = io::readJsonFile(run / "last.json");
+  for (const auto& [field, value, message] :
+       std::vector<std::tuple<std::string, int64_t, std::string>>{{"iteration", 3000000000, "is not an iteration of this run"},
+                                                                   {"iteration", -7, "is not an iteration of this run"},
+                                                                   {"best_iteration", 5, "is not an iteration up to"}}) {
+    io::Json bad = last;
+    bad[field] = value;
+    test::writeText(run / "last.json", bad.dump());
+    const std::string msg = test::errorMessage([&] { trainAgent(root(), run, more, true); });
+    EXPECT_THAT(msg, ::testing::AllOf(::testing::HasSubstr("last.json: field '" + field + "'"), ::testing::HasSubstr(message)))
+        << msg;
+  }
+  test::writeText(run / "last.json", last.dump());
+  EXPECT_EQ(trainAgent(root(), run, more, true).lastIteration, 4);
 }
 
 TEST_F(AgentTrainerFiles, WinAgentOnTheGroundTruthMapWritesAValidSubmission) {

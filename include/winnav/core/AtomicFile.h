@@ -6,8 +6,13 @@
 
 namespace winnav {
 
-/// Writes `text` to `file` atomically (creating its parent folder). Throws Error naming the
-/// file when it cannot be written; the old file, if any, is then left as it was.
+/// Writes `text` to `file` atomically (creating its parent folder): every write and the close
+/// checked, the data synced to disk, then the rename and the folder synced. Throws Error
+/// naming the file when it cannot be written; the temporary is removed and the old file, if
+/// any, is left as it was.
 void writeFileAtomically(const std::filesystem::path& file, const std::string& text);
+
+/// fsync of a file or folder that exists; throws Error naming it when the sync fails.
+void syncFile(const std::filesystem::path& path);
 
 }  // namespace winnav

@@ -22,8 +22,9 @@
 ///
 /// A run folder holds config.json, log.jsonl (a line per iteration with its scalars under
 /// "train": the loss terms, the sampled pass's train SR, episodes/s, the learning rate; and a
-/// line per validation with "val_seen" and "val_unseen"), last.pt,
-/// last.optim.pt, last.json (iteration, best SPL; written atomically, last.json last),
+/// line per validation with "val_seen" and "val_unseen"), the latest checkpoint as one set
+/// (checkpoints/<iteration>/ with the model and the AdamW state, last.json naming it with each
+/// file's size and checksum, verified on resume; last.pt and last.optim.pt link to its files),
 /// best.pt and sessions.jsonl (a line per call: iterations, seconds, processes, threads); at the end report.json (best iteration and the scores of best.pt on both
 /// validation splits). All randomness of iteration i (batch order, dropout, sampling) derives from
 /// (seed, i), so the checkpoint's iteration is the whole RNG state and a resumed run repeats

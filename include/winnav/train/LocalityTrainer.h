@@ -6,8 +6,9 @@
 /// (knowledge/LocalityMapTable) at the agent's heading rounded to the 12 discretized ones.
 ///
 /// A run folder holds config.json (everything needed to rebuild the model), log.jsonl (one
-/// line per epoch: train loss, val_unseen scores), last.pt / last.optim.pt / last.json (the
-/// latest epoch: model, AdamW state, epoch, best score; written atomically) and best.pt (the
+/// line per epoch: train loss, val_unseen scores), the latest epoch's checkpoint set (model,
+/// AdamW state; last.json with the epoch, the best score and the set's checksums, as the
+/// agent trainer writes it; last.pt / last.optim.pt link to it) and best.pt (the
 /// model of the best val_unseen mean IoU; early stopping after `patience` epochs without a
 /// better one). Resuming continues after the last finished epoch with the same batches and
 /// dropout draws as an uninterrupted run.
