@@ -1,4 +1,4 @@
-winnav_add_module(core SOURCES core/Error.cpp core/Log.cpp core/Parallel.cpp core/ChildProcess.cpp core/Paths.cpp core/PhaseClock.cpp core/RoomTypes.cpp core/AtomicFile.cpp
+winnav_add_module(core SOURCES core/Error.cpp core/Log.cpp core/Parallel.cpp core/ChildProcess.cpp core/Paths.cpp core/PhaseClock.cpp core/RoomTypes.cpp core/AtomicFile.cpp core/BoundedRead.cpp
                   DEPS Threads::Threads spdlog::spdlog)
 winnav_add_module(io SOURCES io/JsonReader.cpp io/Connectivity.cpp io/Episodes.cpp
                   io/ReverieObjects.cpp io/RoomLabels.cpp io/DatasetPaths.cpp io/CategoryMapping.cpp

@@ -7,6 +7,7 @@
 #include <tuple>
 
 #include "winnav/core/AtomicFile.h"
+#include "winnav/core/BoundedRead.h"
 #include "winnav/core/Error.h"
 #include "winnav/experiments/ResultsTable.h"
 #include "winnav/experiments/Scores.h"
@@ -26,7 +27,7 @@ std::vector<Json> jsonLines(const fs::path& file) {
   std::vector<Json> out;
   std::ifstream in(file);
   int64_t lineNo = 0;
-  for (std::string line; std::getline(in, line);) {
+  for (std::string line; getLineBounded(in, line, file.string(), lineNo + 1);) {
     ++lineNo;
     if (line.empty()) continue;
     out.push_back(io::parseJson(line, file.string() + ": line " + std::to_string(lineNo)));
@@ -190,12 +191,7 @@ std::string resultsMarkdown(const Json& results, const std::string& file) {
 }
 
 ReadmeUpdate updateReadmeTables(const fs::path& readme, const fs::path& resultsDir, bool write) {
-  std::ifstream in(readme, std::ios::binary);
-  WINNAV_CHECK(in.good(), readme.string(), ": cannot open");
-  std::stringstream buffer;
-  buffer << in.rdbuf();
-  const std::string text = buffer.str();
-  in.close();
+  const std::string text = readTextBounded(readme);
   const std::string open = "<!-- results:", close = "<!-- /results:";
   ReadmeUpdate update;
   std::string out;

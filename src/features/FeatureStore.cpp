@@ -9,6 +9,7 @@
 #include <mutex>
 #include <sstream>
 
+#include "winnav/core/BoundedRead.h"
 #include "winnav/core/Error.h"
 
 namespace winnav::features {
@@ -270,7 +271,7 @@ std::unique_ptr<InMemoryStore> loadTsv(const std::filesystem::path& path) {
   size_t lineNo = 0;
   std::vector<uint8_t> bytes;
   std::vector<float> values;
-  while (std::getline(in, line)) {
+  while (getLineBounded(in, line, file, lineNo + 1)) {
     ++lineNo;
     if (!line.empty() && line.back() == '\r') line.pop_back();  // files written on Windows
     if (line.empty()) continue;

@@ -5,6 +5,7 @@
 #include <sstream>
 #include <vector>
 
+#include "winnav/core/BoundedRead.h"
 #include "winnav/core/Error.h"
 #include "winnav/core/RoomTypes.h"
 
@@ -29,7 +30,7 @@ CategoryMapping CategoryMapping::load(const std::filesystem::path& file) {
   std::ifstream in(file);
   WINNAV_CHECK(in.good(), file.string(), ": cannot open the raw → mpcat40 category mapping");
   std::string line;
-  WINNAV_CHECK(static_cast<bool>(std::getline(in, line)), file.string(), ": empty file");
+  WINNAV_CHECK(getLineBounded(in, line, file.string(), 1), file.string(), ": empty file");
   const std::vector<std::string> header = tabCells(line);
   auto column = [&](const std::string& name) {
     const auto it = std::find(header.begin(), header.end(), name);
@@ -39,7 +40,7 @@ CategoryMapping CategoryMapping::load(const std::filesystem::path& file) {
   const size_t rawCol = column("raw_category"), indexCol = column("mpcat40index"), nameCol = column("mpcat40");
   CategoryMapping mapping;
   int64_t lineNo = 1;
-  while (std::getline(in, line)) {
+  while (getLineBounded(in, line, file.string(), static_cast<size_t>(lineNo) + 1)) {
     ++lineNo;
     if (line.empty() || line == "\r") continue;
     const std::vector<std::string> cells = tabCells(line);

@@ -5,6 +5,7 @@
 #include <unordered_map>
 #include <unordered_set>
 
+#include "winnav/core/BoundedRead.h"
 #include "winnav/core/Error.h"
 #include "winnav/io/JsonReader.h"
 
@@ -104,7 +105,7 @@ std::vector<std::string> loadScanList(const std::filesystem::path& file) {
   std::unordered_set<std::string> seen;
   std::string line;
   size_t lineNo = 0;
-  while (std::getline(in, line)) {
+  while (getLineBounded(in, line, file.string(), lineNo + 1)) {
     ++lineNo;
     while (!line.empty() && (line.back() == '\r' || line.back() == ' ')) line.pop_back();
     if (line.empty()) continue;

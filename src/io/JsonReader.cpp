@@ -5,6 +5,7 @@
 #include <sstream>
 
 #include "winnav/core/Error.h"
+#include "winnav/core/BoundedRead.h"
 
 namespace winnav::io {
 
@@ -45,16 +46,11 @@ Json parseJson(const std::string& text, const std::string& label) {
 }
 
 Json readJsonFile(const std::filesystem::path& file) {
-  std::ifstream in(file, std::ios::binary);
-  WINNAV_CHECK(in.good(), file.string(), ": cannot open file");
   std::error_code ec;
-  const auto bytes = std::filesystem::file_size(file, ec);
-  constexpr uintmax_t kMaxBytes = uintmax_t{1} << 30;  // the largest real file is ~4 MB
-  WINNAV_CHECK(ec || bytes <= kMaxBytes, file.string(), ": file is ", bytes,
+  const auto bytes = std::filesystem::file_size(file, ec);  // a regular file: refused before reading
+  WINNAV_CHECK(ec || bytes <= kMaxInputBytes, file.string(), ": file is ", bytes,
                " bytes, more than the 1 GiB a winnav JSON input may have");
-  std::stringstream buffer;
-  buffer << in.rdbuf();
-  const std::string text = buffer.str();
+  const std::string text = readTextBounded(file);  // a pipe or a device: refused at the limit
   WINNAV_CHECK(!text.empty(), file.string(), ": file is empty");
   return parseJson(text, file.string());
 }

@@ -8,6 +8,7 @@
 
 #include <fstream>
 
+#include "winnav/core/BoundedRead.h"
 #include "winnav/core/Error.h"
 #include "winnav/core/Paths.h"
 
@@ -175,7 +176,7 @@ WordPieceTokenizer WordPieceTokenizer::load(const std::filesystem::path& vocabFi
   std::ifstream in(vocabFile, std::ios::binary);
   WINNAV_CHECK(in.good(), vocabFile.string(), ": cannot open the vocabulary");
   std::vector<std::string> tokens;
-  for (std::string line; std::getline(in, line);) {
+  for (std::string line; getLineBounded(in, line, vocabFile.string(), tokens.size() + 1);) {
     if (!line.empty() && line.back() == '\r') line.pop_back();
     tokens.push_back(line);
   }

@@ -4,11 +4,14 @@
 #include <cmath>
 #include <cstdlib>
 #include <set>
+#include <sstream>
+#include <string>
 #include <stdexcept>
 #include <vector>
 
 #include "TestUtil.h"
 #include "winnav/core/Angles.h"
+#include "winnav/core/BoundedRead.h"
 #include "winnav/core/Error.h"
 #include "winnav/core/Parallel.h"
 #include "winnav/core/Paths.h"
@@ -138,6 +141,28 @@ TEST(Paths, SharedDataDirFollowsEnvironment) {
   } else {
     unsetenv("WINNAV_SHARED_DATA");
   }
+}
+
+// Inputs are read with a limit that holds for devices and pipes too (/dev/zero has no size).
+TEST(BoundedRead, DevicesAndEndlessLinesStopAtTheLimit) {
+  const std::string msg = test::errorMessage([] { readTextBounded("/dev/zero", 1 << 20); });
+  EXPECT_NE(msg.find("/dev/zero: more than 1048576 bytes"), std::string::npos) << msg;
+  std::istringstream endless(std::string(100, 'x'));
+  std::string line;
+  const std::string lineMsg = test::errorMessage([&] { getLineBounded(endless, line, "f.tsv", 3, 10); });
+  EXPECT_NE(lineMsg.find("f.tsv: line 3 is longer than 10 bytes"), std::string::npos) << lineMsg;
+  // Within the limit it splits as std::getline does, a last line without '\n' included.
+  for (const std::string text : {"a\n\nbc\nd", "a\n\nbc\n", "", "\n"}) {
+    std::istringstream x(text), y(text);
+    std::vector<std::string> ours, theirs;
+    for (std::string l; getLineBounded(x, l, "t", ours.size() + 1);) ours.push_back(l);
+    for (std::string l; std::getline(y, l);) theirs.push_back(l);
+    EXPECT_EQ(ours, theirs) << "'" << text << "'";
+  }
+  test::TempDir dir;
+  test::writeText(dir.path() / "small.txt", "hello");
+  EXPECT_EQ(readTextBounded(dir.path() / "small.txt", 5), "hello");
+  EXPECT_THROW(readTextBounded(dir.path() / "small.txt", 4), Error);
 }
 
 }  // namespace
