@@ -13,6 +13,7 @@
 
 #include "winnav/agents/RuleAgents.h"
 #include "winnav/bench/Benchmarks.h"
+#include "winnav/core/AtomicFile.h"
 #include "winnav/core/Error.h"
 #include "winnav/core/Paths.h"
 #include "winnav/core/ProgressBar.h"
@@ -144,6 +145,8 @@ void simInspect(const InspectOptions& o) {
 void agentRun(const AgentRunOptions& o) {
   const io::Task task = io::parseTask(o.task);
   const std::string root = resolveDataRoot(o.data);
+  const io::DatasetPaths paths = io::DatasetPaths::open(root);
+  paths.refuseInputAsOutput(o.out, "--out", {paths.episodes(task, o.split)});
   const eval::TaskData data = eval::TaskData::load(root, task, o.split);
   std::vector<eval::Prediction> predictions;
   if (!o.run.empty()) {
@@ -159,18 +162,23 @@ void agentRun(const AgentRunOptions& o) {
 
 void evaluate(const EvalOptions& o) {
   const io::Task task = io::parseTask(o.task);
-  const eval::TaskData data = eval::TaskData::load(resolveDataRoot(o.data), task, o.split);
+  const std::string root = resolveDataRoot(o.data);
+  if (!o.perEpisode.empty()) {
+    const io::DatasetPaths paths = io::DatasetPaths::open(root);
+    paths.refuseInputAsOutput(o.perEpisode, "--per-episode", {o.preds, paths.episodes(task, o.split)});
+  }
+  const eval::TaskData data = eval::TaskData::load(root, task, o.split);
   const auto predictions = eval::readSubmission(o.preds);
   const eval::EvalReport report = eval::evaluate(data.episodes, data.graphs, predictions,
                                                  data.objects ? &*data.objects : nullptr, o.preds);
   if (!o.perEpisode.empty()) {
-    std::ofstream out(o.perEpisode);
-    WINNAV_CHECK(out.good(), o.perEpisode, ": cannot open for writing");
+    std::string lines;
     for (const auto& r : report.episodes) {
       Json line = {{"instr_id", r.instrId}};
       for (const auto& [key, value] : eval::EvalReport::values(task, r)) line[key] = value;
-      out << line.dump() << '\n';
+      lines += line.dump() + '\n';
     }
+    writeFileAtomically(o.perEpisode, lines);  // all of it or, on a full disk, nothing and an error
   }
   if (o.json) {
     std::cout << summaryJson(report.summary()).dump() << '\n';

@@ -68,6 +68,7 @@ std::filesystem::path resolveFeatures(const std::string& root, const std::string
 struct WorldGenerateOptions {
   std::string out;
   int32_t houses = 0;  ///< 0: the config's split sizes (default 60 / 10 / 10)
+  bool force = false;  ///< clear an earlier world in `out` first
   world::WorldConfig world;
 };
 void worldGenerate(const WorldGenerateOptions& o);

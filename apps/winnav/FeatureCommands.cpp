@@ -14,6 +14,7 @@
 #include "winnav/core/ViewGrid.h"
 #include "winnav/features/FeatureStore.h"
 #include "winnav/features/SemanticSensor.h"
+#include "winnav/io/DatasetPaths.h"
 
 namespace winnav::cli {
 namespace {
@@ -35,6 +36,7 @@ struct BenchFeaturesOptions {
 
 void featuresBuild(const FeaturesBuildOptions& o) {
   features::checkStoreExtension(o.out);  // before a build that may take minutes
+  io::DatasetPaths::open(o.data).refuseInputAsOutput(o.out, "--out");
   const Timer timer;
   std::unique_ptr<features::InMemoryStore> store;
   if (o.kind == "semantic") {

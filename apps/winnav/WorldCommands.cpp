@@ -82,6 +82,7 @@ struct AugmentOptions {
 
 void augment(const AugmentOptions& o) {
   const std::string root = resolveDataRoot(o.data);
+  io::DatasetPaths::open(root).refuseInputAsOutput(o.out, "--out");
   const Timer timer;
   const world::AugmentReport r = world::writeAugmented(root, o.config, o.out, [](int32_t done, int32_t total) {
     countProgress("describing train scans", done, total);
@@ -103,9 +104,8 @@ void worldGenerate(const WorldGenerateOptions& o) {
     config.numTest = split.numTest;
   }
   const Timer timer;
-  const auto summary = world::generateWorld(o.out, config, [](int32_t done, int32_t total) {
-    countProgress("generating houses", done, total);
-  });
+  const auto summary = world::generateWorld(
+      o.out, config, [](int32_t done, int32_t total) { countProgress("generating houses", done, total); }, o.force);
   std::cout << "world written to " << o.out << " in " << timer.seconds() << " s: "
             << summary.numHouses << " houses (" << config.numTrain << " train, "
             << config.numValUnseen << " val_unseen, " << config.numTest << " test), "
@@ -248,6 +248,8 @@ void registerWorldCommands(CLI::App& app) {
   genCmd->add_option("--out", gen->out, "dataset root to write")->required();
   genCmd->add_option("--houses", gen->houses, "number of houses (default: 60 train / 10 val_unseen / 10 test)")
       ->check(CLI::Range(3, 999));
+  genCmd->add_flag("--force", gen->force,
+                   "clear an earlier winnav world in --out first (a folder without world.json is never cleared)");
   addConfigFlags(genCmd, gen->world);
   genCmd->callback([gen] { worldGenerate(*gen); });
   auto ren = std::make_shared<WorldRenderOptions>();

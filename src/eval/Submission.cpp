@@ -3,6 +3,7 @@
 #include <fstream>
 #include <unordered_set>
 
+#include "winnav/core/AtomicFile.h"
 #include "winnav/core/Error.h"
 #include "winnav/io/JsonReader.h"
 
@@ -105,20 +106,10 @@ void writeSubmission(const std::filesystem::path& file, const std::vector<Predic
     if (p.predObjId) entry["predObjId"] = *p.predObjId;
     doc.push_back(std::move(entry));
   }
-  const std::filesystem::path tmp = file.string() + ".tmp";
-  {
-    std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
-    WINNAV_CHECK(out.good(), tmp.string(), ": cannot open for writing");
-    out << doc.dump() << '\n';
-    out.flush();
-    WINNAV_CHECK(out.good(), tmp.string(), ": write failed");
-  }
-  std::error_code ec;
-  std::filesystem::rename(tmp, file, ec);
-  if (ec) {
-    std::filesystem::remove(tmp, ec);
-    fail(file.string(), ": cannot move the finished file into place");
-  }
+  const std::filesystem::path folder = file.has_parent_path() ? file.parent_path() : std::filesystem::path(".");
+  WINNAV_CHECK(std::filesystem::is_directory(folder), file.string(), ": cannot open for writing (no folder ",
+               folder.string(), ")");
+  writeFileAtomically(file, doc.dump() + '\n');
 }
 
 Prediction toPrediction(const sim::Episode& episode, const graph::NavGraph& graph,

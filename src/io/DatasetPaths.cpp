@@ -24,4 +24,20 @@ std::filesystem::path DatasetPaths::episodes(Task task, const std::string& split
   return file;
 }
 
+void DatasetPaths::refuseInputAsOutput(const std::filesystem::path& out, const std::string& flag,
+                                      const std::vector<std::filesystem::path>& inputs) const {
+  namespace fs = std::filesystem;
+  std::error_code ec;
+  for (const fs::path& in : inputs) {
+    WINNAV_CHECK(!(fs::exists(out, ec) && fs::equivalent(out, in, ec)), flag, " ", out.string(), ": is ", in.string(),
+                 ", an input of this command; give another path");
+  }
+  const fs::path folder = out.has_parent_path() ? out.parent_path() : fs::path(".");
+  for (const char* sub : {"connectivity", "R2R", "REVERIE", "REVERIE/BBox", "regions", "metadata", "houses"}) {
+    const fs::path inputFolder = root_ / sub;
+    WINNAV_CHECK(!(fs::exists(inputFolder, ec) && fs::exists(folder, ec) && fs::equivalent(folder, inputFolder, ec)), flag, " ",
+                 out.string(), ": lies in ", inputFolder.string(), ", a folder of the dataset's inputs; give another path");
+  }
+}
+
 }  // namespace winnav::io

@@ -217,16 +217,23 @@ Json labelInfo() {
 }  // namespace
 
 WorldSummary generateWorld(const std::filesystem::path& root, const WorldConfig& config,
-                           const std::function<void(int32_t, int32_t)>& progress) {
+                           const std::function<void(int32_t, int32_t)>& progress, bool replace) {
   config.validate();
   namespace fs = std::filesystem;
   std::error_code ec;
   if (fs::exists(root, ec)) {
     WINNAV_CHECK(fs::is_directory(root, ec), root.string(), ": exists and is not a directory");
     const bool empty = fs::directory_iterator(root) == fs::directory_iterator();
-    WINNAV_CHECK(empty || fs::exists(root / "world.json"), root.string(),
+    const bool earlierWorld = fs::exists(root / "world.json");
+    WINNAV_CHECK(empty || earlierWorld, root.string(),
                  ": folder is not empty and holds no earlier winnav world (world.json); "
                  "refusing to write into it");
+    WINNAV_CHECK(empty || replace, root.string(),
+                 ": holds an earlier world; refusing to write over it (its scans, features and knowledge "
+                 "would stay beside the new ones): give --force to clear it first, or another --out");
+    if (!empty) {
+      for (const fs::directory_entry& e : fs::directory_iterator(root)) fs::remove_all(e.path());
+    }
   }
   for (const char* sub : {"connectivity", "R2R", "REVERIE/BBox", "regions", "houses"}) {
     fs::create_directories(root / sub, ec);

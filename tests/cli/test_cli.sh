@@ -44,6 +44,11 @@ check "eval --json r2r" bash -c "'$W' eval --data '$D' --task r2r --split val_se
 check "r2r json keys" json_keys "$T/r2r_eval.json" tl ne sr osr spl ndtw sdtw cls
 check "shortest scores SR 100" python3 -c "import json,sys; m=json.load(open('$T/r2r_eval.json')); sys.exit(0 if m['sr']==100 and m['spl']==100 else 1)"
 check "per-episode jsonl" bash -c "'$W' eval --data '$D' --task r2r --split val_seen --preds '$T/r2r.json' --per-episode '$T/ep.jsonl' >/dev/null && [ \$(wc -l < '$T/ep.jsonl') -eq \$(python3 -c \"import json; print(len(json.load(open('$T/r2r.json'))))\") ]"
+split_sum=$(md5sum < "$D/R2R/R2R_val_seen.json")
+check "agent run refuses to overwrite its split" one_error_line "an input of this command" "$W" agent run --agent shortest --data "$D" --split val_seen --out "$D/R2R/R2R_val_seen.json"
+check "eval --per-episode refuses the predictions" one_error_line "an input of this command" "$W" eval --data "$D" --split val_seen --preds "$T/r2r.json" --per-episode "$T/r2r.json"
+check "outputs never land in the input folders" one_error_line "a folder of the dataset's inputs" "$W" agent run --agent shortest --data "$D" --split val_seen --out "$D/connectivity/p.json"
+check "inputs unchanged" bash -c "[ \"\$(md5sum < '$D/R2R/R2R_val_seen.json')\" = '$split_sum' ] && python3 -c \"import json; json.load(open('$T/r2r.json'))\""
 check "agent run random reverie" "$W" agent run --agent random --seed 3 --data "$D" --task reverie --split val_seen --out "$T/rev.json" 2>/dev/null
 check "eval --json reverie" bash -c "'$W' eval --data '$D' --task reverie --split val_seen --preds '$T/rev.json' --json > '$T/rev_eval.json'"
 check "reverie json keys" json_keys "$T/rev_eval.json" sr osr spl rgs rgspl tl
@@ -70,6 +75,7 @@ check "writer leaves nothing on failure" bash -c "! '$W' agent run --agent short
 
 # The procedural world: generate a small one, then every foundation command runs on it.
 check "world generate" bash -c "'$W' world generate --out '$T/world' --houses 4 --seed 2 > '$T/gen.txt' 2>&1"
+check "world generate over a world needs --force" one_error_line "give --force" "$W" world generate --out "$T/world" --houses 4 --seed 2
 check "world layout" test -f "$T/world/connectivity/scans.txt" -a -f "$T/world/R2R/R2R_val_unseen.json" -a -f "$T/world/REVERIE/objpos.json" -a -f "$T/world/regions/vp2room_label.json" -a -f "$T/world/world.json"
 check "world stats" bash -c "'$W' world stats --data '$T/world' | grep -q 'Jensen-Shannon'"
 SCAN=$(head -1 "$T/world/connectivity/scans.txt")

@@ -188,8 +188,16 @@ TEST_F(WorldDatasetFiles, RefusesToWriteIntoAForeignFolder) {
   EXPECT_THAT(test::errorMessage([&] { generateWorld(dir.path(), smallWorld(1)); }),
               HasSubstr("refusing to write"));
   EXPECT_EQ(readAll(dir.path() / "notes.txt"), "mine");
-  // Regenerating over an earlier world is fine.
-  EXPECT_NO_THROW(generateWorld(root(), smallWorld(5)));
+  // An earlier world is not written over unless replaced, and then nothing of it is left.
+  test::TempDir again;
+  const fs::path w = again.path() / "w";
+  generateWorld(w, smallWorld(5));
+  std::ofstream(w / "stale_features.hdf5") << "old";
+  EXPECT_THAT(test::errorMessage([&] { generateWorld(w, smallWorld(5)); }), HasSubstr("give --force"));
+  EXPECT_TRUE(fs::exists(w / "stale_features.hdf5"));
+  EXPECT_NO_THROW(generateWorld(w, smallWorld(5), {}, true));
+  EXPECT_FALSE(fs::exists(w / "stale_features.hdf5"));
+  EXPECT_TRUE(fs::exists(w / "world.json"));
 }
 
 TEST(WorldStatistics, DefaultWorldAdjacencyResemblesMatterport) {

@@ -2,6 +2,7 @@
 /// The dataset root layout shared by both worlds (SPEC section 3).
 #include <filesystem>
 #include <string>
+#include <vector>
 
 #include "winnav/io/Episodes.h"
 
@@ -25,6 +26,13 @@ class DatasetPaths {
   std::filesystem::path bboxDir() const { return root_ / "REVERIE" / "BBox"; }
   std::filesystem::path objectPositions() const { return root_ / "REVERIE" / "objpos.json"; }
   std::filesystem::path roomLabels() const { return root_ / "regions" / "vp2room_label.json"; }
+
+  /// Throws Error "<flag> <out>: ... is an input ...; give another path" when `out` is one of
+  /// `inputs` or lies in one of the root's input folders (connectivity, R2R, REVERIE and its
+  /// BBox, regions, metadata, houses). Files are compared by what they are (same inode through
+  /// any link or spelling), so a command never overwrites what it reads.
+  void refuseInputAsOutput(const std::filesystem::path& out, const std::string& flag,
+                           const std::vector<std::filesystem::path>& inputs = {}) const;
 
  private:
   explicit DatasetPaths(std::filesystem::path root) : root_(std::move(root)) {}

@@ -81,10 +81,12 @@ std::pair<House, Scene> generateValidHouse(const WorldConfig& config, int32_t in
 /// along the graph.
 bool isR2RPathShape(const graph::NavGraph& g, const std::vector<graph::NodeId>& path);
 
-/// Generates the world into `root` (created if missing). Refuses a non-empty folder that is
-/// not an earlier winnav world (no `world.json`), so nothing of a user's is overwritten.
+/// Generates the world into `root` (created if missing). A non-empty folder is refused, so that
+/// nothing of a user's is overwritten and no earlier world's scans, features or knowledge are
+/// left beside the new ones; with `replace`, a folder holding an earlier winnav world
+/// (`world.json`) is cleared first. A non-empty folder without world.json is always refused.
 /// `progress(done, total)` is called after each house. Same config, same bytes.
 WorldSummary generateWorld(const std::filesystem::path& root, const WorldConfig& config,
-                           const std::function<void(int32_t, int32_t)>& progress = {});
+                           const std::function<void(int32_t, int32_t)>& progress = {}, bool replace = false);
 
 }  // namespace winnav::world
