@@ -72,13 +72,26 @@ RunRecord readRunRecord(const fs::path& run, const std::string& label) {
   const fs::path sessions = run / "sessions.jsonl";
   if (fs::exists(sessions)) {
     double seconds = 0;
+    int64_t firstRecorded = -1;
     for (const Json& s : jsonLines(sessions)) {
       const io::JsonWhere at(sessions.string());
       seconds += io::asFiniteNumber(io::requireField(s, "seconds", at), at.field("seconds"));
+      const int64_t first = io::asInt(io::requireField(s, "first_iteration", at), at.field("first_iteration"));
+      if (firstRecorded < 0 || first < firstRecorded) firstRecorded = first;
       const auto p = static_cast<int32_t>(io::asInt(io::requireField(s, "processes", at), at.field("processes")));
       const auto t = static_cast<int32_t>(io::asInt(io::requireField(s, "threads", at), at.field("threads")));
       r.cores = std::max(r.cores, p * t);
       processes = std::max(processes, p);
+    }
+    // A session killed before it wrote its line (the session ended, not --max-minutes) leaves
+    // its iterations out: their time is the "seconds" of the validation line where the next
+    // session resumed (exact when the missing time is one session from iteration 1).
+    if (firstRecorded > 1) {
+      for (const Json& line : jsonLines(run / "log.jsonl")) {
+        if (line.contains("val_unseen") && line.value("iteration", int64_t{-1}) == firstRecorded - 1) {
+          seconds += line.value("seconds", 0.0);
+        }
+      }
     }
     r.minutes = seconds / 60;
   }

@@ -67,8 +67,11 @@ void writeRun(const fs::path& dir, const fs::path& data, uint64_t seed, double s
   c.rlWeight = 0.5;
   std::ofstream(dir / "config.json") << io::Json{{"train", c.toJson()}, {"data", data.string()}}.dump(1);
   std::ofstream(dir / "last.json") << io::Json{{"iteration", 3000}}.dump();
-  std::ofstream(dir / "sessions.jsonl") << io::Json{{"seconds", 600.0}, {"processes", 2}, {"threads", 1}}.dump() << "\n"
-                                        << io::Json{{"seconds", 300.0}, {"processes", 1}, {"threads", 1}}.dump() << "\n";
+  // An unfinished run's first session (iterations 1..1000) ended before it wrote its line.
+  const int first = finished ? 1 : 1001;
+  std::ofstream(dir / "sessions.jsonl")
+      << io::Json{{"first_iteration", first}, {"seconds", 600.0}, {"processes", 2}, {"threads", 1}}.dump() << "\n"
+      << io::Json{{"first_iteration", 2001}, {"seconds", 300.0}, {"processes", 1}, {"threads", 1}}.dump() << "\n";
   auto scores = [&](const std::string& split, double value) {
     train::AgentScores s;
     s.split = split;
@@ -89,7 +92,8 @@ void writeRun(const fs::path& dir, const fs::path& data, uint64_t seed, double s
       log << io::Json{{"iteration", 1000 * k},
                       {"loss", 4.0 - k},
                       {"val_seen", scores("val_seen", sr + k)},
-                      {"val_unseen", scores("val_unseen", k == 2 ? sr : sr - 5)}}
+                      {"val_unseen", scores("val_unseen", k == 2 ? sr : sr - 5)},
+                      {"seconds", 120.0 * k}}
                  .dump()
           << "\n";
     }
@@ -110,6 +114,8 @@ TEST(ResultsFile, SeedsShareARowAndTheReadmeBlockIsGeneratedFromTheFile) {
   EXPECT_EQ(runs[2].world, "mp3d");
   EXPECT_DOUBLE_EQ(runs[0].minutes, 15.0);
   EXPECT_EQ(runs[0].cores, 2);
+  // The missing session's time is log.jsonl's seconds at the iteration the next one resumed from.
+  EXPECT_DOUBLE_EQ(runs[2].minutes, 17.0);
   // An unfinished run reports its best validation (val_unseen SPL), not its last.
   EXPECT_EQ(runs[2].scoresFrom, "log.jsonl@2000");
   EXPECT_DOUBLE_EQ(runs[2].valUnseen.get("sr"), 30.0);

@@ -32,7 +32,8 @@ struct RunRecord {
   int32_t grid = 0;         ///< the locality map's grid (0: none)
   int32_t iterations = 0;   ///< of the run's last checkpoint
   uint64_t seed = 0;
-  double minutes = 0;       ///< summed sessions (sessions.jsonl; else report.json's seconds)
+  double minutes = 0;       ///< summed sessions (sessions.jsonl, plus log.jsonl's seconds for iterations
+                            ///< no session line covers; else report.json's seconds)
   int32_t cores = 0;        ///< processes × threads, the most of any session
   train::AgentScores valSeen, valUnseen;
   /// "report.json" (best.pt of a finished run) or "log.jsonl@<iteration>" (the best
