@@ -9,6 +9,7 @@
 #include <mutex>
 #include <sstream>
 
+#include "winnav/core/AtomicFile.h"
 #include "winnav/core/BoundedRead.h"
 #include "winnav/core/Error.h"
 
@@ -83,6 +84,12 @@ class Handle {
   Handle& operator=(const Handle&) = delete;
   hid_t get() const { return id_; }
   bool ok() const { return id_ >= 0; }
+  /// Closes now; false when the close failed (for a file: its last writes did not land).
+  bool closeNow() {
+    const hid_t id = id_;
+    id_ = -1;
+    return id < 0 || close_(id) >= 0;
+  }
 
  private:
   hid_t id_;
@@ -132,10 +139,23 @@ std::vector<hsize_t> readFloats(hid_t parent, const std::string& name, const std
   return dims;
 }
 
+// Object creation properties without modification times, so that identical stores give
+// identical bytes.
+hid_t untimedCreation(hid_t propertyClass) {
+  const hid_t p = H5Pcreate(propertyClass);
+  WINNAV_CHECK(p >= 0, "HDF5: cannot make creation properties");
+  if (H5Pset_obj_track_times(p, false) < 0) {
+    H5Pclose(p);
+    fail("HDF5: cannot turn off modification times");
+  }
+  return p;
+}
+
 void writeFloats(hid_t parent, const std::string& name, const float* data,
                  const std::vector<hsize_t>& dims, const std::string& file) {
   Handle space(H5Screate_simple(static_cast<int>(dims.size()), dims.data(), nullptr), H5Sclose);
-  Handle ds(H5Dcreate2(parent, name.c_str(), H5T_IEEE_F32LE, space.get(), H5P_DEFAULT, H5P_DEFAULT,
+  const Handle dcpl(untimedCreation(H5P_DATASET_CREATE), H5Pclose);
+  Handle ds(H5Dcreate2(parent, name.c_str(), H5T_IEEE_F32LE, space.get(), H5P_DEFAULT, dcpl.get(),
                        H5P_DEFAULT),
             H5Dclose);
   WINNAV_CHECK(ds.ok(), file, ": key '", name, "': cannot create dataset");
@@ -240,7 +260,12 @@ void writeHdf5(const FeatureStore& store, const std::filesystem::path& path) {
   quietHdf5();
   const std::string file = path.string();
   const std::string tmp = file + ".tmp";
-  {
+  auto discard = [&](const std::string& why) {
+    std::error_code ec;
+    std::filesystem::remove(tmp, ec);
+    fail(tmp, ": ", why, "; ", file, " is unchanged");
+  };
+  try {
     Handle h5(H5Fcreate(tmp.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, H5P_DEFAULT), H5Fclose);
     WINNAV_CHECK(h5.ok(), file, ": cannot create HDF5 file");
     const auto keys = store.keys();
@@ -251,15 +276,24 @@ void writeHdf5(const FeatureStore& store, const std::filesystem::path& path) {
     bool anyDepth = false;
     for (const std::string& key : keys) anyDepth = anyDepth || store.depthM(key) != nullptr;
     if (anyDepth) {
-      Handle group(H5Gcreate2(h5.get(), "depth", H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT), H5Gclose);
+      const Handle gcpl(untimedCreation(H5P_GROUP_CREATE), H5Pclose);
+      Handle group(H5Gcreate2(h5.get(), "depth", H5P_DEFAULT, gcpl.get(), H5P_DEFAULT), H5Gclose);
       for (const std::string& key : keys) {
         if (const float* d = store.depthM(key)) writeFloats(group.get(), key, d, {kNumViews}, file);
       }
+      if (!group.closeNow()) discard("closing the depth group failed (disk full?)");
     }
+    // The close writes what HDF5 still buffers: a failure here is a truncated file.
+    if (!h5.closeNow()) discard("closing the file failed (disk full?)");
+    syncFile(tmp);
+  } catch (const Error&) {
+    std::error_code ec;
+    std::filesystem::remove(tmp, ec);
+    throw;
   }
   std::error_code ec;
   std::filesystem::rename(tmp, path, ec);
-  WINNAV_CHECK(!ec, file, ": cannot move the finished file into place: ", ec.message());
+  if (ec) discard("cannot move the finished file into place: " + ec.message());
 }
 
 std::unique_ptr<InMemoryStore> loadTsv(const std::filesystem::path& path) {

@@ -5,6 +5,9 @@
 #include <cmath>
 #include <fstream>
 
+#include <chrono>
+#include <thread>
+
 #include "TestUtil.h"
 #include "winnav/features/FeatureStore.h"
 
@@ -82,6 +85,10 @@ TEST(FeatureStoreFiles, Hdf5RoundTripKeepsValuesAndDepth) {
   const auto back = loadHdf5(dir.path() / "f.hdf5");
   expectSame(s, *back, true);
   EXPECT_EQ(back->source(), (dir.path() / "f.hdf5").string());
+  // No modification times in the file: the same store written a second later is the same bytes.
+  std::this_thread::sleep_for(std::chrono::milliseconds(1100));
+  writeHdf5(s, dir.path() / "g.hdf5");
+  EXPECT_EQ(test::readText(dir.path() / "f.hdf5"), test::readText(dir.path() / "g.hdf5"));
 }
 
 TEST(FeatureStoreFiles, TsvRoundTripAndConversions) {
