@@ -4,6 +4,7 @@
 #include <cmath>
 #include <fstream>
 
+#include "winnav/core/AtomicFile.h"
 #include "winnav/core/Error.h"
 #include "winnav/io/DatasetPaths.h"
 #include "winnav/io/Episodes.h"
@@ -113,11 +114,7 @@ void writeAdjacency(const AdjacencyMatrices& m, const std::filesystem::path& fil
     }
     doc[adjacencyKindName(kind)] = rows;
   }
-  if (file.has_parent_path()) std::filesystem::create_directories(file.parent_path());
-  std::ofstream out(file);
-  WINNAV_CHECK(out.good(), file.string(), ": cannot open for writing");
-  out << doc.dump(1) << '\n';
-  WINNAV_CHECK(out.good(), file.string(), ": write failed");
+  writeFileAtomically(file, doc.dump(1) + '\n');
 }
 
 AdjacencyMatrices readAdjacency(const std::filesystem::path& file) {

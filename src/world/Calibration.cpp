@@ -4,6 +4,7 @@
 #include <fstream>
 #include <set>
 
+#include "winnav/core/AtomicFile.h"
 #include "winnav/core/Error.h"
 #include "winnav/graph/NavGraph.h"
 #include "winnav/io/Connectivity.h"
@@ -71,9 +72,7 @@ void writeRoomStatistics(const RoomStatistics& stats, const std::filesystem::pat
       {"numHouses", stats.numHouses},
       {"roomCounts", rooms},
       {"adjacency", pairs}};
-  std::ofstream out(file);
-  WINNAV_CHECK(out.good(), file.string(), ": cannot open for writing");
-  out << doc.dump(1) << '\n';
+  writeFileAtomically(file, doc.dump(1) + '\n');
 }
 
 RoomStatistics parseRoomStatistics(const std::string& jsonText, const std::string& label) {

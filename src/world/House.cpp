@@ -3,6 +3,7 @@
 #include <cmath>
 #include <fstream>
 
+#include "winnav/core/AtomicFile.h"
 #include "winnav/core/Error.h"
 #include "winnav/io/JsonReader.h"
 
@@ -94,10 +95,7 @@ void writeHouse(const House& house, const std::filesystem::path& file) {
                     {"cameraHeight", house.cameraHeightM}, {"rooms", rooms},
                     {"doors", doors},                {"objects", objects},
                     {"stairs", stairs}};
-  std::ofstream out(file);
-  WINNAV_CHECK(out.good(), file.string(), ": cannot open for writing");
-  out << doc.dump(1) << '\n';
-  WINNAV_CHECK(out.good(), file.string(), ": write failed");
+  writeFileAtomically(file, doc.dump(1) + '\n');
 }
 
 House readHouse(const std::filesystem::path& file) {

@@ -7,6 +7,7 @@
 #include <set>
 
 #include "winnav/core/Angles.h"
+#include "winnav/core/AtomicFile.h"
 #include "winnav/core/Error.h"
 #include "winnav/core/Parallel.h"
 #include "winnav/core/Rng.h"
@@ -189,10 +190,7 @@ HouseOutput buildHouse(const WorldConfig& config, int32_t index) {
 }
 
 void writeJson(const Json& doc, const std::filesystem::path& file, int indent = -1) {
-  std::ofstream out(file);
-  WINNAV_CHECK(out.good(), file.string(), ": cannot open for writing");
-  out << doc.dump(indent) << '\n';
-  WINNAV_CHECK(out.good(), file.string(), ": write failed");
+  writeFileAtomically(file, doc.dump(indent) + '\n');
 }
 
 std::string fixedString(double v) {
@@ -351,9 +349,9 @@ WorldSummary generateWorld(const std::filesystem::path& root, const WorldConfig&
   }
   summary.numEdges /= 2;
   {
-    std::ofstream out(root / "connectivity" / "scans.txt");
-    for (const auto& s : scans) out << s << '\n';
-    WINNAV_CHECK(out.good(), (root / "connectivity" / "scans.txt").string(), ": write failed");
+    std::string list;
+    for (const auto& s : scans) list += s + '\n';
+    writeFileAtomically(root / "connectivity" / "scans.txt", list);
   }
   writeJson({{"label_info", labelInfo()}, {"pano_info", panoInfo}}, root / "regions" / "vp2room_label.json");
   writeJson(objpos, root / "REVERIE" / "objpos.json");

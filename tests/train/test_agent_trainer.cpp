@@ -309,14 +309,14 @@ TEST_F(AgentTrainerFiles, BadInputNamesTheField) {
   stored["batchSize"] = 4294967297LL;
   EXPECT_NE(test::errorMessage([&] { AgentTrainConfig::fromJson(stored, "config.json"); }).find("batchSize"),
             std::string::npos);
-  // A corrupt checkpoint is refused with its file named.
+  // A corrupt checkpoint is refused with its file named (last.pt links to the set's model).
   const fs::path run = dir_->path() / "corrupt";
   c = tiny("vlnbert");
   c.iterations = 3;
   trainAgent(root(), run, c, false);
   std::ofstream(run / "last.pt", std::ios::trunc) << "not a checkpoint";
   const std::string m = test::errorMessage([&] { trainAgent(root(), run, c, true); });
-  EXPECT_NE(m.find("last.pt"), std::string::npos) << m;
+  EXPECT_NE(m.find("checkpoints/3/model.pt: damaged"), std::string::npos) << m;
 }
 
 // The parameters of a saved module by dotted name.
