@@ -41,6 +41,13 @@ endfunction()
 
 add_subdirectory(src)
 
+# The `fuzz` preset builds only the libFuzzer harnesses (tests/fuzz), with clang.
+option(WINNAV_FUZZ "build the libFuzzer harnesses instead of the program and its tests" OFF)
+if(WINNAV_FUZZ)
+  add_subdirectory(tests/fuzz)
+  return()
+endif()
+
 if(WINNAV_BUILD_TESTS)
   enable_testing()
   add_subdirectory(tests)

@@ -7,6 +7,7 @@ packages=(
   libopenblas0-pthread libtorch-dev libopencv-dev libhdf5-dev libgloo-dev
   nlohmann-json3-dev libcli11-dev libspdlog-dev libfmt-dev libicu-dev
   libgtest-dev libgmock-dev libbenchmark-dev
+  clang-14 libclang-rt-14-dev
   python3 python3-networkx
 )
 missing=()

@@ -1,7 +1,7 @@
 #include "winnav/core/BoundedRead.h"
 
+#include <array>
 #include <fstream>
-#include <vector>
 
 #include "winnav/core/Error.h"
 
@@ -11,7 +11,10 @@ std::string readTextBounded(const std::filesystem::path& file, uint64_t maxBytes
   std::ifstream in(file, std::ios::binary);
   WINNAV_CHECK(in.good(), file.string(), ": cannot open file");
   std::string text;
-  std::vector<char> chunk(1 << 20);
+  std::error_code ec;
+  const auto size = std::filesystem::file_size(file, ec);  // a regular file: one allocation
+  if (!ec && size <= maxBytes) text.reserve(static_cast<size_t>(size));
+  std::array<char, 1 << 16> chunk;
   while (in) {
     in.read(chunk.data(), static_cast<std::streamsize>(chunk.size()));
     const auto n = static_cast<uint64_t>(in.gcount());

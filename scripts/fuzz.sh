@@ -1,0 +1,52 @@
+#!/usr/bin/env bash
+# Builds the libFuzzer harnesses (preset `fuzz`: clang, ASan + UBSan) and runs each parser's
+# for SECONDS (default 300 locally; scripts/test.sh runs 15 in CI) on its seed corpus from
+# tests/data and tests/fuzz/seeds. Prints executions per target; exits non-zero when any
+# target crashed, leaked or hung (the input is saved under build/fuzz/findings/).
+# Usage: scripts/fuzz.sh [SECONDS] [TARGET ...]
+set -euo pipefail
+cd "$(dirname "$0")/.."
+seconds="${1:-300}"
+shift || true
+bash scripts/setup.sh >/dev/null
+bash scripts/build.sh fuzz >/dev/null
+d=tests/data
+s=tests/fuzz/seeds
+declare -A seeds=(
+  [connectivity]="$d/good/connectivity $d/bad/connectivity"
+  [r2r]="$d/good/R2R $d/bad/R2R"
+  [reverie]="$d/good/REVERIE $d/bad/REVERIE"
+  [bbox]="$d/good/REVERIE/BBox $d/bad/BBox"
+  [objpos]="$d/good/REVERIE $d/bad/objpos"
+  [roomlabels]="$d/good/regions $d/bad/regions"
+  [submission]="$s/submission"
+  [tsv]="$s/tsv $d/bad/features"
+  [hdf5]="$s/hdf5 $d/bad/features"
+  [tokenizer]="$s/tokenizer"
+  [json]="$d/good/R2R $d/good/regions $d/bad/connectivity"
+)
+targets=("$@")
+[ ${#targets[@]} -gt 0 ] || targets=(connectivity r2r reverie bbox objpos roomlabels submission tsv hdf5 tokenizer json)
+out=build/fuzz/findings
+mkdir -p "$out"
+failed=0
+printf '%-14s %12s %8s %10s  %s\n' target executions seconds "exec/s" result
+for t in "${targets[@]}"; do
+  corpus="build/fuzz/corpus/$t"
+  mkdir -p "$corpus"
+  log="build/fuzz/$t.log"
+  # shellcheck disable=SC2086
+  # Leaks inside libhdf5 on malformed files are the library's own (no winnav frame), suppressed.
+  if ASAN_OPTIONS=detect_leaks=1 UBSAN_OPTIONS=halt_on_error=1 LSAN_OPTIONS=suppressions=tests/fuzz/lsan.supp \
+     "build/fuzz/tests/fuzz/fuzz_$t" -max_total_time="$seconds" -timeout=10 -rss_limit_mb=2048 \
+       -artifact_prefix="$out/$t-" -print_final_stats=1 "$corpus" ${seeds[$t]} > "$log" 2>&1; then
+    result=ok
+  else
+    result="FAILED (see $log and $out/$t-*)"
+    failed=1
+  fi
+  runs=$(grep -oE 'stat::number_of_executed_units: *[0-9]+' "$log" | grep -oE '[0-9]+$' || echo 0)
+  secs=$(grep -oE 'Done [0-9]+ runs in [0-9]+ second' "$log" | grep -oE 'in [0-9]+' | grep -oE '[0-9]+' || echo "$seconds")
+  printf '%-14s %12s %8s %10s  %s\n' "$t" "$runs" "$secs" "$(( runs / (secs > 0 ? secs : 1) ))" "$result"
+done
+exit $failed
