@@ -9,7 +9,8 @@
 #  3. VLN-BERT and WIN + VLN-BERT (9x9 predicted map) from scratch, 4500 iterations with the
 #     cosine decay, one core each;
 #  4. WIN + STP (9x9 predicted map) from scratch, 9000 iterations with the cosine decay, as
-#     two ranks of 4 (about 95 min here).
+#     two ranks of 4 (about 95 min here), then 1500 iterations of its best.pt with the
+#     sampled pass (RL) at lr 1e-4, one core (about 50 min).
 # Every step resumes: rerunning the script continues a run that --max-minutes or a kill
 # stopped, from its last checkpoint. Usage: scripts/mp3d_long_runs.sh [RUNS (default
 # ../runs)] [MP3D_ROOT]
@@ -40,6 +41,8 @@ scratch="--features $F --iterations 4500 --validate-every 1500 --lr-schedule cos
 { train "$runs/vlnbert" $scratch --agent vlnbert & train "$runs/win_vlnbert" $scratch --agent win-vlnbert --locality "$runs/loc9" & wait; }
 train "$runs/mp3d_winstp_cosine" --features "$F" --agent win-stp --locality "$runs/loc9" --iterations 9000 \
   --batch 4 --nproc 2 --validate-every 1500 --lr-schedule cosine
+train "$runs/winstp_rl" --features "$F" --agent win-stp --locality "$runs/loc9" --init "$runs/mp3d_winstp_cosine/best.pt" \
+  --iterations 1500 --validate-every 500 --lr 1e-4 --lr-schedule cosine --rl-weight 1 --threads 1
 $W results collect --out docs/results/r2r_mp3d_long.json \
   --caption "R2R on Matterport3D, semantic features (noise 0), small profile, seed 0; fine-tuning runs start from the base run's iteration 9000 (scripts/mp3d_long_runs.sh)" \
   --run "TD-STP, teacher forcing, constant lr (base)=$runs/mp3d_tdstp_long" \
@@ -49,7 +52,8 @@ $W results collect --out docs/results/r2r_mp3d_long.json \
   --run "base + teacher forcing + augmented 0.2, cosine lr=$runs/aug20" \
   --run "VLN-BERT, teacher forcing, cosine lr=$runs/vlnbert" \
   --run "WIN + VLN-BERT (9x9 predicted map), teacher forcing, cosine lr=$runs/win_vlnbert" \
-  --run "WIN + STP (9x9 predicted map), teacher forcing, cosine lr=$runs/mp3d_winstp_cosine"
+  --run "WIN + STP (9x9 predicted map), teacher forcing, cosine lr=$runs/mp3d_winstp_cosine" \
+  --run "WIN + STP best.pt + teacher forcing + RL, lr 1e-4 cosine=$runs/winstp_rl"
 for r in il rl aug aug20 vlnbert win_vlnbert; do
   $W results curves --run "$runs/$r" --out "docs/results/r2r_mp3d_long_$r.png"
 done
