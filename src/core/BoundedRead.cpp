@@ -12,8 +12,10 @@ std::string readTextBounded(const std::filesystem::path& file, uint64_t maxBytes
   WINNAV_CHECK(in.good(), file.string(), ": cannot open file");
   std::string text;
   std::error_code ec;
-  const auto size = std::filesystem::file_size(file, ec);  // a regular file: one allocation
-  if (!ec && size <= maxBytes) text.reserve(static_cast<size_t>(size));
+  const auto size = std::filesystem::file_size(file, ec);  // a regular file: refused or one allocation
+  WINNAV_CHECK(ec || size <= maxBytes, file.string(), ": file is ", size, " bytes, more than the ", maxBytes,
+               " a winnav input may have");
+  if (!ec) text.reserve(static_cast<size_t>(size));
   std::array<char, 1 << 16> chunk;
   while (in) {
     in.read(chunk.data(), static_cast<std::streamsize>(chunk.size()));

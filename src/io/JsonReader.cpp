@@ -1,11 +1,9 @@
 #include "winnav/io/JsonReader.h"
 
 #include <cmath>
-#include <fstream>
-#include <sstream>
 
-#include "winnav/core/Error.h"
 #include "winnav/core/BoundedRead.h"
+#include "winnav/core/Error.h"
 
 namespace winnav::io {
 
@@ -46,11 +44,7 @@ Json parseJson(const std::string& text, const std::string& label) {
 }
 
 Json readJsonFile(const std::filesystem::path& file) {
-  std::error_code ec;
-  const auto bytes = std::filesystem::file_size(file, ec);  // a regular file: refused before reading
-  WINNAV_CHECK(ec || bytes <= kMaxInputBytes, file.string(), ": file is ", bytes,
-               " bytes, more than the 1 GiB a winnav JSON input may have");
-  const std::string text = readTextBounded(file);  // a pipe or a device: refused at the limit
+  const std::string text = readTextBounded(file);
   WINNAV_CHECK(!text.empty(), file.string(), ": file is empty");
   return parseJson(text, file.string());
 }

@@ -28,20 +28,28 @@
 
 namespace winnav::train::detail {
 
+/// torch::save of a module or optimizer to `file`, synced. When it cannot be written (e.g. a full
+/// disk), `discard` (a path) is removed and Error names the file, followed by `kept` (what is
+/// left as it was).
+template <typename T>
+void torchSaveSynced(const T& object, const std::filesystem::path& file, const std::filesystem::path& discard,
+                     const std::string& kept) {
+  try {
+    torch::save(object, file.string());
+  } catch (const c10::Error& e) {
+    std::error_code ec;
+    std::filesystem::remove_all(discard, ec);
+    throw Error(file.string() + ": cannot write (disk full?): " + e.what_without_backtrace() + "; " + kept);
+  }
+  syncFile(file);
+}
+
 /// A module or optimizer, via torch::save, atomically (synced before the rename). Throws Error
 /// naming the file when it cannot be written (e.g. a full disk); the old file is kept.
 template <typename T>
 void atomicTorchSave(const T& object, const std::filesystem::path& file) {
   const std::filesystem::path tmp = file.string() + ".tmp";
-  try {
-    torch::save(object, tmp.string());
-  } catch (const c10::Error& e) {
-    std::error_code ec;
-    std::filesystem::remove(tmp, ec);
-    throw Error(tmp.string() + ": cannot write (disk full?): " + e.what_without_backtrace() + "; " + file.string() +
-                " is unchanged");
-  }
-  syncFile(tmp);
+  torchSaveSynced(object, tmp, tmp, file.string() + " is unchanged");
   std::error_code ec;
   std::filesystem::rename(tmp, file, ec);
   WINNAV_CHECK(!ec, file.string(), ": cannot replace it with ", tmp.string(), ": ", ec.message());
@@ -130,15 +138,7 @@ class RunFolder {
   }
   template <typename T>
   static void writeCheckpointPart(const T& object, const std::filesystem::path& f, int64_t tag, CheckpointStep step) {
-    try {
-      torch::save(object, f.string());
-    } catch (const c10::Error& e) {
-      std::error_code ec;
-      std::filesystem::remove_all(f.parent_path(), ec);
-      throw Error(f.string() + ": cannot write the checkpoint (disk full?): " + e.what_without_backtrace() +
-                  "; the previous checkpoint stays the latest");
-    }
-    syncFile(f);
+    torchSaveSynced(object, f, f.parent_path(), "the previous checkpoint stays the latest");
     checkpointStepDone(step, tag);
   }
   static void checkpointStepDone(CheckpointStep step, int64_t tag);

@@ -1,6 +1,10 @@
 // One libFuzzer harness per parser, chosen at compile time by WINNAV_FUZZ_TARGET (see
 // tests/fuzz/CMakeLists.txt): connectivity, r2r, reverie, bbox, objpos, roomlabels,
 // submission, tsv, hdf5, tokenizer, json.
+#include <algorithm>
+#include <cstdlib>
+#include <cstring>
+#include <functional>
 #include <string>
 #include <vector>
 
@@ -18,62 +22,65 @@ namespace {
 
 using namespace winnav;
 
-#define WINNAV_FUZZ_IS(name) (std::string(WINNAV_FUZZ_TARGET) == name)
+// A parser that reads a file: the name it expects, and the call.
+struct FileParser {
+  const char* target;
+  const char* fileName;
+  std::function<void(const std::filesystem::path&)> load;
+};
 
-void fuzzOne(const uint8_t* data, size_t size) {
-  if (WINNAV_FUZZ_IS("connectivity")) {
-    const auto f = fuzz::writeInput(data, size, "fz_connectivity.json");
-    fuzz::expectCleanError([&] { io::loadConnectivity(f); });
-  } else if (WINNAV_FUZZ_IS("r2r")) {
-    const auto f = fuzz::writeInput(data, size, "R2R_val_seen.json");
-    fuzz::expectCleanError([&] { io::loadR2R(f); });
-  } else if (WINNAV_FUZZ_IS("reverie")) {
-    const auto f = fuzz::writeInput(data, size, "REVERIE_val_seen.json");
-    fuzz::expectCleanError([&] { io::loadReverie(f); });
-  } else if (WINNAV_FUZZ_IS("bbox")) {
-    const auto f = fuzz::writeInput(data, size, "fz_0123456789abcdef0123456789abcdef.json");
-    fuzz::expectCleanError([&] { io::loadBBoxFile(f); });
-  } else if (WINNAV_FUZZ_IS("objpos")) {
-    const auto f = fuzz::writeInput(data, size, "objpos.json");
-    fuzz::expectCleanError([&] { io::loadObjectPositions(f); });
-  } else if (WINNAV_FUZZ_IS("roomlabels")) {
-    const auto f = fuzz::writeInput(data, size, "vp2room_label.json");
-    fuzz::expectCleanError([&] { io::loadRoomLabels(f); });
-  } else if (WINNAV_FUZZ_IS("submission")) {
-    const auto f = fuzz::writeInput(data, size, "preds.json");
-    fuzz::expectCleanError([&] { eval::readSubmission(f); });
-  } else if (WINNAV_FUZZ_IS("tsv")) {
-    const auto f = fuzz::writeInput(data, size, "features.tsv");
-    fuzz::expectCleanError([&] { features::loadTsv(f); });
-  } else if (WINNAV_FUZZ_IS("hdf5")) {
-    const auto f = fuzz::writeInput(data, size, "features.hdf5");
-    fuzz::expectCleanError([&] { features::loadHdf5(f); });
-  } else if (WINNAV_FUZZ_IS("tokenizer")) {
-    // The first line is text to tokenize, the rest a vocabulary.
-    const std::string bytes(reinterpret_cast<const char*>(data), size);
-    const size_t cut = bytes.find('\n');
-    const std::string text = bytes.substr(0, cut);
-    std::vector<std::string> vocab{"[PAD]", "[UNK]", "[CLS]", "[SEP]"};
-    if (cut != std::string::npos) {
-      size_t from = cut + 1;
-      while (from <= bytes.size()) {
-        const size_t end = std::min(bytes.find('\n', from), bytes.size());
-        vocab.push_back(bytes.substr(from, end - from));
-        from = end + 1;
-      }
+const std::vector<FileParser>& fileParsers() {
+  static const std::vector<FileParser> parsers = {
+      {"connectivity", "fz_connectivity.json", [](const auto& f) { io::loadConnectivity(f); }},
+      {"r2r", "R2R_val_seen.json", [](const auto& f) { io::loadR2R(f); }},
+      {"reverie", "REVERIE_val_seen.json", [](const auto& f) { io::loadReverie(f); }},
+      {"bbox", "fz_0123456789abcdef0123456789abcdef.json", [](const auto& f) { io::loadBBoxFile(f); }},
+      {"objpos", "objpos.json", [](const auto& f) { io::loadObjectPositions(f); }},
+      {"roomlabels", "vp2room_label.json", [](const auto& f) { io::loadRoomLabels(f); }},
+      {"submission", "preds.json", [](const auto& f) { eval::readSubmission(f); }},
+      {"tsv", "features.tsv", [](const auto& f) { features::loadTsv(f); }},
+      {"hdf5", "features.hdf5", [](const auto& f) { features::loadHdf5(f); }},
+  };
+  return parsers;
+}
+
+// The tokenizer: the first line is text to tokenize, the rest a vocabulary.
+void fuzzTokenizer(const std::string& bytes) {
+  const size_t cut = bytes.find('\n');
+  std::vector<std::string> vocab{"[PAD]", "[UNK]", "[CLS]", "[SEP]"};
+  if (cut != std::string::npos) {
+    for (size_t from = cut + 1; from <= bytes.size();) {
+      const size_t end = std::min(bytes.find('\n', from), bytes.size());
+      vocab.push_back(bytes.substr(from, end - from));
+      from = end + 1;
     }
-    fuzz::expectCleanError([&] {
-      const text::WordPieceTokenizer t = text::WordPieceTokenizer::fromTokens(vocab, "fuzz vocabulary");
-      t.encode(text, 80);
-    });
-  } else if (WINNAV_FUZZ_IS("json")) {
-    fuzz::expectCleanError([&] { io::parseJson(std::string(reinterpret_cast<const char*>(data), size), "fuzz"); });
   }
+  fuzz::expectCleanError([&] {
+    text::WordPieceTokenizer::fromTokens(vocab, "fuzz vocabulary").encode(bytes.substr(0, cut), 80);
+  });
 }
 
 }  // namespace
 
 extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
-  fuzzOne(data, size);
+  static const FileParser* parser = [] {
+    const auto& all = fileParsers();
+    const auto it = std::find_if(all.begin(), all.end(),
+                                 [](const FileParser& p) { return std::strcmp(p.target, WINNAV_FUZZ_TARGET) == 0; });
+    return it == all.end() ? nullptr : &*it;
+  }();
+  if (parser != nullptr) {
+    const auto f = fuzz::writeInput(data, size, parser->fileName);
+    fuzz::expectCleanError([&] { parser->load(f); });
+    return 0;
+  }
+  const std::string bytes(reinterpret_cast<const char*>(data), size);
+  if (std::strcmp(WINNAV_FUZZ_TARGET, "tokenizer") == 0) {
+    fuzzTokenizer(bytes);
+  } else if (std::strcmp(WINNAV_FUZZ_TARGET, "json") == 0) {
+    fuzz::expectCleanError([&] { io::parseJson(bytes, "fuzz"); });
+  } else {
+    std::abort();  // a target CMakeLists.txt names but this file does not know
+  }
   return 0;
 }

@@ -16,7 +16,7 @@ constexpr uint64_t kMaxInputBytes = uint64_t{1} << 30;
 constexpr size_t kMaxLineBytes = size_t{64} << 20;
 
 /// The whole of `file`, at most maxBytes. Throws Error naming the file when it cannot be opened
-/// or read, or holds more.
+/// or read, or holds more (a regular file is refused by its size, before reading).
 std::string readTextBounded(const std::filesystem::path& file, uint64_t maxBytes = kMaxInputBytes);
 
 /// std::getline that throws Error ("<where>: line N is longer than ... bytes") once a line
