@@ -41,10 +41,15 @@ endfunction()
 
 add_subdirectory(src)
 
-# The `fuzz` preset builds only the libFuzzer harnesses (tests/fuzz), with clang.
-option(WINNAV_FUZZ "build the libFuzzer harnesses instead of the program and its tests" OFF)
-if(WINNAV_FUZZ)
+# The `sanitize` preset (clang, ASan + UBSan) builds the libFuzzer harnesses (tests/fuzz) and the
+# test binaries that need no LibTorch, instead of the program and its LibTorch tests.
+option(WINNAV_SANITIZE "build the fuzzers and the LibTorch-free tests instead of the program" OFF)
+if(WINNAV_SANITIZE)
   add_subdirectory(tests/fuzz)
+  if(WINNAV_BUILD_TESTS)
+    enable_testing()
+    add_subdirectory(tests)
+  endif()
   return()
 endif()
 

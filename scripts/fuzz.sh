@@ -1,15 +1,18 @@
 #!/usr/bin/env bash
-# Builds the libFuzzer harnesses (preset `fuzz`: clang, ASan + UBSan) and runs each parser's
+# Builds the libFuzzer harnesses (preset `sanitize`: clang, ASan + UBSan) and runs each parser's
 # for SECONDS (default 300 locally; scripts/test.sh runs 15 in CI) on its seed corpus from
 # tests/data and tests/fuzz/seeds. Prints executions per target; exits non-zero when any
-# target crashed, leaked or hung (the input is saved under build/fuzz/findings/).
-# Usage: scripts/fuzz.sh [SECONDS] [TARGET ...]
+# target crashed, leaked or hung (the input is saved under build/sanitize/findings/).
+# Usage: scripts/fuzz.sh [SECONDS] [TARGET ...]; FUZZ_RUNS=N also stops each target after N
+# executions (e.g. FUZZ_RUNS=1000000 scripts/fuzz.sh 36000 for 10^6 per parser).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 seconds="${1:-300}"
+runs_limit="${FUZZ_RUNS:--1}"
 shift || true
 bash scripts/setup.sh >/dev/null
-bash scripts/build.sh fuzz >/dev/null
+cmake --preset sanitize >/dev/null
+cmake --build --preset sanitize --target winnav_fuzzers >/dev/null
 d=tests/data
 s=tests/fuzz/seeds
 declare -A seeds=(
@@ -27,18 +30,20 @@ declare -A seeds=(
 )
 targets=("$@")
 [ ${#targets[@]} -gt 0 ] || targets=(connectivity r2r reverie bbox objpos roomlabels submission tsv hdf5 tokenizer json)
-out=build/fuzz/findings
+out=build/sanitize/findings
 mkdir -p "$out"
 failed=0
 printf '%-14s %12s %8s %10s  %s\n' target executions seconds "exec/s" result
 for t in "${targets[@]}"; do
-  corpus="build/fuzz/corpus/$t"
+  corpus="build/sanitize/corpus/$t"
   mkdir -p "$corpus"
-  log="build/fuzz/$t.log"
+  log="build/sanitize/$t.log"
   # shellcheck disable=SC2086
   # Leaks inside libhdf5 on malformed files are the library's own (no winnav frame), suppressed.
-  if ASAN_OPTIONS=detect_leaks=1 UBSAN_OPTIONS=halt_on_error=1 LSAN_OPTIONS=suppressions=tests/fuzz/lsan.supp \
-     "build/fuzz/tests/fuzz/fuzz_$t" -max_total_time="$seconds" -timeout=10 -rss_limit_mb=2048 \
+  # An impossible allocation returns null, as glibc's malloc does (libhdf5 then reports an
+  # error), instead of ASan's abort.
+  if ASAN_OPTIONS=detect_leaks=1:allocator_may_return_null=1 UBSAN_OPTIONS=halt_on_error=1 LSAN_OPTIONS=suppressions=tests/fuzz/lsan.supp \
+     "build/sanitize/tests/fuzz/fuzz_$t" -max_total_time="$seconds" -runs="$runs_limit" -timeout=10 -rss_limit_mb=2048 \
        -artifact_prefix="$out/$t-" -print_final_stats=1 "$corpus" ${seeds[$t]} > "$log" 2>&1; then
     result=ok
   else

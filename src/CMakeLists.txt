@@ -34,7 +34,7 @@ winnav_add_module(knowledge SOURCES knowledge/LocalityMap.cpp knowledge/Locality
 
 # Pictures for people (plans, heat maps, locality maps, learning curves); the algorithms only
 # compute what is drawn.
-winnav_add_module(viz SOURCES viz/Draw.cpp viz/RoomColours.cpp viz/PlanDrawing.cpp
+winnav_add_module(viz SOURCES viz/RoomColours.cpp viz/PlanDrawing.cpp
                   viz/AdjacencyDrawing.cpp viz/LocalityMapDrawing.cpp viz/Curves.cpp
                   DEPS winnav_knowledge winnav_world ${OpenCV_LIBS})
 target_include_directories(winnav_viz SYSTEM PRIVATE ${OpenCV_INCLUDE_DIRS})

@@ -51,6 +51,10 @@ target_include_directories(test_features SYSTEM PRIVATE ${HDF5_C_INCLUDE_DIRS})
 target_include_directories(test_world SYSTEM PRIVATE ${OpenCV_INCLUDE_DIRS})
 target_link_libraries(test_world PRIVATE ${OpenCV_LIBS})
 
+# The sanitizer build has no program: the two checks below run it.
+if(WINNAV_SANITIZE)
+  return()
+endif()
 # The README's results tables are generated from docs/results/*.json (winnav results readme).
 add_test(NAME Docs.ResultsTablesMatchTheirFiles
          COMMAND $<TARGET_FILE:winnav> results readme --readme ${CMAKE_SOURCE_DIR}/README.md
@@ -59,3 +63,8 @@ add_test(NAME Docs.ResultsTablesMatchTheirFiles
 add_test(NAME Cli.Contract COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/test_cli.sh
                                    $<TARGET_FILE:winnav> ${CMAKE_SOURCE_DIR})
 set_tests_properties(Cli.Contract PROPERTIES LABELS "integration" TIMEOUT 600)
+# The hostile tester's cases of issue 21 (deep JSON, damaged checkpoints, a full disk, inputs as
+# outputs, endless inputs), one table row each.
+add_test(NAME Cli.HostileInputs COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/test_hostile.sh
+                                        $<TARGET_FILE:winnav> ${CMAKE_SOURCE_DIR})
+set_tests_properties(Cli.HostileInputs PROPERTIES LABELS "integration" TIMEOUT 600)

@@ -7,9 +7,11 @@
 #include <cstdio>
 #include <fstream>
 #include <iostream>
+#include <sstream>
 
 #include "Commands.h"
 #include "ConfigFlags.h"
+#include "winnav/core/AtomicFile.h"
 #include "winnav/core/Error.h"
 #include "winnav/core/Timer.h"
 #include "winnav/io/Connectivity.h"
@@ -70,8 +72,7 @@ knowledge::KnowledgeSet imageKnowledge(const std::string& root, const std::strin
       return a.objective < b.objective;
     });
     if (!sweepCsv.empty()) {
-      std::filesystem::create_directories(sweepCsv.parent_path());
-      std::ofstream csv(sweepCsv);
+      std::ostringstream csv;
       csv << "minMatchesSameRoom,ratio,minSeparationM,matchMembers,closeM,memberEdges,roomRecall,"
              "onePerRoomPrecision,adjacencyPrecision,adjacencyRecall,adjacencyF1,objective\n";
       for (const auto& p : points) {
@@ -81,7 +82,7 @@ knowledge::KnowledgeSet imageKnowledge(const std::string& root, const std::strin
             << ',' << p.score.adjacencyPrecision << ',' << p.score.adjacencyRecall << ',' << p.score.adjacencyF1
             << ',' << p.objective << '\n';
       }
-      WINNAV_CHECK(csv.good(), sweepCsv.string(), ": cannot write");
+      writeFileAtomically(sweepCsv, csv.str());
       std::fprintf(stderr, "every threshold set -> %s\n", sweepCsv.string().c_str());
     }
     std::vector<const knowledge::SweepPoint*> ranked;

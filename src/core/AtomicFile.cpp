@@ -22,18 +22,16 @@ void syncFile(const std::filesystem::path& path) {
   WINNAV_CHECK(rc == 0 || err == EINVAL, path.string(), ": sync failed: ", std::strerror(err));
 }
 
-void writeFileAtomically(const std::filesystem::path& file, const std::string& text) {
-  if (file.has_parent_path()) std::filesystem::create_directories(file.parent_path());
-  const std::filesystem::path tmp = file.string() + ".tmp";
+void writeFileSynced(const std::filesystem::path& file, std::string_view text) {
   auto discard = [&](const std::string& why) {
     std::error_code ec;
-    std::filesystem::remove(tmp, ec);
-    fail(tmp.string(), ": ", why, "; ", file.string(), " is unchanged");
+    std::filesystem::remove(file, ec);
+    fail(file.string(), ": ", why);
   };
   {
-    std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
-    WINNAV_CHECK(out.good(), tmp.string(), ": cannot open for writing");
-    out << text;
+    std::ofstream out(file, std::ios::binary | std::ios::trunc);
+    WINNAV_CHECK(out.good(), file.string(), ": cannot open for writing");
+    out.write(text.data(), static_cast<std::streamsize>(text.size()));
     out.flush();
     if (!out.good()) {
       out.close();
@@ -43,13 +41,30 @@ void writeFileAtomically(const std::filesystem::path& file, const std::string& t
     if (out.fail()) discard("close failed (disk full?)");
   }
   try {
-    syncFile(tmp);
+    syncFile(file);
   } catch (const Error& e) {
     discard(e.what());
   }
+}
+
+void writeFileAtomically(const std::filesystem::path& file, std::string_view text) {
+  if (file.has_parent_path()) {
+    std::error_code ec;
+    std::filesystem::create_directories(file.parent_path(), ec);
+    WINNAV_CHECK(!ec, file.string(), ": cannot create its folder: ", ec.message());
+  }
+  const std::filesystem::path tmp = file.string() + ".tmp";
+  try {
+    writeFileSynced(tmp, text);
+  } catch (const Error& e) {
+    fail(e.what(), "; ", file.string(), " is unchanged");
+  }
   std::error_code ec;
   std::filesystem::rename(tmp, file, ec);
-  if (ec) discard("cannot rename it over the file: " + ec.message());
+  if (ec) {
+    std::filesystem::remove(tmp, ec);
+    fail(tmp.string(), ": cannot rename it over the file: ", ec.message(), "; ", file.string(), " is unchanged");
+  }
   if (file.has_parent_path()) syncFile(file.parent_path());
 }
 

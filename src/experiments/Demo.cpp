@@ -3,9 +3,11 @@
 #include <algorithm>
 #include <fstream>
 #include <optional>
+#include <sstream>
 #include <thread>
 #include <vector>
 
+#include "winnav/core/AtomicFile.h"
 #include "winnav/core/Error.h"
 #include "winnav/core/Timer.h"
 #include "winnav/experiments/ResultsFile.h"
@@ -175,18 +177,18 @@ DemoResult runDemo(const DemoOptions& o, const DemoSteps& steps, const fs::path&
                    std::to_string(o.seeds) + " seed(s), " + std::to_string(iterations) + " iterations, locality map " +
                    mapSize + " (TL/NE metres, SR/SPL/nDTW percent)";
   result.table = resultsTable(rows, {"val_seen", "val_unseen"});
-  std::ofstream md(out / "results.md");
+  std::ostringstream md;
   md << "# winnav demo: " << (procedural ? "procedural world" : root) << "\n\n"
      << "R2R metrics (TL, NE in metres; SR, SPL, nDTW in percent) of best.pt (model selection on val_unseen SPL), "
      << o.seeds << " seed(s)" << (o.seeds > 1 ? ", mean ± std" : "") << ", " << iterations
      << " iterations, locality map " << mapSize << ".\n\n"
      << result.table.markdown();
-  md.close();
+  writeFileAtomically(out / "results.md", md.str());
   // The docs/results/ schema (ResultsFile.h), so `winnav results table` reads it and a copy
   // under docs/results/ feeds a README table.
   io::Json results = resultsJson("demo", result.caption, records);
   results["data"] = root;
-  std::ofstream(out / "results.json") << results.dump(1) << "\n";
+  writeFileAtomically(out / "results.json", results.dump(1) + "\n");
   result.seconds = timer.seconds();
   return result;
 }

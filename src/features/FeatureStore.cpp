@@ -113,6 +113,44 @@ std::vector<std::string> datasetNames(hid_t group) {
   return names;
 }
 
+// What libhdf5 itself does not check before it reads (a damaged file can make it copy from
+// address 0): float32 or float64 values; compact or contiguous storage holding exactly the
+// declared values, inside the file; chunked storage only with the common filters.
+void checkStorage(hid_t ds, hid_t type, size_t count, const std::string& name, const std::string& file) {
+  const size_t valueBytes = H5Tget_size(type);
+  WINNAV_CHECK(valueBytes == 4 || valueBytes == 8, file, ": key '", name, "': floats of ", valueBytes,
+               " bytes (expected float32 or float64)");
+  Handle dcpl(H5Dget_create_plist(ds), H5Pclose);
+  WINNAV_CHECK(dcpl.ok(), file, ": key '", name, "': cannot read the storage properties");
+  const H5D_layout_t layout = H5Pget_layout(dcpl.get());
+  if (layout == H5D_CHUNKED) {
+    for (int k = 0, n = H5Pget_nfilters(dcpl.get()); k < n; ++k) {
+      unsigned flags = 0;
+      size_t cdValues = 0;
+      char filterName[64] = {0};
+      unsigned config = 0;
+      const H5Z_filter_t filter =
+          H5Pget_filter2(dcpl.get(), static_cast<unsigned>(k), &flags, &cdValues, nullptr, sizeof filterName, filterName, &config);
+      WINNAV_CHECK(filter == H5Z_FILTER_DEFLATE || filter == H5Z_FILTER_SHUFFLE || filter == H5Z_FILTER_FLETCHER32,
+                   file, ": key '", name, "': storage filter ", static_cast<int>(filter),
+                   " is not supported (gzip, shuffle and fletcher32 are)");
+    }
+    return;
+  }
+  WINNAV_CHECK(layout == H5D_COMPACT || layout == H5D_CONTIGUOUS, file, ": key '", name, "': storage layout ",
+               static_cast<int>(layout), " is not supported (compact, contiguous or chunked)");
+  const hsize_t stored = H5Dget_storage_size(ds);
+  WINNAV_CHECK(stored == count * valueBytes, file, ": key '", name, "': ", stored, " bytes stored for ", count,
+               " values of ", valueBytes, " bytes (damaged file?)");
+  if (layout == H5D_CONTIGUOUS) {
+    std::error_code ec;
+    const auto fileBytes = std::filesystem::file_size(file, ec);
+    const haddr_t offset = H5Dget_offset(ds);
+    WINNAV_CHECK(!ec && offset != HADDR_UNDEF && offset <= fileBytes && stored <= fileBytes - offset, file,
+                 ": key '", name, "': its values lie outside the file (truncated or damaged?)");
+  }
+}
+
 // Reads a float dataset of rank `rank` into out; returns its dims.
 std::vector<hsize_t> readFloats(hid_t parent, const std::string& name, const std::string& file,
                                 std::vector<float>& out) {
@@ -132,6 +170,7 @@ std::vector<hsize_t> readFloats(hid_t parent, const std::string& name, const std
                "] is too large (expected [36, D] with D <= 2^20)");
   size_t count = 1;
   for (hsize_t d : dims) count *= d;
+  checkStorage(ds.get(), type.get(), count, name, file);
   out.resize(count);
   // HDF5 converts float64 files to float32 on read.
   WINNAV_CHECK(H5Dread(ds.get(), H5T_NATIVE_FLOAT, H5S_ALL, H5S_ALL, H5P_DEFAULT, out.data()) >= 0,
@@ -256,17 +295,18 @@ std::unique_ptr<InMemoryStore> loadHdf5(const std::filesystem::path& path) {
 }
 
 void writeHdf5(const FeatureStore& store, const std::filesystem::path& path) {
-  std::lock_guard<std::mutex> lock(hdf5Mutex());
-  quietHdf5();
-  const std::string file = path.string();
-  const std::string tmp = file + ".tmp";
-  auto discard = [&](const std::string& why) {
-    std::error_code ec;
-    std::filesystem::remove(tmp, ec);
-    fail(tmp, ": ", why, "; ", file, " is unchanged");
-  };
-  try {
-    Handle h5(H5Fcreate(tmp.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, H5P_DEFAULT), H5Fclose);
+  std::string image;
+  {
+    std::lock_guard<std::mutex> lock(hdf5Mutex());
+    quietHdf5();
+    const std::string file = path.string();
+    // The file is built in memory (HDF5's core driver, no backing store) and written by
+    // writeFileAtomically: HDF5 never writes to disk itself, so a full disk cannot leave it
+    // holding a half-closed file that its exit handlers then crash on.
+    Handle fapl(H5Pcreate(H5P_FILE_ACCESS), H5Pclose);
+    WINNAV_CHECK(fapl.ok() && H5Pset_fapl_core(fapl.get(), size_t{16} << 20, false) >= 0, file,
+                 ": cannot set up an in-memory HDF5 file");
+    Handle h5(H5Fcreate(file.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, fapl.get()), H5Fclose);
     WINNAV_CHECK(h5.ok(), file, ": cannot create HDF5 file");
     const auto keys = store.keys();
     for (const std::string& key : keys) {
@@ -281,19 +321,17 @@ void writeHdf5(const FeatureStore& store, const std::filesystem::path& path) {
       for (const std::string& key : keys) {
         if (const float* d = store.depthM(key)) writeFloats(group.get(), key, d, {kNumViews}, file);
       }
-      if (!group.closeNow()) discard("closing the depth group failed (disk full?)");
+      WINNAV_CHECK(group.closeNow(), file, ": closing the depth group failed");
     }
-    // The close writes what HDF5 still buffers: a failure here is a truncated file.
-    if (!h5.closeNow()) discard("closing the file failed (disk full?)");
-    syncFile(tmp);
-  } catch (const Error&) {
-    std::error_code ec;
-    std::filesystem::remove(tmp, ec);
-    throw;
+    WINNAV_CHECK(H5Fflush(h5.get(), H5F_SCOPE_GLOBAL) >= 0, file, ": cannot finish the HDF5 file in memory");
+    const ssize_t bytes = H5Fget_file_image(h5.get(), nullptr, 0);
+    WINNAV_CHECK(bytes > 0, file, ": cannot take the HDF5 file's image");
+    image.resize(static_cast<size_t>(bytes));
+    WINNAV_CHECK(H5Fget_file_image(h5.get(), image.data(), image.size()) == bytes, file,
+                 ": cannot take the HDF5 file's image");
+    WINNAV_CHECK(h5.closeNow(), file, ": closing the in-memory HDF5 file failed");
   }
-  std::error_code ec;
-  std::filesystem::rename(tmp, path, ec);
-  if (ec) discard("cannot move the finished file into place: " + ec.message());
+  writeFileAtomically(path, image);
 }
 
 std::unique_ptr<InMemoryStore> loadTsv(const std::filesystem::path& path) {
@@ -339,10 +377,8 @@ std::unique_ptr<InMemoryStore> loadTsv(const std::filesystem::path& path) {
 
 void writeTsv(const FeatureStore& store, const std::filesystem::path& path) {
   // The R2R TSV layout has no place for depth summaries; callers are told (see the header).
-  const std::string tmp = path.string() + ".tmp";
+  std::ostringstream out;
   {
-    std::ofstream out(tmp);
-    WINNAV_CHECK(out.good(), path.string(), ": cannot open for writing");
     for (const std::string& key : store.keys()) {
       // Viewpoint ids have no '_' in either world, so the last '_' splits scan and viewpoint.
       const auto split = key.rfind('_');
@@ -354,11 +390,8 @@ void writeTsv(const FeatureStore& store, const std::filesystem::path& path) {
                           sizeof(float) * static_cast<size_t>(kNumViews) * store.dim())
           << '\n';
     }
-    WINNAV_CHECK(out.good(), path.string(), ": write failed");
   }
-  std::error_code ec;
-  std::filesystem::rename(tmp, path, ec);
-  WINNAV_CHECK(!ec, path.string(), ": cannot move the finished file into place");
+  writeFileAtomically(path, out.str());
 }
 
 size_t tsvDropsDepth(const FeatureStore& store) {

@@ -5,6 +5,7 @@
 #include <unordered_map>
 #include <unordered_set>
 
+#include "winnav/core/AtomicFile.h"
 #include "winnav/core/BoundedRead.h"
 #include "winnav/core/Error.h"
 #include "winnav/io/JsonReader.h"
@@ -92,10 +93,7 @@ void writeConnectivity(const ScanConnectivity& scan, const std::filesystem::path
                    {"unobstructed", std::move(unobstructed)},
                    {"height", vp.heightM}});
   }
-  std::ofstream out(file);
-  WINNAV_CHECK(out.good(), file.string(), ": cannot open for writing");
-  out << doc.dump() << '\n';
-  WINNAV_CHECK(out.good(), file.string(), ": write failed");
+  writeFileAtomically(file, doc.dump() + '\n');
 }
 
 std::vector<std::string> loadScanList(const std::filesystem::path& file) {

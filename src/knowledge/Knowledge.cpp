@@ -2,6 +2,7 @@
 
 #include <fstream>
 
+#include "winnav/core/AtomicFile.h"
 #include "winnav/core/Error.h"
 
 namespace winnav::knowledge {
@@ -23,16 +24,8 @@ void writeKnowledge(const KnowledgeSet& set, const std::filesystem::path& dir) {
     }
     scans.push_back({{"scan", s.scan}, {"rooms", rooms}, {"relations", relations}});
   }
-  const std::filesystem::path file = dir / "knowledge.json";
-  const std::filesystem::path tmp = dir / "knowledge.json.tmp";
-  {
-    std::ofstream out(tmp);
-    WINNAV_CHECK(out.good(), file.string(), ": cannot open for writing");
-    out << io::Json{{"source", set.source}, {"parameters", set.parameters}, {"scans", scans}}.dump(1) << '\n';
-    WINNAV_CHECK(out.good(), file.string(), ": write failed");
-  }
-  std::filesystem::rename(tmp, file, ec);
-  WINNAV_CHECK(!ec, file.string(), ": cannot move the finished file into place");
+  writeFileAtomically(dir / "knowledge.json",
+                      io::Json{{"source", set.source}, {"parameters", set.parameters}, {"scans", scans}}.dump(1) + '\n');
 }
 
 KnowledgeSet readKnowledge(const std::filesystem::path& dir) {

@@ -4,8 +4,10 @@
 #include <cstring>
 #include <fstream>
 #include <mutex>
+#include <sstream>
 
 #include "winnav/core/Angles.h"
+#include "winnav/core/AtomicFile.h"
 #include "winnav/core/Error.h"
 #include "winnav/core/Parallel.h"
 #include "winnav/io/Connectivity.h"
@@ -20,7 +22,7 @@ constexpr char kMagic[4] = {'W', 'N', 'L', 'M'};
 constexpr uint32_t kVersion = 1;
 
 template <typename T>
-void put(std::ofstream& out, const T& v) {
+void put(std::ostream& out, const T& v) {
   out.write(reinterpret_cast<const char*>(&v), sizeof v);
 }
 template <typename T>
@@ -117,26 +119,19 @@ const int8_t* LocalityMapTable::map(const std::string& key, int32_t headingIndex
 }
 
 void LocalityMapTable::save(const std::filesystem::path& file) const {
-  const std::filesystem::path tmp = file.string() + ".tmp";
-  {
-    std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
-    WINNAV_CHECK(out.good(), file.string(), ": cannot open for writing");
-    out.write(kMagic, 4);
-    put(out, kVersion);
-    put(out, config_.grid);
-    put(out, config_.cellM);
-    put(out, config_.labelRadiusM);
-    put(out, static_cast<uint32_t>(keys_.size()));
-    for (const auto& k : keys_) {
-      put(out, static_cast<uint16_t>(k.size()));
-      out.write(k.data(), static_cast<std::streamsize>(k.size()));
-    }
-    out.write(reinterpret_cast<const char*>(cells_.data()), static_cast<std::streamsize>(cells_.size()));
-    WINNAV_CHECK(out.good(), file.string(), ": write failed");
+  std::ostringstream out;
+  out.write(kMagic, 4);
+  put(out, kVersion);
+  put(out, config_.grid);
+  put(out, config_.cellM);
+  put(out, config_.labelRadiusM);
+  put(out, static_cast<uint32_t>(keys_.size()));
+  for (const auto& k : keys_) {
+    put(out, static_cast<uint16_t>(k.size()));
+    out.write(k.data(), static_cast<std::streamsize>(k.size()));
   }
-  std::error_code ec;
-  std::filesystem::rename(tmp, file, ec);
-  WINNAV_CHECK(!ec, file.string(), ": cannot move the finished file into place");
+  out.write(reinterpret_cast<const char*>(cells_.data()), static_cast<std::streamsize>(cells_.size()));
+  writeFileAtomically(file, out.str());
 }
 
 LocalityMapTable LocalityMapTable::load(const std::filesystem::path& path) {

@@ -3,7 +3,9 @@
 #include <algorithm>
 #include <cmath>
 #include <regex>
+#include <sstream>
 
+#include "winnav/core/AtomicFile.h"
 #include "winnav/core/Error.h"
 
 namespace winnav::models {
@@ -116,7 +118,10 @@ torch::Tensor TextEncoderImpl::forward(const torch::Tensor& ids, const torch::Te
 void TextEncoderImpl::saveNamedWeights(const std::filesystem::path& file) {
   torch::serialize::OutputArchive archive;
   for (const auto& p : named_parameters()) archive.write(hfName(p.key()), p.value().detach());
-  archive.save_to(file.string());
+  // In memory first: LibTorch's file writer aborts the process when a write fails.
+  std::ostringstream bytes;
+  archive.save_to(bytes);
+  writeFileAtomically(file, bytes.str());
 }
 
 void TextEncoderImpl::loadNamedWeights(const std::filesystem::path& file) {

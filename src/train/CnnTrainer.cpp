@@ -3,6 +3,7 @@
 #include "winnav/train/Threads.h"
 #include "CnnViews.h"
 #include "ModelIo.h"
+#include "RunFolder.h"
 
 #include <torch/nn/functional/loss.h>
 #include <torch/optim/adamw.h>
@@ -14,7 +15,9 @@
 #include <fstream>
 #include <nlohmann/json.hpp>
 #include <numeric>
+#include <sstream>
 
+#include "winnav/core/AtomicFile.h"
 #include "winnav/core/Error.h"
 #include "winnav/core/ProgressBar.h"
 #include "winnav/core/RoomTypes.h"
@@ -308,7 +311,7 @@ CnnEvalReport trainViewCnn(const fs::path& root, const CnnTrainConfig& config,
   // Outputs: model, sidecar, learning curve.
   if (modelOut.has_parent_path()) fs::create_directories(modelOut.parent_path());
   net->eval();
-  torch::save(net, modelOut.string());
+  detail::atomicTorchSave(net, modelOut);
   Json roomCodes = Json::array(), objectNames = Json::array();
   for (const std::string& c : roomTypeCodes()) roomCodes.push_back(c);
   for (const std::string& c : mpcat40Names()) objectNames.push_back(c);
@@ -325,20 +328,14 @@ CnnEvalReport trainViewCnn(const fs::path& root, const CnnTrainConfig& config,
                           {"views", report.views},
                           {"panoramas", report.panoramas}}},
                         {"trainSeconds", seconds()}};
+  writeFileAtomically(modelOut.string() + ".json", sidecar.dump(2) + '\n');
   {
-    const fs::path file = modelOut.string() + ".json";
-    std::ofstream out(file);
-    out << sidecar.dump(2) << '\n';
-    WINNAV_CHECK(out.good(), file.string(), ": cannot write the model sidecar");
-  }
-  {
-    const fs::path file = modelOut.string() + ".curve.csv";
-    std::ofstream out(file);
+    std::ostringstream out;
     out << "epoch,train_loss,val_unseen_view_accuracy\n";
     for (size_t i = 0; i < curveLoss.size(); ++i) {
       out << (i + 1) << ',' << curveLoss[i] << ',' << curveAccuracy[i] << '\n';
     }
-    WINNAV_CHECK(out.good(), file.string(), ": cannot write the learning curve");
+    writeFileAtomically(modelOut.string() + ".curve.csv", out.str());
   }
   writeCurvePng(curveLoss, curveAccuracy, modelOut.string() + ".curve.png");
   return report;

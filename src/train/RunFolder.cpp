@@ -60,8 +60,8 @@ void RunFolder::checkpointStepDone(CheckpointStep step, int64_t tag) {
 void RunFolder::start(const io::Json& config) const {
   fs::create_directories(dir_);
   writeFileAtomically(file("config.json"), config.dump(1) + "\n");
-  std::ofstream(file("log.jsonl"), std::ios::trunc);
-  std::ofstream(file("sessions.jsonl"), std::ios::trunc);
+  writeFileAtomically(file("log.jsonl"), "");
+  writeFileAtomically(file("sessions.jsonl"), "");
 }
 
 io::Json RunFolder::readConfig(const std::string& hint) const {
@@ -167,10 +167,18 @@ void RunFolder::rewindLog(const std::string& key, int64_t value) const {
 }
 
 void RunFolder::appendLine(const std::string& name, const io::Json& line) const {
-  std::ofstream log(file(name), std::ios::app);
+  const std::filesystem::path f = file(name);
+  std::error_code ec;
+  const auto before = std::filesystem::exists(f) ? std::filesystem::file_size(f, ec) : 0;
+  std::ofstream log(f, std::ios::app);
   log << line.dump() << "\n";
   log.flush();
-  WINNAV_CHECK(log.good(), file(name).string(), ": cannot append (disk full?)");
+  if (!log.good()) {
+    // No half line left behind for a resume to trip over.
+    log.close();
+    if (!ec) std::filesystem::resize_file(f, before, ec);
+    fail(f.string(), ": cannot append (disk full?)");
+  }
 }
 
 }  // namespace winnav::train::detail

@@ -19,6 +19,7 @@
 #include <cstdint>
 #include <filesystem>
 #include <functional>
+#include <sstream>
 #include <string>
 #include <utility>
 
@@ -30,18 +31,20 @@ namespace winnav::train::detail {
 
 /// torch::save of a module or optimizer to `file`, synced. When it cannot be written (e.g. a full
 /// disk), `discard` (a path) is removed and Error names the file, followed by `kept` (what is
-/// left as it was).
+/// left as it was). The bytes are made in memory first: LibTorch's file writer, on a failed
+/// write, throws again from its destructor and so aborts the process.
 template <typename T>
 void torchSaveSynced(const T& object, const std::filesystem::path& file, const std::filesystem::path& discard,
                      const std::string& kept) {
+  std::ostringstream bytes;
+  torch::save(object, bytes);
   try {
-    torch::save(object, file.string());
-  } catch (const c10::Error& e) {
+    writeFileSynced(file, bytes.str());
+  } catch (const Error& e) {
     std::error_code ec;
     std::filesystem::remove_all(discard, ec);
-    throw Error(file.string() + ": cannot write (disk full?): " + e.what_without_backtrace() + "; " + kept);
+    throw Error(std::string(e.what()) + "; " + kept);
   }
-  syncFile(file);
 }
 
 /// A module or optimizer, via torch::save, atomically (synced before the rename). Throws Error

@@ -192,7 +192,7 @@ void writeHeatmapPng(const cv::Mat& img, const std::filesystem::path& png) {
     std::error_code ec;
     std::filesystem::create_directories(png.parent_path(), ec);
   }
-  writePng(img, png, "cannot write image");
+  world::writeImageFile(img, png);
 }
 
 std::vector<int32_t> presentTypesByFrequency(const std::vector<double>& weight) {

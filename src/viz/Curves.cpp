@@ -4,7 +4,6 @@
 #include <cmath>
 #include <cstdio>
 #include <opencv2/core.hpp>
-#include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 
 #include "Draw.h"
@@ -75,7 +74,7 @@ void drawCurves(const Curve& left, const Curve& right, const std::string& xLabel
               cv::LINE_AA);
   cv::putText(img, right.label, {leftPx + pw - 260, top - 15}, cv::FONT_HERSHEY_SIMPLEX, 0.5,
               rightColour, 1, cv::LINE_AA);
-  WINNAV_CHECK(cv::imwrite(png.string(), img), png.string(), ": cannot write the curve PNG");
+  world::writeImageFile(img, png);
 }
 
 }  // namespace winnav::viz

@@ -5,14 +5,12 @@
 #include <string>
 
 #include "winnav/viz/RoomColours.h"
+#include "winnav/world/ImageFile.h"
 
 namespace winnav::viz {
 
 // OpenCV wants BGR; viz writes colours RGB.
 inline cv::Scalar bgr(const Rgb& c) { return cv::Scalar(c[2], c[1], c[0]); }
 inline cv::Scalar rgb(int r, int g, int b) { return cv::Scalar(b, g, r); }
-
-// Writes `img` to `png`; throws Error "<png>: <failure>" (with OpenCV's reason when it threw).
-void writePng(const cv::Mat& img, const std::filesystem::path& png, const std::string& failure);
 
 }  // namespace winnav::viz

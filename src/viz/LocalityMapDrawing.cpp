@@ -71,7 +71,7 @@ void drawLocalityMap(const std::vector<int8_t>& cells, const knowledge::Locality
     img.copyTo(right(cv::Rect(0, 0, img.cols, img.rows)));
     cv::hconcat(left, right, out);
   }
-  WINNAV_CHECK(cv::imwrite(png.string(), out), png.string(), ": cannot write PNG");
+  world::writeImageFile(out, png);
 }
 
 }  // namespace winnav::viz

@@ -332,7 +332,7 @@ void drawPlan(const House& house, const PlanOverlay& overlay, const std::filesys
                 0.42, rgb(40, 40, 40), 1, cv::LINE_AA);
   }
 
-  writePng(img, pngFile, "cannot write PNG");
+  world::writeImageFile(img, pngFile);
 }
 
 }  // namespace winnav::viz

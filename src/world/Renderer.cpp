@@ -1,4 +1,5 @@
 #include "winnav/world/Renderer.h"
+#include "winnav/world/ImageFile.h"
 
 #include <algorithm>
 #include <cmath>
@@ -7,6 +8,7 @@
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 
+#include "winnav/core/AtomicFile.h"
 #include "winnav/core/Error.h"
 #include "winnav/core/Parallel.h"
 #include "winnav/core/ViewGrid.h"
@@ -795,16 +797,6 @@ void checkView(const ViewImage& view, const std::filesystem::path& file) {
                view.heightPx);
 }
 
-void writeImage(const cv::Mat& image, const std::filesystem::path& file) {
-  bool ok = false;
-  std::string why;
-  try {
-    ok = cv::imwrite(file.string(), image);
-  } catch (const cv::Exception& e) {
-    why = std::string(": ") + e.what();
-  }
-  WINNAV_CHECK(ok, file.string(), ": cannot write PNG", why);
-}
 
 cv::Mat bgrOf(const ViewImage& view) {
   cv::Mat rgb(view.heightPx, view.widthPx, CV_8UC3, const_cast<uint8_t*>(view.rgb.data()));
@@ -817,7 +809,7 @@ cv::Mat bgrOf(const ViewImage& view) {
 
 void writeViewPng(const ViewImage& view, const std::filesystem::path& pngFile) {
   checkView(view, pngFile);
-  writeImage(bgrOf(view), pngFile);
+  writeImageFile(bgrOf(view), pngFile);
 }
 
 void writeDepthPng(const ViewImage& view, const std::filesystem::path& pngFile) {
@@ -830,7 +822,7 @@ void writeDepthPng(const ViewImage& view, const std::filesystem::path& pngFile) 
       row[u] = static_cast<uint16_t>(std::clamp(std::lround(d), 0L, 65535L));
     }
   }
-  writeImage(mm, pngFile);
+  writeImageFile(mm, pngFile);
 }
 
 void writePanoramaStrip(const std::vector<ViewImage>& views36, const std::filesystem::path& pngFile,
@@ -852,7 +844,20 @@ void writePanoramaStrip(const std::vector<ViewImage>& views36, const std::filesy
           .copyTo(strip(cv::Rect(k * w, row * h, w, h)));
     }
   }
-  writeImage(strip, pngFile);
+  writeImageFile(strip, pngFile);
+}
+
+void writeImageFile(const cv::Mat& image, const std::filesystem::path& file) {
+  std::vector<uchar> bytes;
+  bool ok = false;
+  std::string why;
+  try {
+    ok = cv::imencode(file.extension().string(), image, bytes);
+  } catch (const cv::Exception& e) {
+    why = std::string(": ") + e.what();
+  }
+  WINNAV_CHECK(ok, file.string(), ": cannot write image", why);
+  writeFileAtomically(file, std::string_view(reinterpret_cast<const char*>(bytes.data()), bytes.size()));
 }
 
 }  // namespace winnav::world

@@ -152,6 +152,14 @@ TEST(FeatureStoreBadFiles, CheckedInBrokenFiles) {
   EXPECT_THAT(test::errorMessage([&] { loadStore(bad / "short_features.tsv"); }),
               AllOf(HasSubstr("line 1"), HasSubstr("not 36")));
   EXPECT_THAT(test::errorMessage([&] { loadStore(bad / "nan.tsv"); }), AllOf(HasSubstr("line 1"), HasSubstr("nan")));
+  // Found by the fuzzer: a compact dataset that declares [36, 74] and stores nothing made
+  // libhdf5 copy from address 0.
+  EXPECT_THAT(test::errorMessage([&] { loadStore(bad / "compact_without_data.hdf5"); }),
+              AllOf(HasSubstr("s1h000_10233cab495e37f79bd4bf2fcfb8212f"), HasSubstr("0 bytes stored for 2664 values")));
+  // Also the fuzzer's: a damaged file on which libhdf5 asks for 2^64 - 136 bytes; the allocation
+  // fails and libhdf5 finds no datasets.
+  EXPECT_THAT(test::errorMessage([&] { loadStore(bad / "huge_allocation.hdf5"); }),
+              AllOf(HasSubstr("huge_allocation.hdf5"), HasSubstr("no feature datasets")));
 }
 
 }  // namespace

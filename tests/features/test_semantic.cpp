@@ -532,9 +532,9 @@ TEST(SemanticIntegration, ProceduralDepthRoomsAndObjects) {
       const json bbox =
           readJson(dir.path / "REVERIE" / "BBox" / (scan + "_" + vp.id + ".json"))[vp.id];
       for (const auto& [objId, o] : bbox.items()) {
-        const auto it =
-            std::find_if(house.objects.begin(), house.objects.end(),
-                         [&](const world::Object& ob) { return ob.objId == std::stoll(objId); });
+        const long long id = std::stoll(objId);
+        const auto it = std::find_if(house.objects.begin(), house.objects.end(),
+                                     [&](const world::Object& ob) { return ob.objId == id; });
         ASSERT_NE(it, house.objects.end());
         for (size_t k = 0; k < o["visible_pos"].size(); ++k) {
           const auto& box = o["bbox2d"][k];

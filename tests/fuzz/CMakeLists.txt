@@ -1,4 +1,4 @@
-# libFuzzer harnesses for every parser (configure with the `fuzz` preset: clang, ASan + UBSan).
+# libFuzzer harnesses for every parser (configure with the `sanitize` preset: clang, ASan + UBSan).
 # One binary per parser, fuzz_<name>, from fuzz_parsers.cpp; `winnav_fuzzers` builds them all.
 # scripts/fuzz.sh runs them (short in CI, long locally) on seed corpora from tests/data.
 set(WINNAV_FUZZ_TARGETS connectivity r2r reverie bbox objpos roomlabels submission tsv hdf5 tokenizer json)

@@ -6,6 +6,7 @@
 #include <torch/torch.h>
 
 #include <signal.h>
+#include <sys/resource.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -223,6 +224,59 @@ TEST_F(AgentTrainerFiles, KilledWhileCheckpointingResumesToTheUninterruptedRun) 
     EXPECT_EQ(sets, std::vector<fs::path>{"6"});
     EXPECT_EQ(fs::file_size(run / "last.pt"), fs::file_size(run / "checkpoints" / "6" / "model.pt"));
   }
+}
+
+// A full disk while a checkpoint is written (a file-size limit stands in for it: writes past it
+// fail with EFBIG): training stops with an error naming the file, never an abort; the previous
+// checkpoint stays the latest, nothing half-written is left, and --resume ends as the
+// uninterrupted run.
+TEST_F(AgentTrainerFiles, AFullDiskWhileCheckpointingKeepsThePreviousCheckpoint) {
+  AgentTrainConfig c = tiny("tdstp");
+  c.validateEvery = 2;
+  const fs::path whole = dir_->path() / "full_whole", run = dir_->path() / "full";
+  trainAgent(root(), whole, c, false);
+  const pid_t child = fork();
+  ASSERT_GE(child, 0);
+  if (child == 0) {
+    signal(SIGXFSZ, SIG_IGN);
+    // From the end of the checkpoint at 2 on, no file may grow past 64 KiB (a model is MBs).
+    detail::setCheckpointHook([](detail::CheckpointStep at, int64_t tag) {
+      if (at != detail::CheckpointStep::kLinksUpdated || tag != 2) return;
+      rlimit limit{};
+      getrlimit(RLIMIT_FSIZE, &limit);
+      limit.rlim_cur = 64 * 1024;
+      setrlimit(RLIMIT_FSIZE, &limit);
+    });
+    int code = 3;  // trained on: the test fails below
+    try {
+      trainAgent(root(), run, c, false);
+    } catch (const Error& e) {
+      std::fprintf(stderr, "%s\n", e.what());
+      code = std::string(e.what()).find("(disk full?)") != std::string::npos ? 0 : 4;
+    } catch (...) {
+      code = 5;
+    }
+    _exit(code);
+  }
+  int status = 0;
+  waitpid(child, &status, 0);
+  ASSERT_TRUE(WIFEXITED(status)) << "killed by signal " << (WIFSIGNALED(status) ? WTERMSIG(status) : 0);
+  ASSERT_EQ(WEXITSTATUS(status), 0);
+  EXPECT_EQ(io::readJsonFile(run / "last.json").at("iteration").get<int64_t>(), 2);
+  std::vector<fs::path> left;
+  for (const auto& e : fs::recursive_directory_iterator(run)) {
+    if (e.path().filename().string().find(".tmp") != std::string::npos) left.push_back(e.path());
+  }
+  EXPECT_TRUE(left.empty()) << left.front();
+  trainAgent(root(), run, c, true);
+  const auto expected = iterationLines(whole), got = iterationLines(run);
+  ASSERT_EQ(got.size(), expected.size());
+  for (size_t i = 0; i < got.size(); ++i) {
+    EXPECT_DOUBLE_EQ(got[i].at("train").at("loss").get<double>(), expected[i].at("train").at("loss").get<double>())
+        << "iteration " << i + 1;
+  }
+  EXPECT_DOUBLE_EQ(logLines(run).back().at("val_unseen").at("spl").get<double>(),
+                   logLines(whole).back().at("val_unseen").at("spl").get<double>());
 }
 
 // A damaged or absurd checkpoint is refused by name, never trained on.

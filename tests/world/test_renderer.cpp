@@ -305,9 +305,9 @@ TEST(RendererFiles, PngWritersProduceReadableFiles) {
   const cv::Mat strip = cv::imread((dir / "strip.png").string());
   EXPECT_EQ(strip.cols, 12 * 160);
   EXPECT_EQ(strip.rows, 120);
-  // Failures name the file.
+  // Failures name the file (here its folder would have to be a file's name).
   try {
-    writeViewPng(views[0], dir / "no_such_dir" / "x.png");
+    writeViewPng(views[0], dir / "depth.png" / "x.png");
     FAIL() << "expected Error";
   } catch (const Error& e) {
     EXPECT_NE(std::string(e.what()).find("x.png"), std::string::npos) << e.what();

@@ -267,8 +267,9 @@ TEST(HouseFilesBad, RejectedWithNamedField) {
       {"door_off_wall.json", "does not lie on a wall of room"},
       {"duplicate_objid.json", "objId 0 is used twice"},
       {"huge_room.json", "within ±1000 m"}};
-  for (const auto& [file, message] : cases) {
-    EXPECT_THAT(test::errorMessage([&] { readHouse(bad / file); }), AllOf(HasSubstr(file), HasSubstr(message)));
+  for (const auto& [name, message] : cases) {
+    const fs::path file = bad / name;
+    EXPECT_THAT(test::errorMessage([&] { readHouse(file); }), AllOf(HasSubstr(name), HasSubstr(message)));
   }
   // A house the generator wrote passes every check.
   test::TempDir dir;

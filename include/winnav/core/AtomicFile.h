@@ -3,6 +3,7 @@
 /// name: the text goes to "<file>.tmp", is checked, and only then renamed over `file`.
 #include <filesystem>
 #include <string>
+#include <string_view>
 
 namespace winnav {
 
@@ -10,7 +11,11 @@ namespace winnav {
 /// checked, the data synced to disk, then the rename and the folder synced. Throws Error
 /// naming the file when it cannot be written; the temporary is removed and the old file, if
 /// any, is left as it was.
-void writeFileAtomically(const std::filesystem::path& file, const std::string& text);
+void writeFileAtomically(const std::filesystem::path& file, std::string_view text);
+
+/// Writes `text` to `file` in place (replacing it): every write and the close checked, the data
+/// synced to disk. Throws Error naming the file when it cannot be written, after removing it.
+void writeFileSynced(const std::filesystem::path& file, std::string_view text);
 
 /// fsync of a file or folder that exists; throws Error naming it when the sync fails.
 void syncFile(const std::filesystem::path& path);
