@@ -41,8 +41,8 @@ for t in "${targets[@]}"; do
   # shellcheck disable=SC2086
   # Leaks inside libhdf5 on malformed files are the library's own (no winnav frame), suppressed.
   # An impossible allocation returns null, as glibc's malloc does (libhdf5 then reports an
-  # error), instead of ASan's abort.
-  if ASAN_OPTIONS=detect_leaks=1:allocator_may_return_null=1 UBSAN_OPTIONS=halt_on_error=1 LSAN_OPTIONS=suppressions=tests/fuzz/lsan.supp \
+  # error), instead of ASan's abort; asan.supp says which libhdf5 reports are not winnav's.
+  if ASAN_OPTIONS=detect_leaks=1:allocator_may_return_null=1:suppressions=tests/fuzz/asan.supp UBSAN_OPTIONS=halt_on_error=1 LSAN_OPTIONS=suppressions=tests/fuzz/lsan.supp \
      "build/sanitize/tests/fuzz/fuzz_$t" -max_total_time="$seconds" -runs="$runs_limit" -timeout=10 -rss_limit_mb=2048 \
        -artifact_prefix="$out/$t-" -print_final_stats=1 "$corpus" ${seeds[$t]} > "$log" 2>&1; then
     result=ok
