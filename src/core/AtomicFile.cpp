@@ -6,6 +6,7 @@
 #include <cerrno>
 #include <cstring>
 #include <fstream>
+#include <functional>
 #include <system_error>
 
 #include "winnav/core/Error.h"
@@ -22,7 +23,11 @@ void syncFile(const std::filesystem::path& path) {
   WINNAV_CHECK(rc == 0 || err == EINVAL, path.string(), ": sync failed: ", std::strerror(err));
 }
 
-void writeFileSynced(const std::filesystem::path& file, std::string_view text) {
+namespace {
+
+// `write` fills `file` (replaced), every write and the close checked, the data synced; on any
+// failure the file is removed and Error names it.
+void writeSynced(const std::filesystem::path& file, const std::function<void(std::ostream&)>& write) {
   auto discard = [&](const std::string& why) {
     std::error_code ec;
     std::filesystem::remove(file, ec);
@@ -31,7 +36,14 @@ void writeFileSynced(const std::filesystem::path& file, std::string_view text) {
   {
     std::ofstream out(file, std::ios::binary | std::ios::trunc);
     WINNAV_CHECK(out.good(), file.string(), ": cannot open for writing");
-    out.write(text.data(), static_cast<std::streamsize>(text.size()));
+    try {
+      write(out);
+    } catch (...) {
+      out.close();
+      std::error_code ec;
+      std::filesystem::remove(file, ec);
+      throw;
+    }
     out.flush();
     if (!out.good()) {
       out.close();
@@ -47,7 +59,13 @@ void writeFileSynced(const std::filesystem::path& file, std::string_view text) {
   }
 }
 
-void writeFileAtomically(const std::filesystem::path& file, std::string_view text) {
+}  // namespace
+
+void writeFileSynced(const std::filesystem::path& file, std::string_view text) {
+  writeSynced(file, [&](std::ostream& out) { out.write(text.data(), static_cast<std::streamsize>(text.size())); });
+}
+
+void writeFileAtomically(const std::filesystem::path& file, const std::function<void(std::ostream&)>& write) {
   if (file.has_parent_path()) {
     std::error_code ec;
     std::filesystem::create_directories(file.parent_path(), ec);
@@ -55,7 +73,7 @@ void writeFileAtomically(const std::filesystem::path& file, std::string_view tex
   }
   const std::filesystem::path tmp = file.string() + ".tmp";
   try {
-    writeFileSynced(tmp, text);
+    writeSynced(tmp, write);
   } catch (const Error& e) {
     fail(e.what(), "; ", file.string(), " is unchanged");
   }
@@ -66,6 +84,10 @@ void writeFileAtomically(const std::filesystem::path& file, std::string_view tex
     fail(tmp.string(), ": cannot rename it over the file: ", ec.message(), "; ", file.string(), " is unchanged");
   }
   if (file.has_parent_path()) syncFile(file.parent_path());
+}
+
+void writeFileAtomically(const std::filesystem::path& file, std::string_view text) {
+  writeFileAtomically(file, [&](std::ostream& out) { out.write(text.data(), static_cast<std::streamsize>(text.size())); });
 }
 
 }  // namespace winnav

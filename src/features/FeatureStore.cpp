@@ -118,8 +118,8 @@ std::vector<std::string> datasetNames(hid_t group) {
 // declared values, inside the file; chunked storage only with the common filters.
 void checkStorage(hid_t ds, hid_t type, size_t count, const std::string& name, const std::string& file) {
   const size_t valueBytes = H5Tget_size(type);
-  WINNAV_CHECK(valueBytes == 4 || valueBytes == 8, file, ": key '", name, "': floats of ", valueBytes,
-               " bytes (expected float32 or float64)");
+  WINNAV_CHECK(valueBytes == 2 || valueBytes == 4 || valueBytes == 8, file, ": key '", name, "': floats of ",
+               valueBytes, " bytes (expected float16, float32 or float64)");
   Handle dcpl(H5Dget_create_plist(ds), H5Pclose);
   WINNAV_CHECK(dcpl.ok(), file, ": key '", name, "': cannot read the storage properties");
   const H5D_layout_t layout = H5Pget_layout(dcpl.get());
@@ -140,6 +140,7 @@ void checkStorage(hid_t ds, hid_t type, size_t count, const std::string& name, c
   WINNAV_CHECK(layout == H5D_COMPACT || layout == H5D_CONTIGUOUS, file, ": key '", name, "': storage layout ",
                static_cast<int>(layout), " is not supported (compact, contiguous or chunked)");
   const hsize_t stored = H5Dget_storage_size(ds);
+  WINNAV_CHECK(stored != 0 || count == 0, file, ": key '", name, "': never written (no values stored)");
   WINNAV_CHECK(stored == count * valueBytes, file, ": key '", name, "': ", stored, " bytes stored for ", count,
                " values of ", valueBytes, " bytes (damaged file?)");
   if (layout == H5D_CONTIGUOUS) {
@@ -306,7 +307,9 @@ void writeHdf5(const FeatureStore& store, const std::filesystem::path& path) {
     Handle fapl(H5Pcreate(H5P_FILE_ACCESS), H5Pclose);
     WINNAV_CHECK(fapl.ok() && H5Pset_fapl_core(fapl.get(), size_t{16} << 20, false) >= 0, file,
                  ": cannot set up an in-memory HDF5 file");
-    Handle h5(H5Fcreate(file.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, fapl.get()), H5Fclose);
+    // A name no file has: HDF5 would first read an existing file of that name into memory.
+    const std::string inMemory = file + ".winnav-in-memory";
+    Handle h5(H5Fcreate(inMemory.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, fapl.get()), H5Fclose);
     WINNAV_CHECK(h5.ok(), file, ": cannot create HDF5 file");
     const auto keys = store.keys();
     for (const std::string& key : keys) {
@@ -377,8 +380,8 @@ std::unique_ptr<InMemoryStore> loadTsv(const std::filesystem::path& path) {
 
 void writeTsv(const FeatureStore& store, const std::filesystem::path& path) {
   // The R2R TSV layout has no place for depth summaries; callers are told (see the header).
-  std::ostringstream out;
-  {
+  // Streamed: a store of 10 k viewpoints x 36 x 2048 floats is 4 GB of base64.
+  writeFileAtomically(path, [&](std::ostream& out) {
     for (const std::string& key : store.keys()) {
       // Viewpoint ids have no '_' in either world, so the last '_' splits scan and viewpoint.
       const auto split = key.rfind('_');
@@ -390,8 +393,7 @@ void writeTsv(const FeatureStore& store, const std::filesystem::path& path) {
                           sizeof(float) * static_cast<size_t>(kNumViews) * store.dim())
           << '\n';
     }
-  }
-  writeFileAtomically(path, out.str());
+  });
 }
 
 size_t tsvDropsDepth(const FeatureStore& store) {

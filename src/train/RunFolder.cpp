@@ -43,8 +43,16 @@ void pointAt(const fs::path& link, const fs::path& target) {
   std::error_code ec;
   fs::remove(tmp, ec);
   fs::create_hard_link(target, tmp, ec);
-  if (ec) fs::copy_file(target, tmp, fs::copy_options::overwrite_existing);
-  fs::rename(tmp, link);
+  if (ec) {
+    ec.clear();
+    fs::copy_file(target, tmp, fs::copy_options::overwrite_existing, ec);
+  }
+  if (!ec) fs::rename(tmp, link, ec);
+  if (ec) {
+    std::error_code ignored;
+    fs::remove(tmp, ignored);
+    fail(link.string(), ": cannot point it at ", target.string(), ": ", ec.message(), " (disk full?)");
+  }
 }
 
 std::string tagName(int64_t tag) { return std::to_string(tag); }
@@ -169,7 +177,7 @@ void RunFolder::rewindLog(const std::string& key, int64_t value) const {
 void RunFolder::appendLine(const std::string& name, const io::Json& line) const {
   const std::filesystem::path f = file(name);
   std::error_code ec;
-  const auto before = std::filesystem::exists(f) ? std::filesystem::file_size(f, ec) : 0;
+  const auto before = std::filesystem::exists(f, ec) ? std::filesystem::file_size(f, ec) : 0;
   std::ofstream log(f, std::ios::app);
   log << line.dump() << "\n";
   log.flush();

@@ -33,13 +33,24 @@ namespace winnav::train::detail {
 /// disk), `discard` (a path) is removed and Error names the file, followed by `kept` (what is
 /// left as it was). The bytes are made in memory first: LibTorch's file writer, on a failed
 /// write, throws again from its destructor and so aborts the process.
+/// The bytes torch::save writes for a module or optimizer; Error naming `file` (the file they
+/// are meant for) when LibTorch cannot serialize it.
+template <typename T>
+std::string torchBytes(const T& object, const std::filesystem::path& file) {
+  std::ostringstream bytes;
+  try {
+    torch::save(object, bytes);
+  } catch (const std::exception& e) {
+    fail(file.string(), ": cannot serialize: ", e.what());
+  }
+  return bytes.str();
+}
+
 template <typename T>
 void torchSaveSynced(const T& object, const std::filesystem::path& file, const std::filesystem::path& discard,
                      const std::string& kept) {
-  std::ostringstream bytes;
-  torch::save(object, bytes);
   try {
-    writeFileSynced(file, bytes.str());
+    writeFileSynced(file, torchBytes(object, file));
   } catch (const Error& e) {
     std::error_code ec;
     std::filesystem::remove_all(discard, ec);
@@ -47,15 +58,11 @@ void torchSaveSynced(const T& object, const std::filesystem::path& file, const s
   }
 }
 
-/// A module or optimizer, via torch::save, atomically (synced before the rename). Throws Error
+/// A module or optimizer, via torch::save, atomically (writeFileAtomically). Throws Error
 /// naming the file when it cannot be written (e.g. a full disk); the old file is kept.
 template <typename T>
 void atomicTorchSave(const T& object, const std::filesystem::path& file) {
-  const std::filesystem::path tmp = file.string() + ".tmp";
-  torchSaveSynced(object, tmp, tmp, file.string() + " is unchanged");
-  std::error_code ec;
-  std::filesystem::rename(tmp, file, ec);
-  WINNAV_CHECK(!ec, file.string(), ": cannot replace it with ", tmp.string(), ": ", ec.message());
+  writeFileAtomically(file, torchBytes(object, file));
 }
 
 /// Where a checkpoint's files are being written (a test kills the process at each of them).

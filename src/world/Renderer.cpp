@@ -797,7 +797,6 @@ void checkView(const ViewImage& view, const std::filesystem::path& file) {
                view.heightPx);
 }
 
-
 cv::Mat bgrOf(const ViewImage& view) {
   cv::Mat rgb(view.heightPx, view.widthPx, CV_8UC3, const_cast<uint8_t*>(view.rgb.data()));
   cv::Mat bgr;

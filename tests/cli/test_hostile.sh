@@ -19,7 +19,7 @@ row() {  # row CASE RESULT STATUS
 # holding WANT (progress lines may come before it).
 expect_error() {
   local name="$1" want="$2"; shift 2
-  timeout 120 bash -c '"$@"' _ "$@" >"$T/out" 2>"$T/err"
+  timeout -k 10 120 bash -c '"$@"' _ "$@" >"$T/out" 2>"$T/err"
   local rc=$? line
   line=$(tail -n 1 "$T/err" | head -c 160)
   if [ "$rc" -eq 1 ] && [ "$(grep -c 'error' "$T/err")" -eq 1 ] && tail -n 1 "$T/err" | grep -q "^winnav: error: .*$want"; then
@@ -28,10 +28,12 @@ expect_error() {
     row "$name" "exit $rc: ${line//|/\\|}" FAIL
   fi
 }
-# full_disk KIB COMMAND...: runs COMMAND with files limited to KIB KiB.
+# full_disk KIB COMMAND...: runs COMMAND with files limited to KIB KiB (bash's 1024-byte
+# blocks). Its output goes through pipes, which the limit does not cut.
 full_disk() {
   local kib="$1"; shift
-  (trap '' XFSZ; ulimit -f "$kib"; exec "$@")
+  ( set -o pipefail
+    { (trap '' XFSZ; ulimit -f "$kib"; exec "$@") 2>&1 >&3 3>&- | cat >&2; } 3>&1 | cat )
 }
 export -f full_disk
 no_tmp_left() { [ -z "$(find "$1" -name '*.tmp*' -print -quit)" ]; }
@@ -42,7 +44,8 @@ echo "|---|---|---|"
 
 # A small world, its features and a two-iteration agent run to damage.
 "$W" world generate --out "$T/world" --houses 4 --seed 2 >/dev/null 2>&1 || { echo "world generate failed"; exit 1; }
-"$W" features build --data "$T/world" --kind semantic --seed 4 --out "$T/world/features/sem.hdf5" >/dev/null 2>&1
+"$W" features build --data "$T/world" --kind semantic --seed 4 --out "$T/world/features/sem.hdf5" >/dev/null 2>&1 ||
+  { echo "features build failed"; exit 1; }
 printf '[PAD]\n[UNK]\n[CLS]\n[SEP]\nwalk\nthe\n' > "$T/vocab.txt"
 train() { "$W" train --data "$T/world" --features sem --agent tdstp --validate-every 2 --max-eval 6 \
             --vocab "$T/vocab.txt" --threads 1 "$@"; }
@@ -99,13 +102,15 @@ else
 fi
 expect_error "train, full disk" "disk full" full_disk 64 bash -c 'train --iterations 2 --out "$T/run_full"'
 if [ -d "$T/run_full" ] && no_tmp_left "$T/run_full"; then row "  the run folder" "no temporary left" ok; else row "  the run folder" "a temporary left" FAIL; fi
-"$W" agent run --agent shortest --data "$T/world" --split train --out "$T/preds.json" >/dev/null 2>&1
-"$W" eval --data "$T/world" --split train --preds "$T/preds.json" --per-episode "$T/ep_full.jsonl" >/dev/null 2>&1
+"$W" agent run --agent shortest --data "$T/world" --split train --out "$T/preds.json" >/dev/null 2>&1 &&
+  "$W" eval --data "$T/world" --split train --preds "$T/preds.json" --per-episode "$T/ep_full.jsonl" >/dev/null 2>&1 ||
+  { echo "agent run or eval failed"; exit 1; }
 kib=$(( $(stat -c %s "$T/ep_full.jsonl") / 2048 ))
-rm -f "$T/ep.jsonl"
+[ "$kib" -ge 1 ] || { echo "per-episode output too small to cut in half: $(stat -c %s "$T/ep_full.jsonl") bytes"; exit 1; }
+mkdir -p "$T/eval_out"
 expect_error "eval --per-episode, full disk" "disk full" \
-  full_disk "$((kib > 0 ? kib : 1))" "$W" eval --data "$T/world" --split train --preds "$T/preds.json" --per-episode "$T/ep.jsonl"
-if [ ! -e "$T/ep.jsonl" ] && no_tmp_left "$T"; then
+  full_disk "$kib" "$W" eval --data "$T/world" --split train --preds "$T/preds.json" --per-episode "$T/eval_out/ep.jsonl"
+if [ ! -e "$T/eval_out/ep.jsonl" ] && no_tmp_left "$T/eval_out"; then
   row "  its output" "not written, no temporary left" ok
 else
   row "  its output" "cut output or a temporary left" FAIL

@@ -155,7 +155,7 @@ TEST(FeatureStoreBadFiles, CheckedInBrokenFiles) {
   // Found by the fuzzer: a compact dataset that declares [36, 74] and stores nothing made
   // libhdf5 copy from address 0.
   EXPECT_THAT(test::errorMessage([&] { loadStore(bad / "compact_without_data.hdf5"); }),
-              AllOf(HasSubstr("s1h000_10233cab495e37f79bd4bf2fcfb8212f"), HasSubstr("0 bytes stored for 2664 values")));
+              AllOf(HasSubstr("s1h000_10233cab495e37f79bd4bf2fcfb8212f"), HasSubstr("never written")));
   // Also the fuzzer's: a damaged file on which libhdf5 asks for 2^64 - 136 bytes; the allocation
   // fails and libhdf5 finds no datasets.
   EXPECT_THAT(test::errorMessage([&] { loadStore(bad / "huge_allocation.hdf5"); }),

@@ -239,9 +239,10 @@ TEST_F(AgentTrainerFiles, AFullDiskWhileCheckpointingKeepsThePreviousCheckpoint)
   ASSERT_GE(child, 0);
   if (child == 0) {
     signal(SIGXFSZ, SIG_IGN);
-    // From the end of the checkpoint at 2 on, no file may grow past 64 KiB (a model is MBs).
+    // Once the model of the checkpoint at 4 is written, no file may grow past 64 KiB (the
+    // optimizer state is MBs): the set being written must be dropped.
     detail::setCheckpointHook([](detail::CheckpointStep at, int64_t tag) {
-      if (at != detail::CheckpointStep::kLinksUpdated || tag != 2) return;
+      if (at != detail::CheckpointStep::kModelWritten || tag != 4) return;
       rlimit limit{};
       getrlimit(RLIMIT_FSIZE, &limit);
       limit.rlim_cur = 64 * 1024;
@@ -252,7 +253,8 @@ TEST_F(AgentTrainerFiles, AFullDiskWhileCheckpointingKeepsThePreviousCheckpoint)
       trainAgent(root(), run, c, false);
     } catch (const Error& e) {
       std::fprintf(stderr, "%s\n", e.what());
-      code = std::string(e.what()).find("(disk full?)") != std::string::npos ? 0 : 4;
+      const std::string m = e.what();
+      code = m.find("optim.pt") != std::string::npos && m.find("(disk full?)") != std::string::npos ? 0 : 4;
     } catch (...) {
       code = 5;
     }

@@ -2,6 +2,8 @@
 /// Files written so that a kill or a full disk never leaves a half-written file under the real
 /// name: the text goes to "<file>.tmp", is checked, and only then renamed over `file`.
 #include <filesystem>
+#include <functional>
+#include <iosfwd>
 #include <string>
 #include <string_view>
 
@@ -12,6 +14,9 @@ namespace winnav {
 /// naming the file when it cannot be written; the temporary is removed and the old file, if
 /// any, is left as it was.
 void writeFileAtomically(const std::filesystem::path& file, std::string_view text);
+/// The same with the contents streamed by `write`, for files too large to hold twice in memory.
+/// An exception from `write` removes the temporary and passes through.
+void writeFileAtomically(const std::filesystem::path& file, const std::function<void(std::ostream&)>& write);
 
 /// Writes `text` to `file` in place (replacing it): every write and the close checked, the data
 /// synced to disk. Throws Error naming the file when it cannot be written, after removing it.
