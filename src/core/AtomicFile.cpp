@@ -59,11 +59,13 @@ void writeSynced(const std::filesystem::path& file, const std::function<void(std
   }
 }
 
+std::function<void(std::ostream&)> writerOf(std::string_view text) {
+  return [text](std::ostream& out) { out.write(text.data(), static_cast<std::streamsize>(text.size())); };
+}
+
 }  // namespace
 
-void writeFileSynced(const std::filesystem::path& file, std::string_view text) {
-  writeSynced(file, [&](std::ostream& out) { out.write(text.data(), static_cast<std::streamsize>(text.size())); });
-}
+void writeFileSynced(const std::filesystem::path& file, std::string_view text) { writeSynced(file, writerOf(text)); }
 
 void writeFileAtomically(const std::filesystem::path& file, const std::function<void(std::ostream&)>& write) {
   if (file.has_parent_path()) {
@@ -87,7 +89,7 @@ void writeFileAtomically(const std::filesystem::path& file, const std::function<
 }
 
 void writeFileAtomically(const std::filesystem::path& file, std::string_view text) {
-  writeFileAtomically(file, [&](std::ostream& out) { out.write(text.data(), static_cast<std::streamsize>(text.size())); });
+  writeFileAtomically(file, writerOf(text));
 }
 
 }  // namespace winnav

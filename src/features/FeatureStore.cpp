@@ -116,7 +116,8 @@ std::vector<std::string> datasetNames(hid_t group) {
 // What libhdf5 itself does not check before it reads (a damaged file can make it copy from
 // address 0): float32 or float64 values; compact or contiguous storage holding exactly the
 // declared values, inside the file; chunked storage only with the common filters.
-void checkStorage(hid_t ds, hid_t type, size_t count, const std::string& name, const std::string& file) {
+void checkStorage(hid_t ds, hid_t type, size_t count, const std::string& name, const std::string& file,
+                  uintmax_t fileBytes) {
   const size_t valueBytes = H5Tget_size(type);
   WINNAV_CHECK(valueBytes == 2 || valueBytes == 4 || valueBytes == 8, file, ": key '", name, "': floats of ",
                valueBytes, " bytes (expected float16, float32 or float64)");
@@ -125,12 +126,9 @@ void checkStorage(hid_t ds, hid_t type, size_t count, const std::string& name, c
   const H5D_layout_t layout = H5Pget_layout(dcpl.get());
   if (layout == H5D_CHUNKED) {
     for (int k = 0, n = H5Pget_nfilters(dcpl.get()); k < n; ++k) {
-      unsigned flags = 0;
-      size_t cdValues = 0;
-      char filterName[64] = {0};
-      unsigned config = 0;
+      size_t cdValues = 0;  // the filter's parameters are not needed, only its id
       const H5Z_filter_t filter =
-          H5Pget_filter2(dcpl.get(), static_cast<unsigned>(k), &flags, &cdValues, nullptr, sizeof filterName, filterName, &config);
+          H5Pget_filter2(dcpl.get(), static_cast<unsigned>(k), nullptr, &cdValues, nullptr, 0, nullptr, nullptr);
       WINNAV_CHECK(filter == H5Z_FILTER_DEFLATE || filter == H5Z_FILTER_SHUFFLE || filter == H5Z_FILTER_FLETCHER32,
                    file, ": key '", name, "': storage filter ", static_cast<int>(filter),
                    " is not supported (gzip, shuffle and fletcher32 are)");
@@ -144,17 +142,15 @@ void checkStorage(hid_t ds, hid_t type, size_t count, const std::string& name, c
   WINNAV_CHECK(stored == count * valueBytes, file, ": key '", name, "': ", stored, " bytes stored for ", count,
                " values of ", valueBytes, " bytes (damaged file?)");
   if (layout == H5D_CONTIGUOUS) {
-    std::error_code ec;
-    const auto fileBytes = std::filesystem::file_size(file, ec);
     const haddr_t offset = H5Dget_offset(ds);
-    WINNAV_CHECK(!ec && offset != HADDR_UNDEF && offset <= fileBytes && stored <= fileBytes - offset, file,
+    WINNAV_CHECK(offset != HADDR_UNDEF && offset <= fileBytes && stored <= fileBytes - offset, file,
                  ": key '", name, "': its values lie outside the file (truncated or damaged?)");
   }
 }
 
 // Reads a float dataset of rank `rank` into out; returns its dims.
 std::vector<hsize_t> readFloats(hid_t parent, const std::string& name, const std::string& file,
-                                std::vector<float>& out) {
+                                uintmax_t fileBytes, std::vector<float>& out) {
   Handle ds(H5Dopen2(parent, name.c_str(), H5P_DEFAULT), H5Dclose);
   WINNAV_CHECK(ds.ok(), file, ": key '", name, "': cannot open dataset");
   Handle type(H5Dget_type(ds.get()), H5Tclose);
@@ -171,7 +167,7 @@ std::vector<hsize_t> readFloats(hid_t parent, const std::string& name, const std
                "] is too large (expected [36, D] with D <= 2^20)");
   size_t count = 1;
   for (hsize_t d : dims) count *= d;
-  checkStorage(ds.get(), type.get(), count, name, file);
+  checkStorage(ds.get(), type.get(), count, name, file, fileBytes);
   out.resize(count);
   // HDF5 converts float64 files to float32 on read.
   WINNAV_CHECK(H5Dread(ds.get(), H5T_NATIVE_FLOAT, H5S_ALL, H5S_ALL, H5P_DEFAULT, out.data()) >= 0,
@@ -260,6 +256,8 @@ std::unique_ptr<InMemoryStore> loadHdf5(const std::filesystem::path& path) {
   const std::string file = path.string();
   std::error_code ec;
   WINNAV_CHECK(std::filesystem::is_regular_file(path, ec), file, ": cannot open file");
+  const uintmax_t fileBytes = std::filesystem::file_size(path, ec);
+  WINNAV_CHECK(!ec, file, ": cannot read its size: ", ec.message());
   WINNAV_CHECK(H5Fis_hdf5(file.c_str()) > 0, file, ": not an HDF5 file (or truncated)");
   Handle h5(H5Fopen(file.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT), H5Fclose);
   WINNAV_CHECK(h5.ok(), file, ": cannot open as HDF5 (truncated or damaged?)");
@@ -268,7 +266,7 @@ std::unique_ptr<InMemoryStore> loadHdf5(const std::filesystem::path& path) {
   std::unique_ptr<InMemoryStore> store;
   std::vector<float> values;
   for (const std::string& name : names) {
-    const auto dims = readFloats(h5.get(), name, file, values);
+    const auto dims = readFloats(h5.get(), name, file, fileBytes, values);
     WINNAV_CHECK(dims.size() == 2 && dims[0] == static_cast<hsize_t>(kNumViews), file, ": key '",
                  name, "': shape must be [36, D], got [", dims[0],
                  dims.size() == 2 ? ", " + std::to_string(dims[1]) : std::string(), "]");
@@ -283,7 +281,7 @@ std::unique_ptr<InMemoryStore> loadHdf5(const std::filesystem::path& path) {
     WINNAV_CHECK(group.ok(), file, ": '/depth' is not a group");
     std::vector<float> depth;
     for (const std::string& name : datasetNames(group.get())) {
-      const auto dims = readFloats(group.get(), name, file, depth);
+      const auto dims = readFloats(group.get(), name, file, fileBytes, depth);
       WINNAV_CHECK(dims.size() == 1 && dims[0] == static_cast<hsize_t>(kNumViews), file,
                    ": depth of key '", name, "': shape must be [36]");
       WINNAV_CHECK(store->contains(name), file, ": depth of key '", name, "' has no features");

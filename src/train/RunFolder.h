@@ -29,12 +29,10 @@
 
 namespace winnav::train::detail {
 
-/// torch::save of a module or optimizer to `file`, synced. When it cannot be written (e.g. a full
-/// disk), `discard` (a path) is removed and Error names the file, followed by `kept` (what is
-/// left as it was). The bytes are made in memory first: LibTorch's file writer, on a failed
-/// write, throws again from its destructor and so aborts the process.
 /// The bytes torch::save writes for a module or optimizer; Error naming `file` (the file they
-/// are meant for) when LibTorch cannot serialize it.
+/// are meant for) when LibTorch cannot serialize it. Made in memory and written by winnav's
+/// writers: LibTorch's file writer, on a failed write, throws again from its destructor and so
+/// aborts the process.
 template <typename T>
 std::string torchBytes(const T& object, const std::filesystem::path& file) {
   std::ostringstream bytes;
@@ -44,18 +42,6 @@ std::string torchBytes(const T& object, const std::filesystem::path& file) {
     fail(file.string(), ": cannot serialize: ", e.what());
   }
   return bytes.str();
-}
-
-template <typename T>
-void torchSaveSynced(const T& object, const std::filesystem::path& file, const std::filesystem::path& discard,
-                     const std::string& kept) {
-  try {
-    writeFileSynced(file, torchBytes(object, file));
-  } catch (const Error& e) {
-    std::error_code ec;
-    std::filesystem::remove_all(discard, ec);
-    throw Error(std::string(e.what()) + "; " + kept);
-  }
 }
 
 /// A module or optimizer, via torch::save, atomically (writeFileAtomically). Throws Error
@@ -148,7 +134,14 @@ class RunFolder {
   }
   template <typename T>
   static void writeCheckpointPart(const T& object, const std::filesystem::path& f, int64_t tag, CheckpointStep step) {
-    torchSaveSynced(object, f, f.parent_path(), "the previous checkpoint stays the latest");
+    // A part that cannot be written drops the whole staging set.
+    try {
+      writeFileSynced(f, torchBytes(object, f));
+    } catch (const Error& e) {
+      std::error_code ec;
+      std::filesystem::remove_all(f.parent_path(), ec);
+      fail(e.what(), "; the previous checkpoint stays the latest");
+    }
     checkpointStepDone(step, tag);
   }
   static void checkpointStepDone(CheckpointStep step, int64_t tag);
