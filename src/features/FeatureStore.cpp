@@ -1,8 +1,14 @@
 #include "winnav/features/FeatureStore.h"
 
+#include <fcntl.h>
 #include <hdf5.h>
+#include <sys/socket.h>
+#include <sys/wait.h>
+#include <unistd.h>
 
 #include <algorithm>
+#include <cerrno>
+#include <csignal>
 #include <cmath>
 #include <cstring>
 #include <fstream>
@@ -12,6 +18,9 @@
 #include "winnav/core/AtomicFile.h"
 #include "winnav/core/BoundedRead.h"
 #include "winnav/core/Error.h"
+
+// Present only in sanitizer builds.
+extern "C" void __sanitizer_set_death_callback(void (*callback)()) __attribute__((weak));
 
 namespace winnav::features {
 
@@ -148,9 +157,9 @@ void checkStorage(hid_t ds, hid_t type, size_t count, const std::string& name, c
   }
 }
 
-// Reads a float dataset of rank `rank` into out; returns its dims.
+// Checks a float dataset of rank 1 or 2 and returns its dims; with `out`, also reads its values.
 std::vector<hsize_t> readFloats(hid_t parent, const std::string& name, const std::string& file,
-                                uintmax_t fileBytes, std::vector<float>& out) {
+                                uintmax_t fileBytes, std::vector<float>* out) {
   Handle ds(H5Dopen2(parent, name.c_str(), H5P_DEFAULT), H5Dclose);
   WINNAV_CHECK(ds.ok(), file, ": key '", name, "': cannot open dataset");
   Handle type(H5Dget_type(ds.get()), H5Tclose);
@@ -168,12 +177,199 @@ std::vector<hsize_t> readFloats(hid_t parent, const std::string& name, const std
   size_t count = 1;
   for (hsize_t d : dims) count *= d;
   checkStorage(ds.get(), type.get(), count, name, file, fileBytes);
-  out.resize(count);
+  if (out == nullptr) return dims;
+  out->resize(count);
   // HDF5 converts float64 files to float32 on read.
-  WINNAV_CHECK(H5Dread(ds.get(), H5T_NATIVE_FLOAT, H5S_ALL, H5S_ALL, H5P_DEFAULT, out.data()) >= 0,
+  WINNAV_CHECK(H5Dread(ds.get(), H5T_NATIVE_FLOAT, H5S_ALL, H5S_ALL, H5P_DEFAULT, out->data()) >= 0,
                file, ": key '", name, "': read failed (truncated file?)");
   return dims;
 }
+
+std::string shapeText(const std::vector<hsize_t>& dims) {
+  std::string text = "[" + std::to_string(dims[0]);
+  for (size_t i = 1; i < dims.size(); ++i) text += ", " + std::to_string(dims[i]);
+  return text + "]";
+}
+
+// Opens a feature file and checks every dataset; with `values`, also reads them into a store
+// (without, it returns null). The caller holds hdf5Mutex().
+std::unique_ptr<InMemoryStore> readHdf5(const std::string& file, uintmax_t fileBytes, bool values) {
+  WINNAV_CHECK(H5Fis_hdf5(file.c_str()) > 0, file, ": not an HDF5 file (or truncated)");
+  Handle h5(H5Fopen(file.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT), H5Fclose);
+  WINNAV_CHECK(h5.ok(), file, ": cannot open as HDF5 (truncated or damaged?)");
+  const std::vector<std::string> names = datasetNames(h5.get());
+  WINNAV_CHECK(!names.empty(), file, ": no feature datasets at the root");
+  std::unique_ptr<InMemoryStore> store;
+  std::vector<float> buffer;
+  std::vector<float>* into = values ? &buffer : nullptr;
+  hsize_t firstDim = 0;
+  for (const std::string& name : names) {
+    const auto dims = readFloats(h5.get(), name, file, fileBytes, into);
+    WINNAV_CHECK(dims.size() == 2 && dims[0] == static_cast<hsize_t>(kNumViews), file, ": key '",
+                 name, "': shape must be [36, D], got ", shapeText(dims));
+    if (firstDim == 0) firstDim = dims[1];
+    WINNAV_CHECK(dims[1] == firstDim, file, ": key '", name, "': feature size ", dims[1],
+                 " differs from the first key's ", firstDim);
+    if (!values) continue;
+    if (!store) store = std::make_unique<InMemoryStore>(static_cast<int32_t>(firstDim), file);
+    store->put(name, buffer);
+  }
+  const htri_t hasDepth = H5Lexists(h5.get(), "depth", H5P_DEFAULT);
+  if (hasDepth <= 0) return store;
+  Handle group(H5Gopen2(h5.get(), "depth", H5P_DEFAULT), H5Gclose);
+  WINNAV_CHECK(group.ok(), file, ": '/depth' is not a group");
+  std::vector<float> depth;
+  for (const std::string& name : datasetNames(group.get())) {
+    const auto dims = readFloats(group.get(), name, file, fileBytes, values ? &depth : nullptr);
+    WINNAV_CHECK(dims.size() == 1 && dims[0] == static_cast<hsize_t>(kNumViews), file,
+                 ": depth of key '", name, "': shape must be [36]");
+    WINNAV_CHECK(std::find(names.begin(), names.end(), name) != names.end(), file, ": depth of key '", name,
+                 "' has no features");
+    if (!values) continue;
+    std::vector<float> feats(store->features(name),
+                             store->features(name) + static_cast<size_t>(kNumViews) * store->dim());
+    store->put(name, feats, depth);
+  }
+  return store;
+}
+
+bool sendAll(int socket, const void* data, size_t n) {
+  const char* p = static_cast<const char*>(data);
+  while (n > 0) {
+    const ssize_t sent = ::send(socket, p, n, MSG_NOSIGNAL);
+    if (sent < 0 && errno == EINTR) continue;
+    if (sent <= 0) return false;
+    p += sent;
+    n -= static_cast<size_t>(sent);
+  }
+  return true;
+}
+
+bool receiveAll(int socket, void* data, size_t n) {
+  char* p = static_cast<char*>(data);
+  while (n > 0) {
+    const ssize_t got = ::recv(socket, p, n, 0);
+    if (got < 0 && errno == EINTR) continue;
+    if (got <= 0) return false;
+    p += got;
+    n -= static_cast<size_t>(got);
+  }
+  return true;
+}
+
+// libhdf5 trusts a file's metadata: on some damaged files it reads wild addresses and crashes
+// while listing a group (fuzzing found such files), before any check of ours can run. So every
+// file's metadata is first walked in a helper process, forked once and reused (a fork per file
+// costs more than the walk): a crash or hang there becomes a named error here. The helper
+// answers "walked" also when its walk met a named error; the real walk then reports that error.
+class MetadataWalker {
+ public:
+  MetadataWalker() = default;
+  MetadataWalker(const MetadataWalker&) = delete;
+  MetadataWalker& operator=(const MetadataWalker&) = delete;
+  ~MetadataWalker() { stop(); }
+
+  /// Fails with "damaged HDF5 file" when libhdf5 crashed or hung walking `file`'s metadata.
+  void check(const std::string& file, uintmax_t fileBytes) {
+    std::string failure = walk(file, fileBytes);
+    // A helper that crashed may have been hurt by an earlier file: a fresh one decides.
+    if (!failure.empty()) failure = walk(file, fileBytes);
+    WINNAV_CHECK(failure.empty(), file, ": damaged HDF5 file (libhdf5 ", failure, ")");
+  }
+
+ private:
+  static constexpr unsigned kWalkSeconds = 300;
+  // libhdf5 leaks on damaged files; a helper is replaced after this many walks.
+  static constexpr int kWalksPerHelper = 1000;
+
+  // "" when walked, else what the helper died of.
+  std::string walk(const std::string& file, uintmax_t fileBytes) {
+    if (owner_ != ::getpid()) {  // inherited through a fork: the parent's helper, not ours
+      if (socket_ >= 0) ::close(socket_);
+      socket_ = -1;
+      pid_ = -1;
+    }
+    if (pid_ < 0 || walks_ >= kWalksPerHelper) start(file);
+    ++walks_;
+    const uint64_t header[2] = {static_cast<uint64_t>(fileBytes), file.size()};
+    char answer = 0;
+    if (sendAll(socket_, header, sizeof header) && sendAll(socket_, file.data(), file.size()) &&
+        receiveAll(socket_, &answer, 1)) {
+      return {};
+    }
+    const int status = stop();
+    if (WIFSIGNALED(status) && WTERMSIG(status) == SIGALRM) {
+      return "did not finish reading its metadata in " + std::to_string(kWalkSeconds) + " s";
+    }
+    return "crashed reading its metadata: " + (WIFSIGNALED(status) ? std::string(strsignal(WTERMSIG(status)))
+                                                                     : "exit status " + std::to_string(WEXITSTATUS(status)));
+  }
+
+  void start(const std::string& file) {
+    stop();
+    int ends[2];
+    WINNAV_CHECK(::socketpair(AF_UNIX, SOCK_STREAM | SOCK_CLOEXEC, 0, ends) == 0, file,
+                 ": cannot start a process to check the HDF5 metadata: ", std::strerror(errno));
+    const pid_t pid = ::fork();
+    if (pid == 0) {
+      ::close(ends[0]);
+      serve(ends[1]);
+    }
+    const int forkError = errno;
+    ::close(ends[1]);
+    if (pid < 0) ::close(ends[0]);
+    WINNAV_CHECK(pid > 0, file, ": cannot start a process to check the HDF5 metadata: ", std::strerror(forkError));
+    pid_ = pid;
+    owner_ = ::getpid();
+    socket_ = ends[0];
+    walks_ = 0;
+  }
+
+  // Ends the helper (closing its socket makes it exit) and returns its wait status.
+  int stop() {
+    int status = 0;
+    if (socket_ >= 0) ::close(socket_);
+    if (pid_ > 0 && owner_ == ::getpid()) {
+      while (::waitpid(pid_, &status, 0) < 0 && errno == EINTR) {
+      }
+    }
+    socket_ = -1;
+    pid_ = -1;
+    return status;
+  }
+
+  // The helper: walks each file it is sent until its socket closes.
+  [[noreturn]] static void serve(int socket) {
+    // Quiet, with default signal actions (no sanitizer report is wanted here): under a sanitizer
+    // a memory error in libhdf5 ends the helper too, without the fuzzer's death callback (which
+    // would save the input as a crash of the parent's).
+    const int devNull = ::open("/dev/null", O_WRONLY);
+    if (devNull >= 0) {
+      ::dup2(devNull, STDOUT_FILENO);
+      ::dup2(devNull, STDERR_FILENO);
+    }
+    for (int sig : {SIGSEGV, SIGBUS, SIGFPE, SIGILL, SIGABRT, SIGALRM, SIGINT}) std::signal(sig, SIG_DFL);
+    if (__sanitizer_set_death_callback != nullptr) __sanitizer_set_death_callback(nullptr);
+    uint64_t header[2];
+    while (receiveAll(socket, header, sizeof header) && header[1] <= (uint64_t{1} << 16)) {
+      std::string file(header[1], '\0');
+      if (!receiveAll(socket, file.data(), file.size())) break;
+      ::alarm(kWalkSeconds);
+      try {
+        readHdf5(file, header[0], false);
+      } catch (...) {
+      }
+      ::alarm(0);
+      if (!sendAll(socket, "k", 1)) break;
+    }
+    ::_exit(0);
+  }
+
+  pid_t pid_ = -1;
+  pid_t owner_ = -1;
+  int socket_ = -1;
+  int walks_ = 0;
+};
 
 // Object creation properties without modification times, so that identical stores give
 // identical bytes.
@@ -258,39 +454,9 @@ std::unique_ptr<InMemoryStore> loadHdf5(const std::filesystem::path& path) {
   WINNAV_CHECK(std::filesystem::is_regular_file(path, ec), file, ": cannot open file");
   const uintmax_t fileBytes = std::filesystem::file_size(path, ec);
   WINNAV_CHECK(!ec, file, ": cannot read its size: ", ec.message());
-  WINNAV_CHECK(H5Fis_hdf5(file.c_str()) > 0, file, ": not an HDF5 file (or truncated)");
-  Handle h5(H5Fopen(file.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT), H5Fclose);
-  WINNAV_CHECK(h5.ok(), file, ": cannot open as HDF5 (truncated or damaged?)");
-  const std::vector<std::string> names = datasetNames(h5.get());
-  WINNAV_CHECK(!names.empty(), file, ": no feature datasets at the root");
-  std::unique_ptr<InMemoryStore> store;
-  std::vector<float> values;
-  for (const std::string& name : names) {
-    const auto dims = readFloats(h5.get(), name, file, fileBytes, values);
-    WINNAV_CHECK(dims.size() == 2 && dims[0] == static_cast<hsize_t>(kNumViews), file, ": key '",
-                 name, "': shape must be [36, D], got [", dims[0],
-                 dims.size() == 2 ? ", " + std::to_string(dims[1]) : std::string(), "]");
-    if (!store) store = std::make_unique<InMemoryStore>(static_cast<int32_t>(dims[1]), file);
-    WINNAV_CHECK(static_cast<int32_t>(dims[1]) == store->dim(), file, ": key '", name,
-                 "': feature size ", dims[1], " differs from the first key's ", store->dim());
-    store->put(name, values);
-  }
-  const htri_t hasDepth = H5Lexists(h5.get(), "depth", H5P_DEFAULT);
-  if (hasDepth > 0) {
-    Handle group(H5Gopen2(h5.get(), "depth", H5P_DEFAULT), H5Gclose);
-    WINNAV_CHECK(group.ok(), file, ": '/depth' is not a group");
-    std::vector<float> depth;
-    for (const std::string& name : datasetNames(group.get())) {
-      const auto dims = readFloats(group.get(), name, file, fileBytes, depth);
-      WINNAV_CHECK(dims.size() == 1 && dims[0] == static_cast<hsize_t>(kNumViews), file,
-                   ": depth of key '", name, "': shape must be [36]");
-      WINNAV_CHECK(store->contains(name), file, ": depth of key '", name, "' has no features");
-      std::vector<float> feats(store->features(name),
-                               store->features(name) + static_cast<size_t>(kNumViews) * store->dim());
-      store->put(name, feats, depth);
-    }
-  }
-  return store;
+  static MetadataWalker walker;
+  walker.check(file, fileBytes);
+  return readHdf5(file, fileBytes, true);
 }
 
 void writeHdf5(const FeatureStore& store, const std::filesystem::path& path) {

@@ -139,8 +139,10 @@ else
   row "world generate --force into a world" "old scans or features left" FAIL
 fi
 
-# 5. Endless inputs.
+# 5. Endless inputs; a damaged file the library itself crashes on.
 expect_error "eval --preds /dev/zero" "more than 1073741824" "$W" eval --data "$D" --split val_seen --preds /dev/zero
+expect_error "features info, a file libhdf5 segfaults on" "damaged HDF5 file" \
+  "$W" features info "$2/tests/data/bad/features/stab_iterate_segv_1.hdf5"
 
 # 6. The same build twice gives the same bytes.
 "$W" features build --data "$T/world" --kind semantic --seed 4 --out "$T/again.hdf5" >/dev/null 2>&1

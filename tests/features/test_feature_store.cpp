@@ -160,6 +160,12 @@ TEST(FeatureStoreBadFiles, CheckedInBrokenFiles) {
   // fails and libhdf5 finds no datasets.
   EXPECT_THAT(test::errorMessage([&] { loadStore(bad / "huge_allocation.hdf5"); }),
               AllOf(HasSubstr("huge_allocation.hdf5"), HasSubstr("no feature datasets")));
+  // Two more of its finds: libhdf5 segfaults listing the root group (a symbol-table heap read
+  // from address 0). The metadata walk in a child process turns that into a named error.
+  for (const char* name : {"stab_iterate_segv_1.hdf5", "stab_iterate_segv_2.hdf5"}) {
+    EXPECT_THAT(test::errorMessage([&] { loadStore(bad / name); }),
+                AllOf(HasSubstr(name), HasSubstr("damaged HDF5 file"), HasSubstr("libhdf5 crashed")));
+  }
 }
 
 }  // namespace
