@@ -350,6 +350,10 @@ class MetadataWalker {
     }
     for (int sig : {SIGSEGV, SIGBUS, SIGFPE, SIGILL, SIGABRT, SIGALRM, SIGINT}) std::signal(sig, SIG_DFL);
     if (__sanitizer_set_death_callback != nullptr) __sanitizer_set_death_callback(nullptr);
+    // Only its socket stays open: a pipe or port of the parent's must close when the parent
+    // closes it, not when the helper ends.
+    if (socket != 3) socket = ::dup2(socket, 3);
+    ::close_range(4, ~0U, 0);
     uint64_t header[2];
     while (receiveAll(socket, header, sizeof header) && header[1] <= (uint64_t{1} << 16)) {
       std::string file(header[1], '\0');

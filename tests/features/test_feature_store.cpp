@@ -1,6 +1,8 @@
 // Feature stores: in-memory, HDF5 (HAMT/DUET layout, float32 and float64) and TSV (R2R ResNet
 // layout), conversions between them, and named errors for broken files.
 #include <hdf5.h>
+#include <poll.h>
+#include <unistd.h>
 
 #include <cmath>
 #include <fstream>
@@ -166,6 +168,27 @@ TEST(FeatureStoreBadFiles, CheckedInBrokenFiles) {
     EXPECT_THAT(test::errorMessage([&] { loadStore(bad / name); }),
                 AllOf(HasSubstr(name), HasSubstr("damaged HDF5 file"), HasSubstr("libhdf5 crashed")));
   }
+}
+
+TEST(FeatureStoreBadFiles, TheMetadataHelperKeepsNoPipeOfTheCallerOpen) {
+  test::TempDir dir;
+  writeHdf5(sampleStore(), dir.path() / "good.hdf5");
+  int ends[2];
+  ASSERT_EQ(::pipe(ends), 0);
+  // The damaged file ends the helper, so the good file's read forks a fresh one while the
+  // pipe is open.
+  EXPECT_THAT(test::errorMessage([&] {
+                loadStore(test::dataDir() / "bad" / "features" / "stab_iterate_segv_1.hdf5");
+              }),
+              HasSubstr("damaged HDF5 file"));
+  expectSame(*loadStore(dir.path() / "good.hdf5"), sampleStore(), true);
+  ::close(ends[1]);
+  pollfd reader{ends[0], POLLIN, 0};
+  // End of file at once: no process but this one held the write end.
+  ASSERT_EQ(::poll(&reader, 1, 2000), 1);
+  char byte = 0;
+  EXPECT_EQ(::read(ends[0], &byte, 1), 0);
+  ::close(ends[0]);
 }
 
 }  // namespace
