@@ -42,7 +42,9 @@ for t in "${targets[@]}"; do
   # Leaks inside libhdf5 on malformed files are the library's own (no winnav frame), suppressed.
   # An impossible allocation returns null, as glibc's malloc does (libhdf5 then reports an
   # error), instead of ASan's abort; asan.supp says which libhdf5 reports are not winnav's.
-  if ASAN_OPTIONS=detect_leaks=1:allocator_may_return_null=1:suppressions=tests/fuzz/asan.supp UBSAN_OPTIONS=halt_on_error=1 LSAN_OPTIONS=suppressions=tests/fuzz/lsan.supp \
+  # No fuzz input is near 64 MiB, so a larger allocation is a damaged size: refused at once
+  # (ASan would first poison its shadow, seconds per input); a 32 MiB quarantine halves RSS.
+  if ASAN_OPTIONS=detect_leaks=1:allocator_may_return_null=1:max_allocation_size_mb=64:quarantine_size_mb=32:suppressions=tests/fuzz/asan.supp UBSAN_OPTIONS=halt_on_error=1 LSAN_OPTIONS=suppressions=tests/fuzz/lsan.supp \
      "build/sanitize/tests/fuzz/fuzz_$t" -max_total_time="$seconds" -runs="$runs_limit" -timeout=10 -rss_limit_mb=2048 \
        -artifact_prefix="$out/$t-" -print_final_stats=1 "$corpus" ${seeds[$t]} > "$log" 2>&1; then
     result=ok

@@ -271,9 +271,10 @@ class MetadataWalker {
 
   /// Fails with "damaged HDF5 file" when libhdf5 crashed or hung walking `file`'s metadata.
   void check(const std::string& file, uintmax_t fileBytes) {
+    const bool freshHelper = pid_ < 0 || owner_ != ::getpid() || walks_ >= kWalksPerHelper;
     std::string failure = walk(file, fileBytes);
     // A helper that crashed may have been hurt by an earlier file: a fresh one decides.
-    if (!failure.empty()) failure = walk(file, fileBytes);
+    if (!failure.empty() && !freshHelper) failure = walk(file, fileBytes);
     WINNAV_CHECK(failure.empty(), file, ": damaged HDF5 file (libhdf5 ", failure, ")");
   }
 
