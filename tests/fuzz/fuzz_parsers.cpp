@@ -1,6 +1,8 @@
 // One libFuzzer harness per parser, chosen at compile time by WINNAV_FUZZ_TARGET (see
 // tests/fuzz/CMakeLists.txt): connectivity, r2r, reverie, bbox, objpos, roomlabels,
 // submission, tsv, hdf5, tokenizer, json.
+#include <hdf5.h>
+
 #include <algorithm>
 #include <cstdlib>
 #include <cstring>
@@ -67,6 +69,10 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
     const auto& all = fileParsers();
     const auto it = std::find_if(all.begin(), all.end(),
                                  [](const FileParser& p) { return std::strcmp(p.target, WINNAV_FUZZ_TARGET) == 0; });
+    // libhdf5 callocs its metadata cache (over 1 MiB) at every open and frees it at close; with
+    // its free lists unbounded the block is reused, where under ASan each one came fresh from
+    // mmap and was faulted in page by page (a third of the harness's time).
+    if (std::strcmp(WINNAV_FUZZ_TARGET, "hdf5") == 0) H5set_free_list_limits(-1, -1, -1, -1, -1, -1);
     return it == all.end() ? nullptr : &*it;
   }();
   if (parser != nullptr) {
