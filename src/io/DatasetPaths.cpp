@@ -1,5 +1,9 @@
 #include "winnav/io/DatasetPaths.h"
 
+#include <algorithm>
+#include <string>
+#include <vector>
+
 #include "winnav/core/Error.h"
 
 namespace winnav::io {
@@ -19,9 +23,22 @@ std::filesystem::path DatasetPaths::episodes(Task task, const std::string& split
                                          ? root_ / "R2R" / ("R2R_" + split + ".json")
                                          : root_ / "REVERIE" / ("REVERIE_" + split + ".json");
   std::error_code ec;
-  WINNAV_CHECK(std::filesystem::is_regular_file(file, ec), file.string(), ": no such split '",
-               split, "' for task ", taskName(task));
-  return file;
+  if (std::filesystem::is_regular_file(file, ec)) return file;
+  // Name the splits that are there: <PREFIX>_<split>.json beside the one asked for.
+  const std::string prefix = task == Task::kR2R ? "R2R_" : "REVERIE_";
+  std::vector<std::string> splits;
+  for (const auto& entry : std::filesystem::directory_iterator(file.parent_path(), ec)) {
+    const std::string name = entry.path().filename().string();
+    if (name.size() > prefix.size() + 5 && name.compare(0, prefix.size(), prefix) == 0 &&
+        entry.path().extension() == ".json") {
+      splits.push_back(name.substr(prefix.size(), name.size() - prefix.size() - 5));
+    }
+  }
+  std::sort(splits.begin(), splits.end());
+  std::string known;
+  for (const std::string& s : splits) known += (known.empty() ? "" : ", ") + s;
+  fail(file.string(), ": no such split '", split, "' for task ", taskName(task), " (",
+       known.empty() ? "no splits in " + file.parent_path().string() : "valid: " + known, ")");
 }
 
 void DatasetPaths::refuseInputAsOutput(const std::filesystem::path& out, const std::string& flag,

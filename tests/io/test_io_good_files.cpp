@@ -75,7 +75,7 @@ TEST(DatasetPathsFiles, OpenAndLayout) {
   EXPECT_EQ(paths.episodes(Task::kReverie, "val_seen"),
             good() / "REVERIE" / "REVERIE_val_seen.json");
   EXPECT_THAT(errorMessage([&] { paths.episodes(Task::kR2R, "train"); }),
-              AllOf(HasSubstr("R2R_train.json"), HasSubstr("'train'")));
+              AllOf(HasSubstr("R2R_train.json"), HasSubstr("'train'"), HasSubstr("(valid: val_seen)")));
   test::TempDir tmp;
   EXPECT_THAT(errorMessage([&] { DatasetPaths::open(tmp.path()); }), HasSubstr("scans.txt"));
   EXPECT_THAT(errorMessage([&] { DatasetPaths::open(tmp.path() / "absent"); }),
