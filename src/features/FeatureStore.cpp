@@ -157,6 +157,12 @@ void checkStorage(hid_t ds, hid_t type, size_t count, const std::string& name, c
   }
 }
 
+std::string shapeText(const std::vector<hsize_t>& dims) {
+  std::string text = "[" + std::to_string(dims[0]);
+  for (size_t i = 1; i < dims.size(); ++i) text += ", " + std::to_string(dims[i]);
+  return text + "]";
+}
+
 // Checks a float dataset of rank 1 or 2 and returns its dims; with `out`, also reads its values.
 std::vector<hsize_t> readFloats(hid_t parent, const std::string& name, const std::string& file,
                                 uintmax_t fileBytes, std::vector<float>* out) {
@@ -171,9 +177,8 @@ std::vector<hsize_t> readFloats(hid_t parent, const std::string& name, const std
   std::vector<hsize_t> dims(static_cast<size_t>(rank));
   H5Sget_simple_extent_dims(space.get(), dims.data(), nullptr);
   // Check the declared size before allocating for it: a tiny file can declare [36, 1e12].
-  WINNAV_CHECK(dims.back() <= (hsize_t{1} << 20) && dims.front() <= 1024, file, ": key '", name,
-               "': shape [", dims.front(), rank == 2 ? ", " + std::to_string(dims.back()) : std::string(),
-               "] is too large (expected [36, D] with D <= 2^20)");
+  WINNAV_CHECK(dims.back() <= (hsize_t{1} << 20) && dims.front() <= 1024, file, ": key '", name, "': shape ",
+               shapeText(dims), " is too large (expected [36, D] with D <= 2^20)");
   size_t count = 1;
   for (hsize_t d : dims) count *= d;
   checkStorage(ds.get(), type.get(), count, name, file, fileBytes);
@@ -183,12 +188,6 @@ std::vector<hsize_t> readFloats(hid_t parent, const std::string& name, const std
   WINNAV_CHECK(H5Dread(ds.get(), H5T_NATIVE_FLOAT, H5S_ALL, H5S_ALL, H5P_DEFAULT, out->data()) >= 0,
                file, ": key '", name, "': read failed (truncated file?)");
   return dims;
-}
-
-std::string shapeText(const std::vector<hsize_t>& dims) {
-  std::string text = "[" + std::to_string(dims[0]);
-  for (size_t i = 1; i < dims.size(); ++i) text += ", " + std::to_string(dims[i]);
-  return text + "]";
 }
 
 // Opens a feature file and checks every dataset; with `values`, also reads them into a store
@@ -223,7 +222,8 @@ std::unique_ptr<InMemoryStore> readHdf5(const std::string& file, uintmax_t fileB
     const auto dims = readFloats(group.get(), name, file, fileBytes, values ? &depth : nullptr);
     WINNAV_CHECK(dims.size() == 1 && dims[0] == static_cast<hsize_t>(kNumViews), file,
                  ": depth of key '", name, "': shape must be [36]");
-    WINNAV_CHECK(std::find(names.begin(), names.end(), name) != names.end(), file, ": depth of key '", name,
+    // datasetNames lists by name, in increasing order.
+    WINNAV_CHECK(std::binary_search(names.begin(), names.end(), name), file, ": depth of key '", name,
                  "' has no features");
     if (!values) continue;
     std::vector<float> feats(store->features(name),
@@ -271,7 +271,7 @@ class MetadataWalker {
 
   /// Fails with "damaged HDF5 file" when libhdf5 crashed or hung walking `file`'s metadata.
   void check(const std::string& file, uintmax_t fileBytes) {
-    const bool freshHelper = pid_ < 0 || owner_ != ::getpid() || walks_ >= kWalksPerHelper;
+    const bool freshHelper = needsNewHelper();
     std::string failure = walk(file, fileBytes);
     // A helper that crashed may have been hurt by an earlier file: a fresh one decides.
     if (!failure.empty() && !freshHelper) failure = walk(file, fileBytes);
@@ -283,6 +283,8 @@ class MetadataWalker {
   // libhdf5 leaks on damaged files; a helper is replaced after this many walks.
   static constexpr int kWalksPerHelper = 1000;
 
+  bool needsNewHelper() const { return pid_ < 0 || owner_ != ::getpid() || walks_ >= kWalksPerHelper; }
+
   // "" when walked, else what the helper died of.
   std::string walk(const std::string& file, uintmax_t fileBytes) {
     if (owner_ != ::getpid()) {  // inherited through a fork: the parent's helper, not ours
@@ -290,7 +292,7 @@ class MetadataWalker {
       socket_ = -1;
       pid_ = -1;
     }
-    if (pid_ < 0 || walks_ >= kWalksPerHelper) start(file);
+    if (needsNewHelper()) start(file);
     ++walks_;
     const uint64_t header[2] = {static_cast<uint64_t>(fileBytes), file.size()};
     char answer = 0;
