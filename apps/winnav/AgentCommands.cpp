@@ -180,6 +180,9 @@ void registerAgentBench(CLI::App& bench) {
   btCmd->add_option("--data", bt->data, "dataset root")->required();
   btCmd->add_option("--features", bt->features, "feature file, or NAME for ROOT/features/NAME.hdf5")->required();
   addConfigFlags(btCmd, bt->config);
+  // What bench train runs without these flags, not train's defaults.
+  btCmd->get_option("--iterations")->default_str("20");
+  btCmd->get_option("--validate-every")->description("ignored: one validation, at the end, not timed");
   btCmd->add_option("--nproc", bt->nproc, "data-parallel ranks on this machine")->check(CLI::Range(1, 64));
   btCmd->add_flag("--no-shortcuts", bt->noShortcuts,
                   "compute everything the plain way (models/NavAgent.h setShortcuts), to measure what the shortcuts save");

@@ -6,6 +6,7 @@
 
 #include <CLI/CLI.hpp>
 #include <algorithm>
+#include <chrono>
 #include <cstdio>
 #include <fstream>
 #include <iostream>
@@ -36,14 +37,23 @@ void printTable(const std::vector<std::string>& header,
 void logLine(const std::string& line) { std::fprintf(stderr, "%s\n", line.c_str()); }
 
 void countProgress(const char* what, int32_t done, int32_t total) {
+  // The clock of the ETA restarts with each new piece of work (another label, or a count from 1).
+  static std::string label;
+  static std::chrono::steady_clock::time_point begin;
+  if (label != what || done <= 1) {
+    label = what;
+    begin = std::chrono::steady_clock::now();
+  }
+  const double elapsed = std::chrono::duration<double>(std::chrono::steady_clock::now() - begin).count();
   if (!isatty(fileno(stderr))) {  // a log file gets a line per quarter, not a redrawn bar
     if (done == total || (4 * done / total) != (4 * (done - 1) / total)) {
-      std::fprintf(stderr, "%s: %d/%d\n", what, done, total);
+      std::fprintf(stderr, "%s: %d/%d  %s\n", what, done, total, etaText(elapsed, done, total - done).c_str());
     }
     return;
   }
-  std::fprintf(stderr, "\r%s %s %d/%d", what,
-               progressBar(total > 0 ? static_cast<double>(done) / total : 1.0).c_str(), done, total);
+  std::fprintf(stderr, "\r%s %s %d/%d  %s   ", what,
+               progressBar(total > 0 ? static_cast<double>(done) / total : 1.0).c_str(), done, total,
+               etaText(elapsed, done, total - done).c_str());
   if (done == total) std::fprintf(stderr, "\n");
   std::fflush(stderr);
 }

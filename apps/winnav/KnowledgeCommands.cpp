@@ -199,8 +199,7 @@ void knowledgeMap(const KnowledgeMapOptions& o) {
     }
     cells = knowledge::localityMapFromLabels(points, vp.pose[3], vp.pose[7], vp.pose[11], o.headingRad, cfg);
   }
-  viz::drawLocalityMap(cells, cfg, o.scan + " / " + o.viewpoint.substr(0, 8) + "  heading " +
-                                       std::to_string(o.headingRad).substr(0, 5) + " rad",
+  viz::drawLocalityMap(cells, cfg, o.scan + " / " + o.viewpoint.substr(0, 8) + "  " + viz::headingCaption(o.headingRad),
                        o.out, planPng);
   if (!planPng.empty()) std::filesystem::remove(planPng, ec);
   std::cout << "wrote " << o.out << '\n';

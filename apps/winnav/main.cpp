@@ -6,6 +6,23 @@
 #include "Commands.h"
 #include "winnav/core/Error.h"
 
+namespace {
+
+/// Every option's default in --help. An option bound to a variable, not required, whose help
+/// does not already say what leaving it out means (e.g. "default: the number of cores"),
+/// shows the variable's initial value the way CLI11 writes it ("--split TEXT=val_unseen").
+/// Options whose initial value is empty (an unset path) show nothing.
+void showDefaults(CLI::App& app) {
+  for (CLI::Option* o : app.get_options()) {
+    if (o->get_required() || o->get_type_size() == 0 || !o->get_default_str().empty()) continue;
+    if (o->get_description().find("default") != std::string::npos) continue;
+    o->capture_default_str();
+  }
+  for (CLI::App* sub : app.get_subcommands([](CLI::App*) { return true; })) showDefaults(*sub);
+}
+
+}  // namespace
+
 int main(int argc, char** argv) {
   using namespace winnav::cli;
   CLI::App app{"winnav: vision-language navigation with room-locality knowledge"};
@@ -32,6 +49,7 @@ int main(int argc, char** argv) {
   registerAgentBench(*bench);
   registerLocalityBench(*bench);
   registerWorldBench(*bench);
+  showDefaults(app);
 
   try {
     app.parse(argc, argv);

@@ -143,7 +143,7 @@ AgentTrainReport trainAgent(const fs::path& root, const fs::path& runDir, const 
                  it);
   };
   const double episodesPerIteration = static_cast<double>(config.batchSize) * ranks.worldSize;
-  double lossSum = 0, successSum = 0;
+  double lossSum = 0, successSum = 0, agreementSum = 0;
   int32_t window = 0;
   Timer windowTime;
   if (session.profile) phases::take();  // a clean table
@@ -160,7 +160,7 @@ AgentTrainReport trainAgent(const fs::path& root, const fs::path& runDir, const 
       optimizer.zero_grad();
     }
     // This rank's loss terms and the sampled pass's success (averaged over ranks below).
-    enum Term : size_t { kLoss, kIl, kRl, kTarget, kHistory, kSuccess, kNumTerms };
+    enum Term : size_t { kLoss, kIl, kRl, kTarget, kHistory, kSuccess, kAgreement, kNumTerms };
     std::vector<double> terms(kNumTerms, 0.0);
     if (config.ilWeight > 0) {
       detail::Rollout r(c, net, train, batch, detail::RolloutMode::kTeacher,
@@ -173,6 +173,7 @@ AgentTrainReport trainAgent(const fs::path& root, const fs::path& runDir, const 
       terms[kLoss] += res.loss.item<double>();
       terms[kIl] += res.ilLoss;
       terms[kTarget] += res.targetLoss;
+      terms[kAgreement] = res.teacherAgreement;
     }
     if (sampled) {
       detail::Rollout r(c, net, train, batch, detail::RolloutMode::kSample,
@@ -211,6 +212,7 @@ AgentTrainReport trainAgent(const fs::path& root, const fs::path& runDir, const 
     report.lastIteration = it;
     lossSum += terms[kLoss];
     successSum += terms[kSuccess];
+    agreementSum += terms[kAgreement];
     ++window;
     if (lead) {
       io::Json scalars{{"loss", terms[kLoss]},
@@ -223,17 +225,25 @@ AgentTrainReport trainAgent(const fs::path& root, const fs::path& runDir, const 
         scalars["history"] = terms[kHistory];
         scalars["train_sr"] = 100 * terms[kSuccess];
       }
+      if (config.ilWeight > 0) scalars["teacher_agreement"] = 100 * terms[kAgreement];
       run.appendLog(io::Json{{"iteration", it}, {"train", scalars}});
     }
     const int32_t tick = std::max(1, config.validateEvery / 5);
     if (say && (it % tick == 0 || it == config.iterations)) {
-      char buf[200];
-      std::snprintf(buf, sizeof buf, "%s iter %d/%d  loss %.3f  train SR %s  %.2f it/s",
+      // Under teacher forcing every episode follows the reference, so its SR says nothing; the
+      // figure there is how often the agent's own choice was the teacher's.
+      std::string trainText;
+      if (sampled) trainText = "train SR " + std::to_string(static_cast<int>(std::lround(100 * successSum / window))) + "%";
+      if (config.ilWeight > 0) {
+        trainText += std::string(trainText.empty() ? "" : ", ") + "teacher's action chosen " +
+                 std::to_string(static_cast<int>(std::lround(100 * agreementSum / window))) + "%";
+      }
+      const int32_t doneHere = it - start.firstIteration + 1;
+      char buf[240];
+      std::snprintf(buf, sizeof buf, "%s iter %d/%d  loss %.3f  %s  %.2f it/s  %s",
                     progressBar(static_cast<double>(it) / config.iterations).c_str(), it, config.iterations,
-                    lossSum / window,
-                    sampled ? (std::to_string(static_cast<int>(100 * successSum / window)) + "%").c_str()
-                            : "(teacher forcing only)",
-                    window / std::max(1e-9, windowTime.seconds()));
+                    lossSum / window, trainText.c_str(), window / std::max(1e-9, windowTime.seconds()),
+                    etaText(total.seconds(), doneHere, config.iterations - it).c_str());
       say(buf);
     }
     const bool validate = it % config.validateEvery == 0 || it == config.iterations;
@@ -247,13 +257,15 @@ AgentTrainReport trainAgent(const fs::path& root, const fs::path& runDir, const 
         start.bestIteration = it;
         run.saveBest(net);
       }
-      run.appendLog(io::Json{{"iteration", it},
-                             {"loss", lossSum / std::max(1, window)},
-                             {"train_sr", 100 * successSum / std::max(1, window)},
-                             {"val_seen", seen.toJson()},
-                             {"val_unseen", unseen.toJson()},
-                             {"best", better},
-                             {"seconds", total.seconds()}});
+      io::Json line{{"iteration", it},
+                    {"loss", lossSum / std::max(1, window)},
+                    {"val_seen", seen.toJson()},
+                    {"val_unseen", unseen.toJson()},
+                    {"best", better},
+                    {"seconds", total.seconds()}};
+      if (sampled) line["train_sr"] = 100 * successSum / std::max(1, window);
+      if (config.ilWeight > 0) line["teacher_agreement"] = 100 * agreementSum / std::max(1, window);
+      run.appendLog(line);
       checkpoint(it);
       if (say) {
         say("  validation @" + std::to_string(it) + ": " + detail::formatScores(seen) + " | " +
@@ -261,7 +273,7 @@ AgentTrainReport trainAgent(const fs::path& root, const fs::path& runDir, const 
       }
     }
     if (validate) {
-      lossSum = successSum = 0;
+      lossSum = successSum = agreementSum = 0;
       window = 0;
       windowTime.restart();
     }

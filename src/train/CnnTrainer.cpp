@@ -256,6 +256,7 @@ CnnEvalReport trainViewCnn(const fs::path& root, const CnnTrainConfig& config,
   const int64_t batchesPerEpoch = (numUsable + config.batchSize - 1) / config.batchSize;
   const int64_t totalSteps = batchesPerEpoch * config.epochs;
   int64_t step = 0;
+  const Timer stepTime;  // for the ETA: the steps so far, evaluations included
   std::vector<double> curveLoss, curveAccuracy;
   CnnEvalReport report;
   for (int32_t epoch = 1; epoch <= config.epochs; ++epoch) {
@@ -290,7 +291,8 @@ CnnEvalReport trainViewCnn(const fs::path& root, const CnnTrainConfig& config,
       if (progress && tenth != lastTenth) {
         lastTenth = tenth;
         progress("epoch " + std::to_string(epoch) + "/" + std::to_string(config.epochs) + " " +
-                 bar(static_cast<double>(b + 1) / static_cast<double>(batchesPerEpoch)));
+                 bar(static_cast<double>(b + 1) / static_cast<double>(batchesPerEpoch)) + "  " +
+                 etaText(stepTime.seconds(), step + 1, totalSteps - step - 1));
       }
     }
     const double meanLoss = lossSum / static_cast<double>(batchesPerEpoch);

@@ -3,6 +3,7 @@
 #include <torch/torch.h>
 
 #include <algorithm>
+#include <cmath>
 #include <cstdio>
 
 #include "LocalityData.h"
@@ -134,7 +135,9 @@ LocalityEvalReport trainLocalityPredictor(const fs::path& root, const fs::path& 
       if (progress && (bi + 1) % std::max<size_t>(1, list.size() / 10) == 0) {
         progress("epoch " + std::to_string(epoch) + "/" + std::to_string(config.epochs) + " " +
                  progressBar(static_cast<double>(bi + 1) / static_cast<double>(list.size())) + " loss " +
-                 std::to_string(lossSum / lossSteps).substr(0, 6));
+                 std::to_string(lossSum / lossSteps).substr(0, 6) + "  " +
+                 etaText(epochTime.seconds(), static_cast<int64_t>(bi + 1),
+                         static_cast<int64_t>(list.size() - bi - 1)) + " (epoch)");
       }
     }
     const LocalityEvalReport report = evaluatePredictor(net, w, prior, valTrajectories, "val_unseen");
@@ -221,7 +224,7 @@ void showLocalityPrediction(const fs::path& root, const fs::path& runDir, const 
   WINNAV_CHECK(table.contains(key), root.string(), ": no locality map for ", key);
   const int8_t* gt = table.map(key, h);
   const fs::path gtPng = png.string() + ".truth.png";
-  const std::string where = scan + " / " + viewpoint.substr(0, 8) + " heading " + std::to_string(h * 30) + " deg";
+  const std::string where = scan + " / " + viewpoint.substr(0, 8) + "  " + viz::headingCaption(h * M_PI / 6);
   viz::drawLocalityMap(std::vector<int8_t>(gt, gt + cells), mc, "ground truth: " + where, gtPng);
   viz::drawLocalityMap(predicted, mc, "predicted (first step): " + where, png, gtPng);
   std::error_code ec;

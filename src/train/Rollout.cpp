@@ -171,6 +171,7 @@ RolloutResult Rollout::run() {
   SampledDecisions sampled;
   std::vector<std::vector<graph::NodeId>> routes(static_cast<size_t>(b_));
   std::vector<uint8_t> stopped(static_cast<size_t>(b_), 0);
+  int64_t agreed = 0, decisions = 0;  // teacher forcing: the agent's own choice was the teacher's
   for (t_ = 0; !env_->allDone(); ++t_) {
     int64_t cmax = 0;
     for (int32_t b = 0; b < b_; ++b) cmax = std::max<int64_t>(cmax, obs.active[b] ? obs.numCandidates[b] : 0);
@@ -209,6 +210,14 @@ RolloutResult Rollout::run() {
     torch::Tensor chosen;
     if (mode_ == RolloutMode::kTeacher) {
       chosen = teacher.clamp_min(0);
+      const torch::Tensor own = logits.detach().argmax(1).to(torch::kCPU);
+      const auto ownA = own.accessor<int64_t, 1>();
+      const auto teacherA = teacher.accessor<int64_t, 1>();
+      for (int32_t b = 0; b < b_; ++b) {
+        if (teacherA[b] == kIgnore) continue;
+        agreed += ownA[b] == teacherA[b] ? 1 : 0;
+        ++decisions;
+      }
     } else if (mode_ == RolloutMode::kSample) {
       chosen = torch::multinomial(torch::softmax(logits.detach(), 1), 1).squeeze(1).to(torch::kCPU);
     } else {
@@ -304,6 +313,7 @@ RolloutResult Rollout::run() {
     }
   }
   res.success = successes / b_;
+  res.teacherAgreement = decisions > 0 ? static_cast<double>(agreed) / static_cast<double>(decisions) : 0.0;
   if (!train) return res;
   torch::Tensor loss = cfg.targetWeight * target;
   res.targetLoss = target.item<double>();

@@ -27,6 +27,9 @@ struct RolloutResult {
   torch::Tensor loss;  ///< weighted sum of this pass's losses (undefined for greedy)
   double ilLoss = 0, rlLoss = 0, targetLoss = 0, historyLoss = 0;
   double success = 0;  ///< fraction of episodes ending within 3 m of the goal
+  /// Teacher forcing: the fraction of decisions where the agent's own choice (the argmax of
+  /// its penalised logits, what greedy acting takes) is the teacher's action.
+  double teacherAgreement = 0;
   std::vector<std::vector<sim::TrajectoryPoint>> trajectories;
 };
 

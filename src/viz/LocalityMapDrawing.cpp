@@ -1,6 +1,7 @@
 #include "winnav/viz/LocalityMapDrawing.h"
 
 #include <algorithm>
+#include <cstdio>
 #include <opencv2/core.hpp>
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
@@ -14,6 +15,12 @@ namespace winnav::viz {
 
 using knowledge::kCellNone;
 using knowledge::kCellUnknown;
+
+std::string headingCaption(double radians) {
+  char buf[48];
+  std::snprintf(buf, sizeof buf, "heading %.2f rad", radians);
+  return buf;
+}
 
 void drawLocalityMap(const std::vector<int8_t>& cells, const knowledge::LocalityMapConfig& config,
                      const std::string& title, const std::filesystem::path& png,

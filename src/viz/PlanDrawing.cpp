@@ -319,6 +319,21 @@ void drawPlan(const House& house, const PlanOverlay& overlay, const std::filesys
                             std::to_string(house.rooms.size()) + " rooms";
   cv::putText(img, title, cv::Point(10, 26), cv::FONT_HERSHEY_SIMPLEX, 0.6, rgb(255, 255, 255), 1,
               cv::LINE_AA);
+  // Scale bar in the first panel's bottom margin: the longest of 1, 2, 5, 10, 20 m that fits
+  // in 150 px (at least 1 m).
+  {
+    int32_t metres = 1;
+    for (const int32_t m : {2, 5, 10, 20}) {
+      if (m * L.pixelsPerMetre <= 150) metres = m;
+    }
+    const int32_t barPx = metres * L.pixelsPerMetre;
+    const int32_t y = L.titleHeightPx + L.panelHeightPx - 12, x0 = 10;
+    const cv::Scalar ink = rgb(40, 40, 40);
+    cv::line(img, cv::Point(x0, y), cv::Point(x0 + barPx, y), ink, 2);
+    for (const int32_t x : {x0, x0 + barPx}) cv::line(img, cv::Point(x, y - 5), cv::Point(x, y + 5), ink, 2);
+    cv::putText(img, std::to_string(metres) + " m", cv::Point(x0 + barPx + 6, y + 5), cv::FONT_HERSHEY_SIMPLEX,
+                0.42, ink, 1, cv::LINE_AA);
+  }
   // Legend of the room types present.
   const auto types = roomTypes(house);
   const int32_t perRow = std::max(1, L.widthPx / kLegendEntryPx);

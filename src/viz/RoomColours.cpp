@@ -1,9 +1,8 @@
 #include "winnav/viz/RoomColours.h"
 
 #include <map>
-#include <opencv2/core.hpp>
-#include <opencv2/imgproc.hpp>
 
+#include "winnav/core/RoomTypes.h"
 #include "winnav/knowledge/LocalityMap.h"
 
 namespace winnav::viz {
@@ -12,7 +11,7 @@ Rgb planRoomColour(const std::string& code) {
   static const std::map<std::string, Rgb> colours = {
       {"a", {170, 215, 235}}, {"b", {250, 215, 170}}, {"c", {215, 200, 185}},
       {"d", {245, 190, 160}}, {"e", {225, 225, 180}}, {"f", {200, 230, 170}},
-      {"g", {190, 190, 190}}, {"h", {235, 235, 220}}, {"i", {210, 190, 230}},
+      {"g", {185, 185, 205}}, {"h", {235, 235, 220}}, {"i", {210, 190, 230}},
       {"j", {180, 220, 220}}, {"k", {250, 235, 150}}, {"l", {180, 225, 190}},
       {"m", {200, 200, 240}}, {"n", {230, 200, 220}}, {"o", {200, 215, 250}},
       {"p", {215, 235, 200}}, {"r", {240, 180, 200}}, {"s", {205, 195, 175}},
@@ -30,11 +29,8 @@ Rgb planRoomColour(const std::string& code) {
 
 Rgb localityCellColour(int8_t cell) {
   if (cell == knowledge::kCellNone) return {60, 60, 60};
-  if (cell == knowledge::kCellUnknown) return {205, 205, 205};
-  cv::Mat hsv(1, 1, CV_8UC3, cv::Scalar((cell * 37) % 180, 140 + (cell % 3) * 40, 230)), bgr;
-  cv::cvtColor(hsv, bgr, cv::COLOR_HSV2BGR);
-  const auto v = bgr.at<cv::Vec3b>(0, 0);
-  return {v[2], v[1], v[0]};
+  if (cell >= 0 && cell < kNumRoomTypes) return planRoomColour(roomTypeCodes()[static_cast<size_t>(cell)]);
+  return {140, 140, 140};  // kCellUnknown and anything else: no room type known
 }
 
 }  // namespace winnav::viz

@@ -38,6 +38,8 @@ for cmd in "" "sim" "sim inspect" "agent" "agent run" "eval" "baselines" "bench"
   # shellcheck disable=SC2086
   check "--help for '$cmd'" "$W" $cmd --help >/dev/null
 done
+# --help shows what an option left out means: the bound value, or bench train's own count.
+check "--help shows defaults" bash -c "'$W' agent run --help | grep -q -- '--split TEXT=val_unseen' && '$W' world generate --help | grep -q -- '--seed UINT:NONNEGATIVE=0' && '$W' bench train --help | grep -q -- '--iterations INT:>= 1=20 '"
 
 check "agent run shortest r2r" "$W" agent run --agent shortest --data "$D" --task r2r --split val_seen --out "$T/r2r.json" 2>/dev/null
 check "eval --json r2r" bash -c "'$W' eval --data '$D' --task r2r --split val_seen --preds '$T/r2r.json' --json > '$T/r2r_eval.json'"

@@ -15,6 +15,7 @@
 #include "winnav/core/Error.h"
 #include "winnav/core/Parallel.h"
 #include "winnav/core/Paths.h"
+#include "winnav/core/ProgressBar.h"
 #include "winnav/core/Rng.h"
 
 namespace winnav {
@@ -40,6 +41,16 @@ TEST(Angles, WrapTwoPiStaysInRange) {
     EXPECT_NEAR(std::remainder(w - x, kTwoPi), 0.0, 1e-9);
   }
   EXPECT_DOUBLE_EQ(degToRad(180), kPi);
+}
+
+// The time left at the average rate so far: 10 of 40 units in 30 s leaves 90 s.
+TEST(ProgressBar, EtaFromTheAverageRateSoFar) {
+  EXPECT_EQ(winnav::etaText(30, 10, 30), "ETA 1m30s");
+  EXPECT_EQ(winnav::etaText(2, 4, 6), "ETA 3s");
+  EXPECT_EQ(winnav::etaText(3600, 1, 2), "ETA 2h00m");
+  EXPECT_EQ(winnav::etaText(3, 0, 10), "ETA ?");
+  EXPECT_EQ(winnav::etaText(3, 5, 0), "done");
+  EXPECT_EQ(winnav::progressBar(0.5), "[##########----------]");
 }
 
 TEST(Error, CheckThrowsWithStreamedMessage) {

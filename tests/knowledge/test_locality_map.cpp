@@ -221,3 +221,36 @@ TEST(LocalityMap, InstructedRoomIsTheLastRoomNamed) {
 
 }  // namespace
 }  // namespace winnav::knowledge
+
+#include <cctype>
+#include <set>
+
+#include "winnav/core/RoomTypes.h"
+#include "winnav/viz/LocalityMapDrawing.h"
+#include "winnav/viz/RoomColours.h"
+
+namespace {
+
+// A room type has one colour in every picture: the plan's fill is the locality map's cell, so a
+// map drawn beside its plan reads at a glance; "none" and "unknown" look like no room type.
+TEST(RoomColours, OneColourPerRoomTypeInEveryPicture) {
+  std::set<winnav::viz::Rgb> lowerCase;
+  for (int32_t t = 0; t < winnav::kNumRoomTypes; ++t) {
+    const std::string& code = winnav::roomTypeCodes()[static_cast<size_t>(t)];
+    EXPECT_EQ(winnav::viz::localityCellColour(static_cast<int8_t>(t)), winnav::viz::planRoomColour(code)) << code;
+    if (std::islower(static_cast<unsigned char>(code[0]))) lowerCase.insert(winnav::viz::planRoomColour(code));
+  }
+  EXPECT_EQ(lowerCase.size(), 25u) << "two of the common room types share a colour";
+  const winnav::viz::Rgb none = winnav::viz::localityCellColour(winnav::knowledge::kCellNone);
+  const winnav::viz::Rgb unknown = winnav::viz::localityCellColour(winnav::knowledge::kCellUnknown);
+  EXPECT_NE(none, unknown);
+  EXPECT_EQ(lowerCase.count(none), 0u);
+  EXPECT_EQ(lowerCase.count(unknown), 0u);
+}
+
+TEST(RoomColours, PicturesGiveHeadingsInRadians) {
+  EXPECT_EQ(winnav::viz::headingCaption(M_PI / 6), "heading 0.52 rad");
+  EXPECT_EQ(winnav::viz::headingCaption(0), "heading 0.00 rad");
+}
+
+}  // namespace

@@ -132,6 +132,24 @@ TEST_F(AgentTrainerFiles, TinyImitationRunBeatsTheRandomAgent) {
   EXPECT_GT(its.back().at("train").at("episodes_per_s").get<double>(), 0);
   EXPECT_LT(its.back().at("train").at("il").get<double>(), its.front().at("train").at("il").get<double>());
   EXPECT_DOUBLE_EQ(its[9].at("train").at("lr").get<double>(), 1e-3 * 10 / 30);  // warm-up
+  // Teacher forcing reports how often the agent's own choice was the teacher's; it learns to
+  // agree. A teacher-forced episode's SR says nothing, so there is no train_sr.
+  auto meanAgreement = [&](size_t from, size_t to) {
+    double sum = 0;
+    for (size_t i = from; i < to; ++i) {
+      const double a = its[i].at("train").at("teacher_agreement").get<double>();
+      EXPECT_GE(a, 0.0);
+      EXPECT_LE(a, 100.0);
+      sum += a;
+    }
+    return sum / static_cast<double>(to - from);
+  };
+  const double early = meanAgreement(0, 30), late = meanAgreement(270, 300);
+  std::printf("teacher's action chosen: %.1f%% in the first 30 iterations, %.1f%% in the last 30\n", early, late);
+  EXPECT_GT(late, early + 10.0);
+  EXPECT_FALSE(its.back().at("train").contains("train_sr"));
+  EXPECT_TRUE(logLines(run).back().contains("teacher_agreement"));
+  EXPECT_FALSE(logLines(run).back().contains("train_sr"));
   const io::Json cfg = io::readJsonFile(run / "config.json");
   EXPECT_NE(cfg.at("selection").get<std::string>().find("val_unseen SPL"), std::string::npos);
   // The random walk on the same split, same metrics: the instructions it learnt from.

@@ -349,6 +349,15 @@ TEST(RendererFiles, DrawPlanSizeMatchesHouseExtents) {
     ASSERT_FALSE(img.empty());
     EXPECT_EQ(img.cols, layout.widthPx);
     EXPECT_EQ(img.rows, layout.heightPx);
+    // The scale bar in the bottom margin: 2 m at 40 px/m (80 px; 5 m would be 200 > 150),
+    // 5 m at 25 px/m (125 px). Dark pixels along its row from x = 10 to its end, none beyond.
+    const int32_t barPx = (ppm == 40 ? 2 : 5) * ppm, y = layout.titleHeightPx + layout.panelHeightPx - 12;
+    auto dark = [&](int32_t x) {
+      const cv::Vec3b v = img.at<cv::Vec3b>(y, x);
+      return v[0] < 100 && v[1] < 100 && v[2] < 100;
+    };
+    for (int32_t x = 10; x <= 10 + barPx; ++x) EXPECT_TRUE(dark(x)) << "ppm " << ppm << ", x " << x;
+    EXPECT_FALSE(dark(10 + barPx + 3)) << "ppm " << ppm;
   }
   // Two floors side by side.
   const House two = twoFloors();

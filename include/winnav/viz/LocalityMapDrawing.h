@@ -9,6 +9,9 @@
 
 namespace winnav::viz {
 
+/// The heading in a picture's title, in the unit every command takes it in: "heading 0.52 rad".
+std::string headingCaption(double radians);
+
 /// Draws a locality map as coloured cells (localityCellColour, RoomColours.h; agent at the
 /// centre, an arrow for "ahead"), with a legend of the room types present, into an RGB PNG;
 /// when `planPng` is given it is placed to the left. Throws Error naming the file on failure.

@@ -1,7 +1,6 @@
 #pragma once
-/// The colours viz gives room types, in one place. The plan and the locality map do not share
-/// a table: each keeps the colours it has always drawn (pictures stay byte-identical), so the
-/// two tables sit here side by side.
+/// The colours viz gives room types, in one place: a room type has the same colour in every
+/// picture (the floor plan, the locality map, the map beside its plan).
 #include <array>
 #include <cstdint>
 #include <string>
@@ -17,7 +16,7 @@ using Rgb = std::array<uint8_t, 3>;
 Rgb planRoomColour(const std::string& code);
 
 /// Colour of a locality-map cell (LocalityMapDrawing.h): dark grey for kCellNone (wall or
-/// outside), light grey for kCellUnknown, else a hue stepped by the room-type index.
+/// outside), mid grey for kCellUnknown, else the plan's colour of the cell's room type.
 Rgb localityCellColour(int8_t cell);
 
 }  // namespace winnav::viz
