@@ -19,6 +19,7 @@
 
 #include "winnav/core/Error.h"
 #include "winnav/core/Paths.h"
+#include "winnav/features/FeatureStore.h"
 #include "winnav/io/Connectivity.h"
 
 namespace winnav::test {
@@ -88,6 +89,17 @@ inline void writeText(const fs::path& file, const std::string& text) {
   std::ofstream out(file, std::ios::binary | std::ios::trunc);
   out << text;
   ASSERT_TRUE(out.good()) << file;
+}
+
+/// Writes the HDF5 feature file `from` again as `to` without its depth summaries (a [36, D]
+/// file as another codebase writes it).
+inline void writeWithoutDepth(const fs::path& from, const fs::path& to) {
+  const auto store = features::loadHdf5(from);
+  features::InMemoryStore flat(store->dim());
+  for (const std::string& k : store->keys()) {
+    flat.put(k, std::vector<float>(store->features(k), store->features(k) + kNumViews * store->dim()));
+  }
+  features::writeHdf5(flat, to);
 }
 
 inline std::string readText(const fs::path& file) {

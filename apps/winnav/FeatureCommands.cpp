@@ -99,7 +99,7 @@ void featuresConvert(const FeaturesConvertOptions& o) {
   const auto store = features::loadStore(o.in);
   features::writeStore(*store, o.out);
   if (std::filesystem::path(o.out).extension() == ".tsv") {
-    if (const size_t dropped = features::tsvDropsDepth(*store)) {
+    if (const size_t dropped = features::keysWithDepth(*store)) {
       std::cerr << "note: the TSV layout has no depth summaries; those of " << dropped << " keys were not written\n";
     }
   }

@@ -190,6 +190,32 @@ std::vector<hsize_t> readFloats(hid_t parent, const std::string& name, const std
   return dims;
 }
 
+// The depth summary of a key: the attribute kDepthAttribute of its dataset, float [36]. Read
+// in the metadata walk too (the values sit in the dataset's header). Empty when it has none.
+std::vector<float> readDepthAttribute(hid_t parent, const std::string& name, const std::string& file) {
+  Handle ds(H5Dopen2(parent, name.c_str(), H5P_DEFAULT), H5Dclose);
+  WINNAV_CHECK(ds.ok(), file, ": key '", name, "': cannot open dataset");
+  const htri_t exists = H5Aexists(ds.get(), kDepthAttribute);
+  WINNAV_CHECK(exists >= 0, file, ": key '", name, "': cannot list its attributes");
+  if (exists == 0) return {};
+  const std::string where = file + ": key '" + name + "': attribute '" + kDepthAttribute + "'";
+  Handle attr(H5Aopen(ds.get(), kDepthAttribute, H5P_DEFAULT), H5Aclose);
+  WINNAV_CHECK(attr.ok(), where, ": cannot open it");
+  Handle type(H5Aget_type(attr.get()), H5Tclose);
+  WINNAV_CHECK(type.ok() && H5Tget_class(type.get()) == H5T_FLOAT, where, ": not floating point");
+  const size_t valueBytes = H5Tget_size(type.get());
+  WINNAV_CHECK(valueBytes == 4 || valueBytes == 8, where, ": floats of ", valueBytes, " bytes (expected float32 or float64)");
+  Handle space(H5Aget_space(attr.get()), H5Sclose);
+  WINNAV_CHECK(space.ok(), where, ": cannot read its shape");
+  const int rank = H5Sget_simple_extent_ndims(space.get());
+  hsize_t dims[2] = {0, 0};
+  if (rank == 1) H5Sget_simple_extent_dims(space.get(), dims, nullptr);
+  WINNAV_CHECK(rank == 1 && dims[0] == static_cast<hsize_t>(kNumViews), where, ": shape must be [36]");
+  std::vector<float> depth(static_cast<size_t>(kNumViews));
+  WINNAV_CHECK(H5Aread(attr.get(), H5T_NATIVE_FLOAT, depth.data()) >= 0, where, ": read failed");
+  return depth;
+}
+
 // Opens a feature file and checks every dataset; with `values`, also reads them into a store
 // (without, it returns null). The caller holds hdf5Mutex().
 std::unique_ptr<InMemoryStore> readHdf5(const std::string& file, uintmax_t fileBytes, bool values) {
@@ -209,10 +235,12 @@ std::unique_ptr<InMemoryStore> readHdf5(const std::string& file, uintmax_t fileB
     if (firstDim == 0) firstDim = dims[1];
     WINNAV_CHECK(dims[1] == firstDim, file, ": key '", name, "': feature size ", dims[1],
                  " differs from the first key's ", firstDim);
+    const std::vector<float> depth = readDepthAttribute(h5.get(), name, file);
     if (!values) continue;
     if (!store) store = std::make_unique<InMemoryStore>(static_cast<int32_t>(firstDim), file);
-    store->put(name, buffer);
+    store->put(name, buffer, depth);
   }
+  // Files written before the depth summaries became attributes keep them in a group "/depth".
   const htri_t hasDepth = H5Lexists(h5.get(), "depth", H5P_DEFAULT);
   if (hasDepth <= 0) return store;
   Handle group(H5Gopen2(h5.get(), "depth", H5P_DEFAULT), H5Gclose);
@@ -390,8 +418,9 @@ hid_t untimedCreation(hid_t propertyClass) {
   return p;
 }
 
+// A float32 dataset; with `depth`, its [36] float32 attribute kDepthAttribute.
 void writeFloats(hid_t parent, const std::string& name, const float* data,
-                 const std::vector<hsize_t>& dims, const std::string& file) {
+                 const std::vector<hsize_t>& dims, const std::string& file, const float* depth = nullptr) {
   Handle space(H5Screate_simple(static_cast<int>(dims.size()), dims.data(), nullptr), H5Sclose);
   const Handle dcpl(untimedCreation(H5P_DATASET_CREATE), H5Pclose);
   Handle ds(H5Dcreate2(parent, name.c_str(), H5T_IEEE_F32LE, space.get(), H5P_DEFAULT, dcpl.get(),
@@ -400,6 +429,13 @@ void writeFloats(hid_t parent, const std::string& name, const float* data,
   WINNAV_CHECK(ds.ok(), file, ": key '", name, "': cannot create dataset");
   WINNAV_CHECK(H5Dwrite(ds.get(), H5T_NATIVE_FLOAT, H5S_ALL, H5S_ALL, H5P_DEFAULT, data) >= 0, file,
                ": key '", name, "': write failed");
+  if (depth == nullptr) return;
+  const hsize_t views = kNumViews;
+  Handle attrSpace(H5Screate_simple(1, &views, nullptr), H5Sclose);
+  Handle attr(H5Acreate2(ds.get(), kDepthAttribute, H5T_IEEE_F32LE, attrSpace.get(), H5P_DEFAULT, H5P_DEFAULT),
+              H5Aclose);
+  WINNAV_CHECK(attr.ok() && H5Awrite(attr.get(), H5T_NATIVE_FLOAT, depth) >= 0, file, ": key '", name,
+               "': cannot write its depth summary");
 }
 
 const char kBase64[] = "ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789+/";
@@ -482,20 +518,11 @@ void writeHdf5(const FeatureStore& store, const std::filesystem::path& path) {
     const std::string inMemory = file + ".winnav-in-memory";
     Handle h5(H5Fcreate(inMemory.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, fapl.get()), H5Fclose);
     WINNAV_CHECK(h5.ok(), file, ": cannot create HDF5 file");
-    const auto keys = store.keys();
-    for (const std::string& key : keys) {
+    // Only [36, D] datasets at the root, so `{k: f[k][...] for k in f}` reads every key; a
+    // key's depth summary is an attribute of its dataset.
+    for (const std::string& key : store.keys()) {
       writeFloats(h5.get(), key, store.features(key),
-                  {static_cast<hsize_t>(kNumViews), static_cast<hsize_t>(store.dim())}, file);
-    }
-    bool anyDepth = false;
-    for (const std::string& key : keys) anyDepth = anyDepth || store.depthM(key) != nullptr;
-    if (anyDepth) {
-      const Handle gcpl(untimedCreation(H5P_GROUP_CREATE), H5Pclose);
-      Handle group(H5Gcreate2(h5.get(), "depth", H5P_DEFAULT, gcpl.get(), H5P_DEFAULT), H5Gclose);
-      for (const std::string& key : keys) {
-        if (const float* d = store.depthM(key)) writeFloats(group.get(), key, d, {kNumViews}, file);
-      }
-      WINNAV_CHECK(group.closeNow(), file, ": closing the depth group failed");
+                  {static_cast<hsize_t>(kNumViews), static_cast<hsize_t>(store.dim())}, file, store.depthM(key));
     }
     WINNAV_CHECK(H5Fflush(h5.get(), H5F_SCOPE_GLOBAL) >= 0, file, ": cannot finish the HDF5 file in memory");
     const ssize_t bytes = H5Fget_file_image(h5.get(), nullptr, 0);
@@ -567,10 +594,17 @@ void writeTsv(const FeatureStore& store, const std::filesystem::path& path) {
   });
 }
 
-size_t tsvDropsDepth(const FeatureStore& store) {
+size_t keysWithDepth(const FeatureStore& store) {
   size_t n = 0;
   for (const auto& key : store.keys()) n += store.depthM(key) != nullptr;
   return n;
+}
+
+void requireDepth(size_t keysWithDepth, const std::string& file) {
+  WINNAV_CHECK(keysWithDepth > 0, file, ": has no depth summaries (the '", kDepthAttribute,
+               "' attribute of its datasets); the Locality Predictor needs them: its egocentric mapper places each "
+               "view's feature in the cells its 30 degree sector covers up to the view's depth (winnav features build "
+               "writes them; agents without a predicted map take any [36, D] file)");
 }
 
 void checkStoreExtension(const std::filesystem::path& file) {

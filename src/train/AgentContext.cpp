@@ -137,6 +137,7 @@ AgentContext loadAgentContext(const fs::path& root, const AgentTrainConfig& conf
     WINNAV_CHECK(c.predictor->featureDim == c.store->dim(), (config.locality / "config.json").string(),
                  ": the predictor was trained on features of D=", c.predictor->featureDim, ", ",
                  config.features.string(), " has D=", c.store->dim());
+    if (config.map == MapSource::kPredicted) features::requireDepth(features::keysWithDepth(*c.store), config.features.string());
     c.predictor->net->to(c.device);
     c.mapConfig.grid = c.predictor->grid;
     c.mapConfig.cellM = c.predictor->cellM;

@@ -19,6 +19,7 @@ LocalityWorld loadLocalityWorld(const fs::path& root, const fs::path& featuresFi
   WINNAV_CHECK(fs::exists(featuresFile), featuresFile.string(),
                ": no such features file (build one with: winnav features build --data ", root.string(), ")");
   w.store = features::loadStore(featuresFile);
+  features::requireDepth(features::keysWithDepth(*w.store), featuresFile.string());  // before any work
   knowledge::LocalityMapConfig mc;
   mc.grid = grid;
   mc.cellM = cellM;
@@ -60,8 +61,7 @@ LocalityWorld loadLocalityWorld(const fs::path& root, const fs::path& featuresFi
     }
   }
   WINNAV_CHECK(!d.keys.empty(), featuresFile.string(), ": holds none of the viewpoints of ", root.string());
-  WINNAV_CHECK(withDepth > 0, featuresFile.string(),
-               ": has no depth summaries (group /depth); the egocentric mapper needs them");
+  features::requireDepth(static_cast<size_t>(withDepth), featuresFile.string());
   if (missing > 0 && progress) {
     progress("note: " + std::to_string(missing) + " viewpoints lack features or a map (first: " + firstMissing +
              "); trajectories through them are cut there");

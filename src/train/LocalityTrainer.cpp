@@ -197,6 +197,7 @@ void showLocalityPrediction(const fs::path& root, const fs::path& runDir, const 
   WINNAV_CHECK(store->contains(key), featuresFile.string(), ": no features for scan '", scan, "' viewpoint '",
                viewpoint, "'");
   WINNAV_CHECK(store->dim() == run.dim, featuresFile.string(), ": D=", store->dim(), " but the run used D=", run.dim);
+  features::requireDepth(store->depthM(key) != nullptr ? 1 : 0, featuresFile.string());
   models::LocalityPredictor net = loadBestPredictor(runDir, run);
   torch::NoGradGuard noGrad;
   const int32_t h = headingStep(headingRad);

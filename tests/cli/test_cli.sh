@@ -101,6 +101,26 @@ check "features info" bash -c "'$W' features info '$T/world/features/sem.hdf5' |
 check "features convert to tsv and back" bash -c "'$W' features convert '$T/world/features/sem.hdf5' '$T/sem.tsv' >/dev/null && '$W' features convert '$T/sem.tsv' '$T/sem2.h5' >/dev/null && '$W' features info '$T/sem2.h5' | grep -q 'viewpoints'"
 check "bench features lookup" bash -c "'$W' bench features --features '$T/world/features/sem.hdf5' | grep -q 'lookup latency'"
 printf 'not hdf5' > "$T/bad.hdf5"
+# Python's h5py reads a winnav feature file the common way, and winnav reads a depth-less
+# [36, D] file written by h5py (as another codebase's CLIP/ViT features would be); only the
+# Locality Predictor refuses it, saying why.
+if /usr/bin/python3 -c "import h5py" 2>/dev/null; then
+  check "h5py iterates a feature file" /usr/bin/python3 -c "
+import h5py, sys
+f = h5py.File('$T/world/features/sem.hdf5', 'r')
+feats = {k: f[k][...] for k in f}
+ok = feats and all(v.shape == (36, 74) for v in feats.values()) and all(f[k].attrs['depth_m'].shape == (36,) for k in f)
+sys.exit(0 if ok else 1)"
+  check "h5py writes a depth-less file" /usr/bin/python3 -c "
+import h5py, numpy
+src = h5py.File('$T/world/features/sem.hdf5', 'r')
+with h5py.File('$T/vit.h5', 'w') as out:
+    for k in src: out[k] = numpy.random.default_rng(0).standard_normal((36, 16)).astype(numpy.float32)"
+  check "features info on the h5py file" bash -c "'$W' features info '$T/vit.h5' | grep -q 'shape     \[36, 16\]'"
+  check "the predictor refuses it for want of depth" one_error_line "egocentric mapper" "$W" locality train --data "$T/world" --features "$T/vit.h5" --epochs 1 --out "$T/vitloc"
+else
+  echo "SKIP h5py checks: Debian's python3-h5py is not installed (scripts/setup.sh installs it)"
+fi
 check "features info on a broken file" one_error_line "not an HDF5 file" "$W" features info "$T/bad.hdf5"
 check "features build cnn without a model" one_error_line "train-cnn" "$W" features build --data "$T/world" --kind cnn --out "$T/x.hdf5"
 check "features build noise out of range" one_error_line "noise" "$W" features build --data "$T/world" --noise 2 --out "$T/x.hdf5"

@@ -93,6 +93,87 @@ TEST(FeatureStoreFiles, Hdf5RoundTripKeepsValuesAndDepth) {
   EXPECT_EQ(test::readText(dir.path() / "f.hdf5"), test::readText(dir.path() / "g.hdf5"));
 }
 
+// Adds a float attribute of the given shape to an existing dataset of `file`.
+void writeAttribute(const fs::path& file, const std::string& dataset, const char* name, hid_t type,
+                    const std::vector<hsize_t>& dims, const void* data) {
+  H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr);
+  const hid_t f = H5Fopen(file.c_str(), H5F_ACC_RDWR, H5P_DEFAULT);
+  const hid_t ds = H5Dopen2(f, dataset.c_str(), H5P_DEFAULT);
+  const hid_t space = H5Screate_simple(static_cast<int>(dims.size()), dims.data(), nullptr);
+  const hid_t a = H5Acreate2(ds, name, type, space, H5P_DEFAULT, H5P_DEFAULT);
+  H5Awrite(a, type == H5T_IEEE_F64LE ? H5T_NATIVE_DOUBLE : H5T_NATIVE_FLOAT, data);
+  H5Aclose(a);
+  H5Sclose(space);
+  H5Dclose(ds);
+  H5Fclose(f);
+}
+
+// What `{k: f[k][...] for k in f}` needs: the root holds the [36, D] datasets and nothing
+// else; a depth summary is an attribute of its key's dataset.
+TEST(FeatureStoreFiles, Hdf5RootHoldsOnlyTheFeatureDatasets) {
+  test::TempDir dir;
+  const fs::path file = dir.path() / "f.hdf5";
+  writeHdf5(sampleStore(), file);
+  H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr);
+  const hid_t f = H5Fopen(file.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT);
+  ASSERT_GE(f, 0);
+  H5G_info_t info;
+  ASSERT_GE(H5Gget_info(f, &info), 0);
+  EXPECT_EQ(info.nlinks, 3u);
+  for (const char* key : {"scanA_vp1", "scanA_vp2", "scanB_vp9"}) {
+    H5O_info_t o;
+    ASSERT_GE(H5Oget_info_by_name(f, key, &o, H5P_DEFAULT), 0) << key;
+    EXPECT_EQ(o.type, H5O_TYPE_DATASET) << key;
+    const hid_t ds = H5Dopen2(f, key, H5P_DEFAULT);
+    EXPECT_EQ(H5Aexists(ds, kDepthAttribute) > 0, std::string(key) == "scanA_vp1") << key;
+    H5Dclose(ds);
+  }
+  EXPECT_EQ(H5Lexists(f, "depth", H5P_DEFAULT), 0);
+  H5Fclose(f);
+}
+
+// Files of earlier winnav versions keep the depth summaries in a group /depth; a float64
+// attribute (h5py's default) is read too.
+TEST(FeatureStoreFiles, Hdf5DepthFromTheOldGroupAndFromFloat64Attributes) {
+  test::TempDir dir;
+  const fs::path old = dir.path() / "old.hdf5";
+  const std::vector<float> feats = pattern(5, 1), depth(36, 1.75f);
+  writeDataset(old, "scanA_vp1", H5T_IEEE_F32LE, {36, 5}, feats.data());
+  writeDataset(old, "scanA_vp2", H5T_IEEE_F32LE, {36, 5}, feats.data(), false);
+  {
+    const hid_t f = H5Fopen(old.c_str(), H5F_ACC_RDWR, H5P_DEFAULT);
+    H5Gclose(H5Gcreate2(f, "depth", H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT));
+    H5Fclose(f);
+  }
+  writeDataset(old, "depth/scanA_vp1", H5T_IEEE_F32LE, {36}, depth.data(), false);
+  const auto a = loadHdf5(old);
+  EXPECT_EQ(a->keys(), (std::vector<std::string>{"scanA_vp1", "scanA_vp2"}));
+  ASSERT_NE(a->depthM("scanA_vp1"), nullptr);
+  EXPECT_FLOAT_EQ(a->depthM("scanA_vp1")[35], 1.75f);
+  EXPECT_EQ(a->depthM("scanA_vp2"), nullptr);
+  const fs::path h5py = dir.path() / "h5py.hdf5";
+  const std::vector<double> depth64(36, 3.25);
+  writeDataset(h5py, "scanA_vp1", H5T_IEEE_F32LE, {36, 5}, feats.data());
+  writeAttribute(h5py, "scanA_vp1", kDepthAttribute, H5T_IEEE_F64LE, {36}, depth64.data());
+  const auto b = loadHdf5(h5py);
+  ASSERT_NE(b->depthM("scanA_vp1"), nullptr);
+  EXPECT_FLOAT_EQ(b->depthM("scanA_vp1")[0], 3.25f);
+}
+
+TEST(FeatureStoreBadFiles, BadDepthAttributesNameTheKeyAndTheAttribute) {
+  test::TempDir dir;
+  const std::vector<float> feats = pattern(5, 1), depth(36, -1.0f);
+  const fs::path shape = dir.path() / "shape.hdf5", negative = dir.path() / "negative.hdf5";
+  writeDataset(shape, "scanA_vp1", H5T_IEEE_F32LE, {36, 5}, feats.data());
+  writeAttribute(shape, "scanA_vp1", kDepthAttribute, H5T_IEEE_F32LE, {35}, depth.data());
+  EXPECT_THAT(test::errorMessage([&] { loadHdf5(shape); }),
+              AllOf(HasSubstr("shape.hdf5"), HasSubstr("'scanA_vp1'"), HasSubstr("'depth_m'"), HasSubstr("[36]")));
+  writeDataset(negative, "scanA_vp1", H5T_IEEE_F32LE, {36, 5}, feats.data());
+  writeAttribute(negative, "scanA_vp1", kDepthAttribute, H5T_IEEE_F32LE, {36}, depth.data());
+  EXPECT_THAT(test::errorMessage([&] { loadHdf5(negative); }),
+              AllOf(HasSubstr("negative.hdf5"), HasSubstr("'scanA_vp1'"), HasSubstr("depth [0] is -1")));
+}
+
 TEST(FeatureStoreFiles, TsvRoundTripAndConversions) {
   test::TempDir dir;
   const InMemoryStore s = sampleStore();
@@ -213,8 +294,8 @@ TEST(FeatureStoreBadFiles, TsvDuplicatesAndWindowsLineEnds) {
   // What a TSV cannot hold is counted, so callers can say so.
   InMemoryStore withDepth(2);
   withDepth.put("scan_vp", std::vector<float>(72, 0.25f), std::vector<float>(36, 1.f));
-  EXPECT_EQ(tsvDropsDepth(withDepth), 1u);
-  EXPECT_EQ(tsvDropsDepth(s), 0u);
+  EXPECT_EQ(keysWithDepth(withDepth), 1u);
+  EXPECT_EQ(keysWithDepth(s), 0u);
   EXPECT_THROW(checkStoreExtension("x.npy"), Error);
 }
 

@@ -375,6 +375,23 @@ TEST_F(AgentTrainerFiles, BadInputNamesTheField) {
   c.features = dir_->path() / "missing.hdf5";
   EXPECT_NE(message(c).find("missing.hdf5"), std::string::npos);
   EXPECT_NE(test::errorMessage([] { parseMapSource("oracle"); }).find("oracle"), std::string::npos);
+  // A [36, D] file without depth summaries: fine for TD-STP and for the GT map, refused for
+  // the predicted map (the predictor's mapper projects by depth) with the reason.
+  {
+    const fs::path flat = dir_->path() / "flat.hdf5";
+    test::writeWithoutDepth(features(), flat);
+    c = tiny("win-vlnbert");
+    c.features = flat;
+    c.iterations = 1;
+    EXPECT_THAT(message(c), ::testing::AllOf(::testing::HasSubstr("flat.hdf5"), ::testing::HasSubstr("no depth summaries"),
+                                             ::testing::HasSubstr("egocentric mapper")));
+    c.map = MapSource::kGroundTruth;
+    EXPECT_NO_THROW(trainAgent(root(), dir_->path() / "flat_gt", c, false));
+    c = tiny("tdstp");
+    c.features = flat;
+    c.iterations = 1;
+    EXPECT_NO_THROW(trainAgent(root(), dir_->path() / "flat_tdstp", c, false));
+  }
   // A number out of its range is named with its value; one that does not fit its type too.
   c = tiny("tdstp");
   c.maxActions = 0;

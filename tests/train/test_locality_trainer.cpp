@@ -111,13 +111,8 @@ TEST_F(LocalityTrainerFiles, BadInputIsRefusedNamingTheFile) {
   EXPECT_NE(test::errorMessage([&] { trainLocalityPredictor(root(), missing, run, tiny(), false); }).find(missing),
             std::string::npos);
   // A store without depth summaries cannot be projected.
-  const auto store = features::loadHdf5(features());
-  features::InMemoryStore noDepth(store->dim());
-  for (const std::string& k : store->keys()) {
-    noDepth.put(k, std::vector<float>(store->features(k), store->features(k) + 36 * store->dim()));
-  }
   const fs::path flat = dir_->path() / "flat.hdf5";
-  features::writeHdf5(noDepth, flat);
+  test::writeWithoutDepth(features(), flat);
   EXPECT_NE(test::errorMessage([&] { trainLocalityPredictor(root(), flat, run, tiny(), false); }).find("depth"),
             std::string::npos);
   // Resuming or evaluating a folder that holds no run names its config.json.

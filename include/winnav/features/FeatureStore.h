@@ -3,9 +3,11 @@
 /// standard view order: index = 12·elevationLevel + headingStep) and a per-view depth summary
 /// (metres to the nearest obstacle or neighbour in that direction; 0 when unknown).
 ///
-/// Back ends: InMemoryStore (what builders fill), Hdf5Store (the HAMT/DUET layout: one dataset
-/// per key, shape [36, D], float32 or float64; depth summaries, when present, in the group
-/// "/depth" under the same keys, shape [36]), TsvStore (the R2R ResNet TSV, read-only).
+/// Back ends: InMemoryStore (what builders fill), HDF5 (the HAMT/DUET layout: one dataset per
+/// key at the root, shape [36, D], float32 or float64, and nothing else, so that Python's
+/// `{k: f[k][...] for k in f}` reads a file; a key's depth summary, when present, is the
+/// attribute kDepthAttribute of its dataset, float [36]; files of earlier winnav versions,
+/// with the summaries in a group "/depth", are still read), the R2R ResNet TSV.
 /// Lookups are O(1); a loaded store is immutable and safe to share across threads (HDF5 reads
 /// and writes are serialised internally: Debian's HDF5 is not thread-safe).
 #include <array>
@@ -73,9 +75,12 @@ class InMemoryStore final : public FeatureStore {
   std::unordered_map<std::string, Entry, FastStringHash> index_;
 };
 
+/// The attribute of a key's HDF5 dataset that holds its depth summary: float [36], metres.
+inline constexpr char kDepthAttribute[] = "depth_m";
+
 /// Loads an HDF5 store completely into memory (float64 datasets are converted). Throws Error
 /// naming the file and the key for: not HDF5 or truncated, a dataset that is not 2-D [36, D],
-/// D differing between keys, a non-float type, NaN/Inf values, a depth dataset not of [36].
+/// D differing between keys, a non-float type, NaN/Inf values, a depth summary not of [36].
 std::unique_ptr<InMemoryStore> loadHdf5(const std::filesystem::path& file);
 /// Writes `store` in the HDF5 layout (float32), atomically (temporary file + rename).
 void writeHdf5(const FeatureStore& store, const std::filesystem::path& file);
@@ -84,10 +89,15 @@ void writeHdf5(const FeatureStore& store, const std::filesystem::path& file);
 /// line and the column.
 std::unique_ptr<InMemoryStore> loadTsv(const std::filesystem::path& file);
 /// Writes the TSV layout (for tests and conversions; image 640×480, vfov 60). The layout has no
-/// depth summaries: they are not written (tsvDropsDepth tells whether a store would lose any).
+/// depth summaries: they are not written (keysWithDepth tells whether a store would lose any).
 void writeTsv(const FeatureStore& store, const std::filesystem::path& file);
-/// Number of keys of `store` whose depth summary a TSV file cannot hold.
-size_t tsvDropsDepth(const FeatureStore& store);
+/// Number of keys of `store` with a depth summary (what a TSV file would lose).
+size_t keysWithDepth(const FeatureStore& store);
+/// Throws Error naming `file` when `keysWithDepth` (of the keys a command uses) is 0. Only
+/// the Locality Predictor needs depth summaries (locality train/eval/show, WIN agents on the
+/// predicted map): its egocentric mapper places each view's feature in the cells its 30°
+/// sector covers up to the view's depth. Every other command takes any [36, D] file.
+void requireDepth(size_t keysWithDepth, const std::string& file);
 /// Throws Error naming the file unless its extension is .hdf5, .h5 or .tsv.
 void checkStoreExtension(const std::filesystem::path& file);
 /// By extension: .hdf5/.h5 or .tsv.
