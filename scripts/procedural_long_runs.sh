@@ -7,8 +7,10 @@
 #     demo makes them (a few minutes);
 #  2. VLN-BERT and WIN + VLN-BERT, ITERATIONS (default 12000) iterations each, on the
 #     world's R2R train split (3,504 instructions);
-#  3. the same two with half of every batch from 30,000 augmented paths of the train houses
-#     (winnav augment: the world's own instruction generator, so the same kind of instruction).
+#  3. the same two with half of every batch from the augmented paths of the train houses
+#     (winnav augment --paths 30000 writes 28,666: the world's own instruction generator, so
+#     the same kind of instruction as the scored ones).
+# About 40 min per plain run and 50 per augmented one here, so about 1.5 h on 2 cores.
 # Every step resumes: rerunning the script continues a run that --max-minutes (MINUTES per
 # call, default 0 = no limit) or a kill stopped, from its last checkpoint.
 # Usage: scripts/procedural_long_runs.sh [RUNS (default ../runs/procedural)]
