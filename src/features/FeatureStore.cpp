@@ -163,43 +163,15 @@ std::string shapeText(const std::vector<hsize_t>& dims) {
   return text + "]";
 }
 
-// Checks a float dataset of rank 1 or 2 and returns its dims; with `out`, also reads its values.
-std::vector<hsize_t> readFloats(hid_t parent, const std::string& name, const std::string& file,
-                                uintmax_t fileBytes, std::vector<float>* out) {
-  Handle ds(H5Dopen2(parent, name.c_str(), H5P_DEFAULT), H5Dclose);
-  WINNAV_CHECK(ds.ok(), file, ": key '", name, "': cannot open dataset");
-  Handle type(H5Dget_type(ds.get()), H5Tclose);
-  WINNAV_CHECK(H5Tget_class(type.get()) == H5T_FLOAT, file, ": key '", name,
-               "': dataset is not floating point");
-  Handle space(H5Dget_space(ds.get()), H5Sclose);
-  const int rank = H5Sget_simple_extent_ndims(space.get());
-  WINNAV_CHECK(rank >= 1 && rank <= 2, file, ": key '", name, "': rank ", rank, " (expected [36, D])");
-  std::vector<hsize_t> dims(static_cast<size_t>(rank));
-  H5Sget_simple_extent_dims(space.get(), dims.data(), nullptr);
-  // Check the declared size before allocating for it: a tiny file can declare [36, 1e12].
-  WINNAV_CHECK(dims.back() <= (hsize_t{1} << 20) && dims.front() <= 1024, file, ": key '", name, "': shape ",
-               shapeText(dims), " is too large (expected [36, D] with D <= 2^20)");
-  size_t count = 1;
-  for (hsize_t d : dims) count *= d;
-  checkStorage(ds.get(), type.get(), count, name, file, fileBytes);
-  if (out == nullptr) return dims;
-  out->resize(count);
-  // HDF5 converts float64 files to float32 on read.
-  WINNAV_CHECK(H5Dread(ds.get(), H5T_NATIVE_FLOAT, H5S_ALL, H5S_ALL, H5P_DEFAULT, out->data()) >= 0,
-               file, ": key '", name, "': read failed (truncated file?)");
-  return dims;
-}
-
-// The depth summary of a key: the attribute kDepthAttribute of its dataset, float [36]. Read
-// in the metadata walk too (the values sit in the dataset's header). Empty when it has none.
-std::vector<float> readDepthAttribute(hid_t parent, const std::string& name, const std::string& file) {
-  Handle ds(H5Dopen2(parent, name.c_str(), H5P_DEFAULT), H5Dclose);
-  WINNAV_CHECK(ds.ok(), file, ": key '", name, "': cannot open dataset");
-  const htri_t exists = H5Aexists(ds.get(), kDepthAttribute);
+// The depth summary of key `name` from its open dataset `ds`: the attribute kDepthAttribute,
+// float [36] (the values sit in the dataset's header, so the metadata walk reads them too).
+// Empty when it has none.
+std::vector<float> readDepthAttribute(hid_t ds, const std::string& name, const std::string& file) {
+  const htri_t exists = H5Aexists(ds, kDepthAttribute);
   WINNAV_CHECK(exists >= 0, file, ": key '", name, "': cannot list its attributes");
   if (exists == 0) return {};
   const std::string where = file + ": key '" + name + "': attribute '" + kDepthAttribute + "'";
-  Handle attr(H5Aopen(ds.get(), kDepthAttribute, H5P_DEFAULT), H5Aclose);
+  Handle attr(H5Aopen(ds, kDepthAttribute, H5P_DEFAULT), H5Aclose);
   WINNAV_CHECK(attr.ok(), where, ": cannot open it");
   Handle type(H5Aget_type(attr.get()), H5Tclose);
   WINNAV_CHECK(type.ok() && H5Tget_class(type.get()) == H5T_FLOAT, where, ": not floating point");
@@ -216,6 +188,35 @@ std::vector<float> readDepthAttribute(hid_t parent, const std::string& name, con
   return depth;
 }
 
+// Checks a float dataset of rank 1 or 2 and returns its dims; with `out`, also reads its values;
+// with `depth`, its depth attribute (readDepthAttribute), whether or not values are read.
+std::vector<hsize_t> readFloats(hid_t parent, const std::string& name, const std::string& file,
+                                uintmax_t fileBytes, std::vector<float>* out, std::vector<float>* depth = nullptr) {
+  Handle ds(H5Dopen2(parent, name.c_str(), H5P_DEFAULT), H5Dclose);
+  WINNAV_CHECK(ds.ok(), file, ": key '", name, "': cannot open dataset");
+  Handle type(H5Dget_type(ds.get()), H5Tclose);
+  WINNAV_CHECK(H5Tget_class(type.get()) == H5T_FLOAT, file, ": key '", name,
+               "': dataset is not floating point");
+  Handle space(H5Dget_space(ds.get()), H5Sclose);
+  const int rank = H5Sget_simple_extent_ndims(space.get());
+  WINNAV_CHECK(rank >= 1 && rank <= 2, file, ": key '", name, "': rank ", rank, " (expected [36, D])");
+  std::vector<hsize_t> dims(static_cast<size_t>(rank));
+  H5Sget_simple_extent_dims(space.get(), dims.data(), nullptr);
+  // Check the declared size before allocating for it: a tiny file can declare [36, 1e12].
+  WINNAV_CHECK(dims.back() <= (hsize_t{1} << 20) && dims.front() <= 1024, file, ": key '", name, "': shape ",
+               shapeText(dims), " is too large (expected [36, D] with D <= 2^20)");
+  size_t count = 1;
+  for (hsize_t d : dims) count *= d;
+  checkStorage(ds.get(), type.get(), count, name, file, fileBytes);
+  if (depth != nullptr) *depth = readDepthAttribute(ds.get(), name, file);
+  if (out == nullptr) return dims;
+  out->resize(count);
+  // HDF5 converts float64 files to float32 on read.
+  WINNAV_CHECK(H5Dread(ds.get(), H5T_NATIVE_FLOAT, H5S_ALL, H5S_ALL, H5P_DEFAULT, out->data()) >= 0,
+               file, ": key '", name, "': read failed (truncated file?)");
+  return dims;
+}
+
 // Opens a feature file and checks every dataset; with `values`, also reads them into a store
 // (without, it returns null). The caller holds hdf5Mutex().
 std::unique_ptr<InMemoryStore> readHdf5(const std::string& file, uintmax_t fileBytes, bool values) {
@@ -228,14 +229,14 @@ std::unique_ptr<InMemoryStore> readHdf5(const std::string& file, uintmax_t fileB
   std::vector<float> buffer;
   std::vector<float>* into = values ? &buffer : nullptr;
   hsize_t firstDim = 0;
+  std::vector<float> depth;
   for (const std::string& name : names) {
-    const auto dims = readFloats(h5.get(), name, file, fileBytes, into);
+    const auto dims = readFloats(h5.get(), name, file, fileBytes, into, &depth);
     WINNAV_CHECK(dims.size() == 2 && dims[0] == static_cast<hsize_t>(kNumViews), file, ": key '",
                  name, "': shape must be [36, D], got ", shapeText(dims));
     if (firstDim == 0) firstDim = dims[1];
     WINNAV_CHECK(dims[1] == firstDim, file, ": key '", name, "': feature size ", dims[1],
                  " differs from the first key's ", firstDim);
-    const std::vector<float> depth = readDepthAttribute(h5.get(), name, file);
     if (!values) continue;
     if (!store) store = std::make_unique<InMemoryStore>(static_cast<int32_t>(firstDim), file);
     store->put(name, buffer, depth);
@@ -245,7 +246,6 @@ std::unique_ptr<InMemoryStore> readHdf5(const std::string& file, uintmax_t fileB
   if (hasDepth <= 0) return store;
   Handle group(H5Gopen2(h5.get(), "depth", H5P_DEFAULT), H5Gclose);
   WINNAV_CHECK(group.ok(), file, ": '/depth' is not a group");
-  std::vector<float> depth;
   for (const std::string& name : datasetNames(group.get())) {
     const auto dims = readFloats(group.get(), name, file, fileBytes, values ? &depth : nullptr);
     WINNAV_CHECK(dims.size() == 1 && dims[0] == static_cast<hsize_t>(kNumViews), file,
