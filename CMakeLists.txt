@@ -14,6 +14,10 @@ find_package(nlohmann_json 3.10 REQUIRED)
 find_package(CLI11 REQUIRED)
 find_package(spdlog REQUIRED)
 find_package(OpenCV REQUIRED COMPONENTS core imgproc imgcodecs features2d)
+# The libraries link no imgcodecs (PNG files go through libpng, world/ImageFile.h): Debian's build
+# of it loads GDAL and ~90 more shared libraries at start-up. The tests read images with it.
+set(WINNAV_OPENCV_LIBS opencv_core opencv_imgproc opencv_features2d)
+find_package(PNG REQUIRED)
 find_package(HDF5 REQUIRED COMPONENTS C)
 find_package(ICU REQUIRED COMPONENTS uc)
 
@@ -31,11 +35,16 @@ function(winnav_set_warnings target)
 endfunction()
 
 # winnav_add_module(<name> SOURCES ... DEPS ...): one folder = one namespace = one target.
+# Each module is installed and exported as winnav::<name> (see "Installing" below).
+include(GNUInstallDirs)
 function(winnav_add_module name)
   cmake_parse_arguments(ARG "" "" "SOURCES;DEPS" ${ARGN})
   add_library(winnav_${name} STATIC ${ARG_SOURCES})
-  target_include_directories(winnav_${name} PUBLIC ${CMAKE_SOURCE_DIR}/include)
+  target_include_directories(winnav_${name} PUBLIC $<BUILD_INTERFACE:${CMAKE_SOURCE_DIR}/include>
+                                                   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
   target_link_libraries(winnav_${name} PUBLIC ${ARG_DEPS})
+  set_target_properties(winnav_${name} PROPERTIES EXPORT_NAME ${name})
+  set_property(GLOBAL APPEND PROPERTY WINNAV_MODULES winnav_${name})
   winnav_set_warnings(winnav_${name})
 endfunction()
 
@@ -62,3 +71,25 @@ if(EXISTS ${CMAKE_SOURCE_DIR}/cmake/torch_modules.cmake)
   include(cmake/torch_modules.cmake)
 endif()
 add_subdirectory(apps/winnav)
+
+# Installing: `cmake --install build/release --prefix P` puts the two programs in P/bin, the
+# headers in P/include/winnav, every module in P/lib and a package in P/lib/cmake/winnav, so
+# that a robot runtime writes find_package(winnav) and links winnav::eval (simulator and
+# metrics, no LibTorch) or winnav::train (the agents and their models). tests/package builds a
+# program against an installed prefix.
+include(CMakePackageConfigHelpers)
+get_property(winnav_modules GLOBAL PROPERTY WINNAV_MODULES)
+install(TARGETS ${winnav_modules} EXPORT winnavTargets ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR})
+install(TARGETS winnav winnav-world winnav-torch RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+install(DIRECTORY include/winnav DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+install(EXPORT winnavTargets NAMESPACE winnav:: DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/winnav)
+configure_package_config_file(cmake/winnavConfig.cmake.in ${CMAKE_BINARY_DIR}/winnavConfig.cmake
+                              INSTALL_DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/winnav)
+write_basic_package_version_file(${CMAKE_BINARY_DIR}/winnavConfigVersion.cmake COMPATIBILITY SameMinorVersion)
+install(FILES ${CMAKE_BINARY_DIR}/winnavConfig.cmake ${CMAKE_BINARY_DIR}/winnavConfigVersion.cmake
+        DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/winnav)
+if(WINNAV_BUILD_TESTS)
+  add_test(NAME Package.ConsumerBuildsAgainstTheInstalledPrefix
+           COMMAND bash ${CMAKE_SOURCE_DIR}/tests/package/test_package.sh ${CMAKE_BINARY_DIR} ${CMAKE_SOURCE_DIR})
+  set_tests_properties(Package.ConsumerBuildsAgainstTheInstalledPrefix PROPERTIES LABELS "integration" TIMEOUT 900)
+endif()

@@ -4,7 +4,7 @@
 # top-level CMakeLists.txt after src/ and tests/, so winnav_add_module and winnav_add_test exist;
 # package targets are directory-scoped, hence found again here.
 find_package(Torch REQUIRED)
-find_package(OpenCV REQUIRED COMPONENTS core imgproc imgcodecs)
+find_package(OpenCV REQUIRED COMPONENTS core imgproc)
 
 winnav_add_module(models SOURCES ${CMAKE_SOURCE_DIR}/src/models/ViewCnn.cpp
                   ${CMAKE_SOURCE_DIR}/src/models/LocalityPredictor.cpp
@@ -12,6 +12,7 @@ winnav_add_module(models SOURCES ${CMAKE_SOURCE_DIR}/src/models/ViewCnn.cpp
                   ${CMAKE_SOURCE_DIR}/src/models/CrossModal.cpp
                   ${CMAKE_SOURCE_DIR}/src/models/FastDropout.cpp
                   ${CMAKE_SOURCE_DIR}/src/models/NavAgent.cpp
+                  ${CMAKE_SOURCE_DIR}/src/models/StateDict.cpp
                   DEPS winnav_core ${TORCH_LIBRARIES})
 set(WINNAV_TRAIN_SOURCES
     # the view CNN and its room classifier
@@ -30,24 +31,21 @@ winnav_add_module(train SOURCES ${WINNAV_TRAIN_SOURCES}
                   DEPS winnav_models winnav_features winnav_world winnav_knowledge winnav_eval winnav_agents
                   winnav_text winnav_viz)
 target_include_directories(winnav_train SYSTEM PRIVATE ${OpenCV_INCLUDE_DIRS})
-target_link_libraries(winnav_train PRIVATE ${OpenCV_LIBS})
-winnav_add_module(experiments SOURCES ${CMAKE_SOURCE_DIR}/src/experiments/Table.cpp
-                  ${CMAKE_SOURCE_DIR}/src/experiments/ResultsTable.cpp
+target_link_libraries(winnav_train PRIVATE ${WINNAV_OPENCV_LIBS})
+winnav_add_module(experiments SOURCES ${CMAKE_SOURCE_DIR}/src/experiments/ResultsTable.cpp
                   ${CMAKE_SOURCE_DIR}/src/experiments/Scores.cpp
-                  ${CMAKE_SOURCE_DIR}/src/experiments/Baselines.cpp
                   ${CMAKE_SOURCE_DIR}/src/experiments/LocalityTables.cpp
                   ${CMAKE_SOURCE_DIR}/src/experiments/BenchTables.cpp
                   ${CMAKE_SOURCE_DIR}/src/experiments/TrainJobs.cpp
                   ${CMAKE_SOURCE_DIR}/src/experiments/Demo.cpp
                   ${CMAKE_SOURCE_DIR}/src/experiments/ResultsFile.cpp
-                  DEPS winnav_train winnav_bench winnav_agents winnav_eval winnav_viz)
+                  DEPS winnav_train winnav_model_bench winnav_experiments_base winnav_agents winnav_eval winnav_viz)
 
-# Every benchmark in one module: the simulator and metrics against their references, and the
-# LibTorch models on synthetic inputs.
-winnav_add_module(bench SOURCES ${CMAKE_SOURCE_DIR}/src/bench/NaiveEnv.cpp ${CMAKE_SOURCE_DIR}/src/bench/EnvBench.cpp
-                  ${CMAKE_SOURCE_DIR}/src/bench/EvalBench.cpp ${CMAKE_SOURCE_DIR}/src/bench/WorldBench.cpp
-                  ${CMAKE_SOURCE_DIR}/src/bench/FeatureStoreBench.cpp ${CMAKE_SOURCE_DIR}/src/bench/ModelBench.cpp
-                  DEPS winnav_agents winnav_features winnav_train)
+# The feature store and the LibTorch models on synthetic inputs (the other benchmarks are in
+# winnav_bench, src/).
+winnav_add_module(model_bench SOURCES ${CMAKE_SOURCE_DIR}/src/bench/ModelBench.cpp
+                  ${CMAKE_SOURCE_DIR}/src/bench/FeatureStoreBench.cpp
+                  DEPS winnav_bench winnav_bench_world winnav_features winnav_train)
 
 if(WINNAV_BUILD_TESTS)
   find_package(GTest REQUIRED)

@@ -4,7 +4,7 @@
 set -euo pipefail
 packages=(
   build-essential cmake ccache pkg-config git
-  libopenblas0-pthread libtorch-dev libopencv-dev libhdf5-dev libgloo-dev
+  libopenblas0-pthread libtorch-dev libopencv-dev libpng-dev libhdf5-dev libgloo-dev
   nlohmann-json3-dev libcli11-dev libspdlog-dev libfmt-dev libicu-dev
   libgtest-dev libgmock-dev libbenchmark-dev
   clang-14 libclang-rt-14-dev

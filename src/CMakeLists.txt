@@ -21,8 +21,8 @@ set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS
 winnav_add_module(world SOURCES world/House.cpp world/Camera.cpp world/Calibration.cpp
                   world/HouseGenerator.cpp world/SceneGraph.cpp world/WorldDataset.cpp
                   ${CMAKE_CURRENT_BINARY_DIR}/CalibrationAsset.cpp world/Renderer.cpp
-                  world/Instructions.cpp world/Augment.cpp
-                  DEPS winnav_graph ${OpenCV_LIBS})
+                  world/Instructions.cpp world/Augment.cpp world/ImageFile.cpp
+                  DEPS winnav_graph ${WINNAV_OPENCV_LIBS} PNG::PNG)
 target_include_directories(winnav_world SYSTEM PRIVATE ${OpenCV_INCLUDE_DIRS})
 
 winnav_add_module(features SOURCES features/FeatureStore.cpp features/SemanticSensor.cpp
@@ -36,6 +36,15 @@ winnav_add_module(knowledge SOURCES knowledge/LocalityMap.cpp knowledge/Locality
 # compute what is drawn.
 winnav_add_module(viz SOURCES viz/RoomColours.cpp viz/PlanDrawing.cpp
                   viz/AdjacencyDrawing.cpp viz/LocalityMapDrawing.cpp viz/Curves.cpp
-                  DEPS winnav_knowledge winnav_world ${OpenCV_LIBS})
+                  DEPS winnav_knowledge winnav_world ${WINNAV_OPENCV_LIBS})
 target_include_directories(winnav_viz SYSTEM PRIVATE ${OpenCV_INCLUDE_DIRS})
 winnav_add_module(text SOURCES text/Tokenizer.cpp DEPS winnav_core ICU::uc)
+
+# What the programs without LibTorch need beyond the modules above (apps/winnav/CMakeLists.txt):
+# the benchmarks of the simulator and the metrics (winnav), of the world (winnav-world), and the
+# experiments' tables and rule-agent baselines. The feature-store and model benchmarks and the
+# rest of experiments/ are in cmake/torch_modules.cmake.
+winnav_add_module(bench SOURCES bench/NaiveEnv.cpp bench/EnvBench.cpp bench/EvalBench.cpp DEPS winnav_agents)
+winnav_add_module(bench_world SOURCES bench/WorldBench.cpp DEPS winnav_world)
+winnav_add_module(experiments_base SOURCES experiments/Table.cpp experiments/Baselines.cpp
+                  DEPS winnav_agents winnav_eval)

@@ -44,7 +44,7 @@ winnav_add_test(world winnav_world world/test_house.cpp world/test_renderer.cpp
 target_link_libraries(test_world PRIVATE winnav_agents winnav_viz)
 winnav_add_test(knowledge winnav_knowledge knowledge/test_locality_map.cpp knowledge/test_label_knowledge.cpp
                 knowledge/test_image_knowledge.cpp)
-target_link_libraries(test_knowledge PRIVATE winnav_world winnav_viz)
+target_link_libraries(test_knowledge PRIVATE winnav_world winnav_viz opencv_imgcodecs)
 winnav_add_test(text winnav_text text/test_tokenizer.cpp)
 winnav_add_test(features winnav_features features/test_feature_store.cpp features/test_semantic.cpp)
 target_include_directories(test_features SYSTEM PRIVATE ${HDF5_C_INCLUDE_DIRS})

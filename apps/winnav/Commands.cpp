@@ -9,6 +9,7 @@
 #include <chrono>
 #include <cstdio>
 #include <fstream>
+#include <future>
 #include <iostream>
 #include <nlohmann/json.hpp>
 
@@ -25,7 +26,6 @@
 #include "winnav/io/Connectivity.h"
 #include "winnav/io/DatasetPaths.h"
 #include "winnav/sim/CandidateTable.h"
-#include "winnav/train/AgentTrainer.h"
 
 namespace winnav::cli {
 
@@ -161,8 +161,7 @@ void agentRun(const AgentRunOptions& o) {
   std::vector<eval::Prediction> predictions;
   if (!o.run.empty()) {
     WINNAV_CHECK(task == io::Task::kR2R, "agent run --run: trained agents navigate R2R instructions (--task r2r)");
-    predictions = train::runTrainedAgent(root, o.run, o.split,
-                                          o.map.empty() ? std::nullopt : std::optional(train::parseMapSource(o.map)));
+    predictions = trainedAgentPredictions(root, o.run, o.split, o.map);
   } else {
     predictions = agents::runRuleAgent(agents::parseRuleAgent(o.agent), data, o.seed);
   }
@@ -177,8 +176,11 @@ void evaluate(const EvalOptions& o) {
     const io::DatasetPaths paths = io::DatasetPaths::open(root);
     paths.refuseInputAsOutput(o.perEpisode, "--per-episode", {o.preds, paths.episodes(task, o.split)});
   }
-  const eval::TaskData data = eval::TaskData::load(root, task, o.split);
-  const auto predictions = eval::readSubmission(o.preds);
+  // The submission is parsed on the other core while the split and its graphs load (a third of
+  // the command's time); its errors still come after the split's, from get().
+  auto submission = std::async(std::launch::async, [&o] { return eval::readSubmission(o.preds); });
+  const eval::TaskData data = eval::TaskData::load(root, task, o.split, eval::TaskData::Use::kScore);
+  const auto predictions = submission.get();
   const eval::EvalReport report = eval::evaluate(data.episodes, data.graphs, predictions,
                                                  data.objects ? &*data.objects : nullptr, o.preds);
   if (!o.perEpisode.empty()) {
@@ -240,6 +242,16 @@ void benchEval(const BenchOptions& o) {
               {"load + all-pairs + score", fixed(r.cppTotalMs, 1), fixed(r.pythonTotalMs, 1),
                fixed(r.totalRatio, 1) + "x"}});
   std::cout << "largest metric difference winnav vs python: " << r.maxMetricDiff << '\n';
+  if (!r.processes.empty()) {
+    // The last row is the Python reference; each ratio is its time over the row's.
+    const double reference = r.processes.back().medianMs;
+    std::cout << "\nwhole processes, start-up included (median of " << r.processes.back().runs << " runs):\n";
+    std::vector<std::vector<std::string>> rows;
+    for (const auto& p : r.processes) {
+      rows.push_back({p.command, fixed(p.medianMs, 0), fixed(p.peakRssMb, 0), fixed(reference / p.medianMs, 1) + "x"});
+    }
+    printTable({"process", "wall ms", "peak RSS MiB", "python / it"}, rows);
+  }
   std::cout << "all scans: " << r.allScansNodes << " nodes loaded with distance tables in "
             << fixed(r.allScansLoadMs, 0) << " ms; tables " << fixed(r.allScansTableMb, 1)
             << " MB; process peak RSS " << fixed(r.allScansPeakRssMb, 1) << " MB\n";

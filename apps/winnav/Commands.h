@@ -9,6 +9,7 @@
 #include <string>
 #include <vector>
 
+#include "winnav/eval/Submission.h"
 #include "winnav/features/SemanticSensor.h"
 #include "winnav/knowledge/ImageKnowledge.h"
 #include "winnav/knowledge/LocalityMap.h"
@@ -51,6 +52,39 @@ void registerFeatureBench(CLI::App& bench);
 void registerAgentBench(CLI::App& bench);
 void registerLocalityBench(CLI::App& bench);
 void registerWorldBench(CLI::App& bench);
+
+// Three programs are built from these groups (apps/winnav/CMakeLists.txt), each linking only
+// what its commands need:
+// - `winnav`, the one users run: sim, agent run of rule agents, eval, baselines, tokenize, bench
+//   env|eval; no OpenCV, HDF5 or LibTorch, so these start in milliseconds;
+// - `winnav-world`: and world, augment, knowledge (from labels), bench world (OpenCV);
+// - `winnav-torch`: every command (HDF5, LibTorch).
+// The first two hand any other command line, unchanged, to the program beside them that runs it
+// (LeanProgram.cpp); they define the register functions of the groups they do not run as
+// listings for --help.
+
+/// locality, train, demo, results (features: registerFeatureCommands).
+void registerModelGroups(CLI::App& app);
+/// bench agent | train | locality.
+void registerModelBenches(CLI::App& bench);
+/// In `winnav` and `winnav-world`: keeps argv for a later hand-over, and hands the whole command
+/// line to the program that runs it at once when that is another (returns only when it is this
+/// one). In winnav-torch: nothing.
+void handOverToOtherPrograms(int argc, char** argv);
+
+// What a command that needs no model calls when one of its options asks for a model: in
+// winnav-torch these run LibTorch (ModelProgram.cpp); in the other programs each hands the
+// command line to winnav-torch before anything is written (LeanProgram.cpp).
+
+/// One panorama's room (region code, mean probability) and the same for a batch of panoramas.
+struct RoomClassifierFns {
+  knowledge::PanoramaClassifier classify;
+  knowledge::PanoramaBatchClassifier classifyBatch;
+};
+RoomClassifierFns loadRoomClassifier(const std::filesystem::path& model);
+/// best.pt of `run` greedily on `split` of `root` (`map`: a map source name, empty: the run's).
+std::vector<eval::Prediction> trainedAgentPredictions(const std::string& root, const std::string& run,
+                                                      const std::string& split, const std::string& map);
 
 /// A left-aligned first column, right-aligned others, and a rule under the header (stdout).
 void printTable(const std::vector<std::string>& header, const std::vector<std::vector<std::string>>& rows);

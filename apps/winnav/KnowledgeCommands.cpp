@@ -22,7 +22,6 @@
 #include "winnav/knowledge/ImageKnowledge.h"
 #include "winnav/knowledge/LabelKnowledge.h"
 #include "winnav/knowledge/LocalityMapTable.h"
-#include "winnav/train/RoomClassifier.h"
 #include "winnav/viz/AdjacencyDrawing.h"
 #include "winnav/viz/LocalityMapDrawing.h"
 #include "winnav/viz/PlanDrawing.h"
@@ -64,7 +63,7 @@ knowledge::KnowledgeSet imageKnowledge(const std::string& root, const std::strin
   WINNAV_CHECK(std::filesystem::is_regular_file(model, ec), "--model: ", model.string(),
                " does not exist; train one with: winnav features train-cnn --data ", root, " --out ",
                model.string());
-  const auto classifier = train::RoomClassifier::load(model);
+  const RoomClassifierFns classifier = loadRoomClassifier(model);
   if (sweep) {
     std::vector<knowledge::SweepPoint> points;
     config = knowledge::sweepThresholds(root, splitScans(root, "train"), config, {}, &points, logLine);
@@ -107,8 +106,7 @@ knowledge::KnowledgeSet imageKnowledge(const std::string& root, const std::strin
                  100 * best->score.onePerRoomPrecision, best->score.adjacencyF1);
   }
   return knowledge::buildFromImages(
-      root, config, [&](const std::vector<world::ViewImage>& v) { return classifier.classify(v); }, scans, logLine,
-      [&](const std::vector<std::vector<world::ViewImage>>& p) { return classifier.classifyBatch(p); });
+      root, config, classifier.classify, scans, logLine, classifier.classifyBatch);
 }
 
 void printScore(const std::string& what, const knowledge::KnowledgeScore& s) {

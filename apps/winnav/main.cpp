@@ -25,7 +25,9 @@ void showDefaults(CLI::App& app) {
 
 int main(int argc, char** argv) {
   using namespace winnav::cli;
-  CLI::App app{"winnav: vision-language navigation with room-locality knowledge"};
+  handOverToOtherPrograms(argc, argv);  // `winnav train ...` and the like run in winnav-torch
+  // Named, so that usage lines say `winnav` in both programs.
+  CLI::App app{"winnav: vision-language navigation with room-locality knowledge", "winnav"};
   app.require_subcommand(1);
   // One line per error, in the same shape as library errors.
   app.failure_message([](const CLI::App*, const CLI::Error& e) {
@@ -38,17 +40,13 @@ int main(int argc, char** argv) {
   registerFeatureCommands(app);
   registerKnowledgeCommands(app);
   registerTextCommands(app);
-  registerLocalityCommands(app);
-  registerAgentCommands(app);
-  registerDemoCommands(app);
-  registerResultsCommands(app);
+  registerModelGroups(app);
   auto* bench = app.add_subcommand("bench", "Benchmarks against reference implementations");
   bench->require_subcommand(1);
   registerSimBenches(*bench);
   registerFeatureBench(*bench);
-  registerAgentBench(*bench);
-  registerLocalityBench(*bench);
   registerWorldBench(*bench);
+  registerModelBenches(*bench);
   showDefaults(app);
 
   try {

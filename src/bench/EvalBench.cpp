@@ -1,10 +1,18 @@
+#include <fcntl.h>
+#include <sys/ptrace.h>
 #include <sys/resource.h>
+#include <sys/wait.h>
+#include <unistd.h>
 
+#include <algorithm>
 #include <array>
 #include <chrono>
 #include <cmath>
+#include <csignal>
 #include <cstdio>
+#include <fstream>
 #include <memory>
+#include <vector>
 
 #include "winnav/agents/RuleAgents.h"
 #include "winnav/bench/Benchmarks.h"
@@ -52,6 +60,72 @@ std::string findPython() {
 
 }  // namespace
 
+namespace {
+
+/// VmHWM of a live process, MiB (0 when it cannot be read).
+double highWaterMb(pid_t pid) {
+  std::ifstream status("/proc/" + std::to_string(pid) + "/status");
+  std::string line;
+  while (std::getline(status, line)) {
+    if (line.rfind("VmHWM:", 0) == 0) return std::stod(line.substr(6)) / 1024.0;  // "VmHWM:  1234 kB"
+  }
+  return 0;
+}
+
+/// Runs argv once with its output discarded: wall ms and its own peak memory. The peak is read
+/// from /proc while the child is held at its exit (ptrace): the kernel's rusage peak of a child
+/// counts the memory of the process it was forked from, this one, with all scans loaded.
+std::pair<double, double> runOnce(const std::vector<std::string>& argv, const std::string& label) {
+  std::vector<char*> cargv;
+  for (const auto& a : argv) cargv.push_back(const_cast<char*>(a.c_str()));
+  cargv.push_back(nullptr);
+  const auto t0 = Clock::now();
+  const pid_t pid = fork();
+  WINNAV_CHECK(pid >= 0, "bench: cannot start ", label);
+  if (pid == 0) {
+    const int devNull = open("/dev/null", O_WRONLY);
+    dup2(devNull, 1);
+    dup2(devNull, 2);
+    ptrace(PTRACE_TRACEME, 0, nullptr, nullptr);
+    execv(cargv[0], cargv.data());
+    _exit(127);
+  }
+  int status = 0;
+  double peakMb = 0;
+  waitpid(pid, &status, 0);  // stopped at exec (or already gone when exec failed)
+  if (WIFSTOPPED(status)) {
+    ptrace(PTRACE_SETOPTIONS, pid, nullptr, PTRACE_O_TRACEEXIT);
+    ptrace(PTRACE_CONT, pid, nullptr, nullptr);
+    while (waitpid(pid, &status, 0) == pid && WIFSTOPPED(status)) {
+      const bool exiting = status >> 8 == (SIGTRAP | (PTRACE_EVENT_EXIT << 8));
+      if (exiting) peakMb = highWaterMb(pid);
+      // Signals other than ptrace's own stop are passed on.
+      const int deliver = exiting || WSTOPSIG(status) == SIGTRAP ? 0 : WSTOPSIG(status);
+      ptrace(PTRACE_CONT, pid, nullptr, reinterpret_cast<void*>(static_cast<intptr_t>(deliver)));
+    }
+  }
+  const double ms = msSince(t0);
+  WINNAV_CHECK(WIFEXITED(status) && WEXITSTATUS(status) == 0, "bench: ", label, " failed (status ", status, ")");
+  return {ms, peakMb};
+}
+
+}  // namespace
+
+ProcessTiming timeProcess(const std::vector<std::string>& argv, const std::string& label, int32_t runs) {
+  ProcessTiming t;
+  t.command = label;
+  t.runs = runs;
+  std::vector<double> ms;
+  for (int32_t r = 0; r < runs; ++r) {
+    const auto [wallMs, peakMb] = runOnce(argv, label);
+    ms.push_back(wallMs);
+    t.peakRssMb = std::max(t.peakRssMb, peakMb);
+  }
+  std::sort(ms.begin(), ms.end());
+  t.medianMs = ms[ms.size() / 2];
+  return t;
+}
+
 double peakRssMb() {
   rusage usage{};
   getrusage(RUSAGE_SELF, &usage);
@@ -79,7 +153,7 @@ EvalBenchResult runEvalBench(const std::filesystem::path& root, const std::strin
   }
   // winnav end to end: load everything, then score.
   const auto t0 = Clock::now();
-  const eval::TaskData data = eval::TaskData::load(root, io::Task::kR2R, split);
+  const eval::TaskData data = eval::TaskData::load(root, io::Task::kR2R, split, eval::TaskData::Use::kScore);
   const auto predictions = eval::readSubmission(preds);
   eval::EvalReport report =
       eval::evaluate(data.episodes, data.graphs, predictions, nullptr, preds.string());
@@ -103,9 +177,24 @@ EvalBenchResult runEvalBench(const std::filesystem::path& root, const std::strin
     result.maxMetricDiff =
         std::max(result.maxMetricDiff, std::abs(value - py.at("metrics").at(key).get<double>()));
   }
+  // Whole processes, the programs beside this one.
+  std::error_code ec;
+  const std::filesystem::path dir = std::filesystem::read_symlink("/proc/self/exe", ec).parent_path();
+  const std::vector<std::string> evalArgs{"eval", "--data", root.string(), "--split", split,
+                                          "--preds", preds.string(), "--json"};
+  constexpr int32_t kRuns = 5;
+  for (const char* program : {"winnav", "winnav-torch"}) {
+    if (ec || !std::filesystem::is_regular_file(dir / program)) continue;
+    std::vector<std::string> argv{(dir / program).string()};
+    argv.insert(argv.end(), evalArgs.begin(), evalArgs.end());
+    result.processes.push_back(timeProcess(argv, std::string(program) + " eval", kRuns));
+  }
+  std::vector<std::string> python{result.python, script.string(), "--data", root.string(), "--split", split,
+                                  "--preds", preds.string()};
+  if (result.python.find('/') == std::string::npos) python.insert(python.begin(), "/usr/bin/env");
+  result.processes.push_back(timeProcess(python, "python3 bench/eval_networkx.py", kRuns));
   result.scoreRatio = result.pythonScoreMs / result.cppScoreMs;
   result.totalRatio = result.pythonTotalMs / result.cppTotalMs;
-  std::error_code ec;
   std::filesystem::remove(preds, ec);
   return result;
 }

@@ -1,5 +1,6 @@
 #include "winnav/eval/Submission.h"
 
+#include <cmath>
 #include <fstream>
 #include <unordered_set>
 
@@ -20,9 +21,18 @@ std::vector<Prediction> readSubmission(const std::filesystem::path& file) {
     p.instrId = io::asString(io::requireField(doc[i], "instr_id", at), at.field("instr_id"));
     const io::JsonWhere trajAt = at.field("trajectory");
     const io::Json& traj = io::asArray(io::requireField(doc[i], "trajectory", at), trajAt);
+    p.trajectory.reserve(traj.size());
     for (size_t k = 0; k < traj.size(); ++k) {
+      const io::Json& point = traj[k];
+      // A well-formed point is read directly; any other goes through the checks that name it
+      // (building those names for every point took longer than parsing the file).
+      if (point.is_array() && point.size() == 3 && point[0].is_string() && point[1].is_number() &&
+          point[2].is_number() && std::isfinite(point[1].get<double>()) && std::isfinite(point[2].get<double>())) {
+        p.trajectory.push_back({point[0].get<std::string>(), point[1].get<double>(), point[2].get<double>()});
+        continue;
+      }
       const io::JsonWhere pointAt = trajAt.element(k);
-      const io::Json& point = io::asArray(traj[k], pointAt, 3);
+      io::asArray(point, pointAt, 3);
       p.trajectory.push_back({io::asString(point[0], pointAt.element(0)),
                               io::asFiniteNumber(point[1], pointAt.element(1)),
                               io::asFiniteNumber(point[2], pointAt.element(2))});

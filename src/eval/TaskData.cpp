@@ -9,8 +9,8 @@
 
 namespace winnav::eval {
 
-TaskData TaskData::load(const std::filesystem::path& root, io::Task task,
-                        const std::string& split) {
+TaskData TaskData::load(const std::filesystem::path& root, io::Task task, const std::string& split,
+                        Use use) {
   const io::DatasetPaths paths = io::DatasetPaths::open(root);
   TaskData data;
   data.task = task;
@@ -32,7 +32,7 @@ TaskData TaskData::load(const std::filesystem::path& root, io::Task task,
   data.graphs = graph::GraphSet::load(paths, scans);
   data.episodes =
       sim::EpisodeSet::resolve(std::move(records), task, data.episodesFile.string(), data.graphs);
-  data.tables = std::make_unique<sim::CandidateTable>(data.graphs);
+  if (use == Use::kNavigate) data.tables = std::make_unique<sim::CandidateTable>(data.graphs);
   if (task == io::Task::kReverie) {
     data.objects.emplace(data.graphs, io::loadBBoxDir(paths.bboxDir(), scans));
   }

@@ -27,7 +27,12 @@ std::vector<uint8_t> readFlags(const Json& entry, const char* key, size_t count,
   const JsonWhere at = where.field(key);
   const Json& array = asArray(requireField(entry, key, where), at, static_cast<int64_t>(count));
   std::vector<uint8_t> flags(count);
-  for (size_t j = 0; j < count; ++j) flags[j] = asBool(array[j], at.element(j)) ? 1 : 0;
+  // The checked path (which names the element) only for a value that is not a boolean: building
+  // the name of each of the N² flags cost more than parsing the file.
+  for (size_t j = 0; j < count; ++j) {
+    const Json& v = array[j];
+    flags[j] = (v.is_boolean() ? v.get<bool>() : asBool(v, at.element(j))) ? 1 : 0;
+  }
   return flags;
 }
 

@@ -24,7 +24,9 @@ void readCommon(const Json& entry, const JsonWhere& at, EpisodeRecord& ep) {
   const JsonWhere pathAt = at.field("path");
   const Json& path = asArray(requireField(entry, "path", at), pathAt);
   WINNAV_CHECK(!path.empty(), pathAt.str(), ": path is empty");
-  for (size_t k = 0; k < path.size(); ++k) ep.path.push_back(asString(path[k], pathAt.element(k)));
+  for (size_t k = 0; k < path.size(); ++k) {
+    ep.path.push_back(path[k].is_string() ? path[k].get<std::string>() : asString(path[k], pathAt.element(k)));
+  }
   ep.headingRad = asFiniteNumber(requireField(entry, "heading", at), at.field("heading"));
   const JsonWhere instrAt = at.field("instructions");
   const Json& instr = asArray(requireField(entry, "instructions", at), instrAt);

@@ -2,18 +2,18 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstring>
+#include <map>
 #include <regex>
 #include <sstream>
 
 #include "winnav/core/AtomicFile.h"
 #include "winnav/core/Error.h"
+#include "winnav/models/StateDict.h"
 
 namespace winnav::models {
 
-namespace {
-
-// Our parameter name -> the Hugging Face BERT name.
-std::string hfName(const std::string& ours) {
+std::string huggingFaceName(const std::string& ours) {
   static const std::vector<std::pair<std::regex, std::string>> rules = {
       {std::regex(R"(^words\.)"), "embeddings.word_embeddings."},
       {std::regex(R"(^positions\.)"), "embeddings.position_embeddings."},
@@ -32,7 +32,20 @@ std::string hfName(const std::string& ours) {
   return ours;
 }
 
-}  // namespace
+std::string bertModelName(std::string name) {
+  for (const char* prefix : {"module.", "bert."}) {
+    if (name.rfind(prefix, 0) == 0) name = name.substr(std::strlen(prefix));
+  }
+  // The original bert-base-uncased checkpoint names LayerNorm's affine parameters as in TF.
+  for (const auto& [old, now] : {std::pair<const char*, const char*>{"LayerNorm.gamma", "LayerNorm.weight"},
+                                 {"LayerNorm.beta", "LayerNorm.bias"}}) {
+    const std::string o(old);
+    if (name.size() >= o.size() && name.compare(name.size() - o.size(), o.size(), o) == 0) {
+      name = name.substr(0, name.size() - o.size()) + now;
+    }
+  }
+  return name;
+}
 
 TextEncoderOptions TextEncoderOptions::small() {
   TextEncoderOptions o;
@@ -117,7 +130,7 @@ torch::Tensor TextEncoderImpl::forward(const torch::Tensor& ids, const torch::Te
 
 void TextEncoderImpl::saveNamedWeights(const std::filesystem::path& file) {
   torch::serialize::OutputArchive archive;
-  for (const auto& p : named_parameters()) archive.write(hfName(p.key()), p.value().detach());
+  for (const auto& p : named_parameters()) archive.write(huggingFaceName(p.key()), p.value().detach());
   // In memory first: LibTorch's file writer aborts the process when a write fails.
   std::ostringstream bytes;
   archive.save_to(bytes);
@@ -126,19 +139,36 @@ void TextEncoderImpl::saveNamedWeights(const std::filesystem::path& file) {
 
 void TextEncoderImpl::loadNamedWeights(const std::filesystem::path& file) {
   WINNAV_CHECK(std::filesystem::exists(file), file.string(), ": no such weights file");
+  // A torch.save state dict (pytorch_model.bin, `winnav export`) or a TorchScript archive of
+  // named tensors (saveNamedWeights), both under Hugging Face names.
+  std::map<std::string, torch::Tensor> stateDict;
   torch::serialize::InputArchive archive;
-  try {
-    archive.load_from(file.string());
-  } catch (const c10::Error& e) {
-    throw Error(file.string() + ": not a torch archive of named tensors: " + e.what_without_backtrace());
+  const bool isStateDict = isTorchSaveFile(file);
+  if (isStateDict) {
+    for (auto& [name, t] : readStateDict(file)) stateDict[bertModelName(name)] = t;
+  } else {
+    try {
+      archive.load_from(file.string());
+    } catch (const c10::Error& e) {
+      throw Error(file.string() + ": neither a torch.save state dict nor a torch archive of named tensors: " +
+                  e.what_without_backtrace());
+    }
   }
   torch::NoGradGuard noGrad;
   for (auto& p : named_parameters()) {
-    const std::string name = hfName(p.key());
+    const std::string name = huggingFaceName(p.key());
     torch::Tensor t;
-    WINNAV_CHECK(archive.try_read(name, t), file.string(), ": has no tensor '", name, "'");
+    if (isStateDict) {
+      const auto it = stateDict.find(name);
+      if (it != stateDict.end()) t = it->second;
+    } else {
+      archive.try_read(name, t);
+    }
+    WINNAV_CHECK(t.defined(), file.string(), ": has no tensor '", name, "'",
+                 isStateDict ? " (nor under bert.; names are Hugging Face BertModel's)" : "");
     WINNAV_CHECK(t.sizes() == p.value().sizes(), file.string(), ": '", name, "' has shape ", t.sizes(),
-                 ", the encoder expects ", p.value().sizes());
+                 ", the encoder expects ", p.value().sizes(), " (see the text encoder options: hidden, layers, ...)");
+    WINNAV_CHECK(t.is_floating_point(), file.string(), ": '", name, "' is not a floating-point tensor");
     p.value().copy_(t);
   }
 }

@@ -3,7 +3,6 @@
 #include <algorithm>
 #include <cstdio>
 #include <opencv2/core.hpp>
-#include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 
 #include "Draw.h"
@@ -69,8 +68,7 @@ void drawLocalityMap(const std::vector<int8_t>& cells, const knowledge::Locality
       cv::LINE_AA);
   cv::Mat out = img;
   if (!planPng.empty()) {
-    cv::Mat plan = cv::imread(planPng.string(), cv::IMREAD_COLOR);
-    WINNAV_CHECK(!plan.empty(), planPng.string(), ": cannot read the plan image");
+    const cv::Mat plan = world::readPngBgr(planPng);
     const int h = std::max(plan.rows, img.rows);
     cv::Mat left(h, plan.cols, CV_8UC3, cv::Scalar(250, 250, 248)),
         right(h, img.cols, CV_8UC3, cv::Scalar(250, 250, 248));

@@ -5,7 +5,6 @@
 #include <cmath>
 #include <limits>
 #include <opencv2/core.hpp>
-#include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 
 #include "winnav/core/AtomicFile.h"
@@ -844,19 +843,6 @@ void writePanoramaStrip(const std::vector<ViewImage>& views36, const std::filesy
     }
   }
   writeImageFile(strip, pngFile);
-}
-
-void writeImageFile(const cv::Mat& image, const std::filesystem::path& file) {
-  std::vector<uchar> bytes;
-  bool ok = false;
-  std::string why;
-  try {
-    ok = cv::imencode(file.extension().string(), image, bytes);
-  } catch (const cv::Exception& e) {
-    why = std::string(": ") + e.what();
-  }
-  WINNAV_CHECK(ok, file.string(), ": cannot write image", why);
-  writeFileAtomically(file, std::string_view(reinterpret_cast<const char*>(bytes.data()), bytes.size()));
 }
 
 }  // namespace winnav::world

@@ -38,6 +38,25 @@ for cmd in "" "sim" "sim inspect" "agent" "agent run" "eval" "baselines" "bench"
   # shellcheck disable=SC2086
   check "--help for '$cmd'" "$W" $cmd --help >/dev/null
 done
+# Three programs (apps/winnav/CMakeLists.txt): this one links no OpenCV, HDF5 or LibTorch,
+# winnav-world no HDF5 or LibTorch; each lists every command and hands those it does not run to
+# the program beside it that does.
+FULL="$(dirname "$W")/winnav-torch"
+WORLD="$(dirname "$W")/winnav-world"
+for group in "" bench features; do
+  for program in "$W" "$WORLD"; do
+    # shellcheck disable=SC2086
+    check "$(basename "$program") $group lists the commands winnav-torch's has" \
+      bash -c "diff <('$program' $group --help | sed -n '/^Subcommands:/,\$p') <('$FULL' $group --help | sed -n '/^Subcommands:/,\$p')"
+  done
+done
+check "winnav loads no OpenCV, HDF5 or LibTorch" bash -c "! ldd '$W' | grep -E 'libtorch|libc10|hdf5|opencv'"
+check "winnav-world loads no HDF5 or LibTorch" bash -c "! ldd '$WORLD' | grep -E 'libtorch|libc10|hdf5'"
+check "a world command is run by winnav-world" bash -c "'$W' world generate --help | grep -q -- '--houses'"
+check "a model command is run by winnav-torch" bash -c "'$W' train --help | grep -q -- '--iterations'"
+cp "$W" "$T/winnav-alone"
+check "a model command without winnav-torch: one error naming it" one_error_line "winnav-torch" "$T/winnav-alone" train --data x
+
 # --help shows what an option left out means: the bound value, or bench train's own count.
 check "--help shows defaults" bash -c "'$W' agent run --help | grep -q -- '--split TEXT=val_unseen' && '$W' world generate --help | grep -q -- '--seed UINT:NONNEGATIVE=0' && '$W' bench train --help | grep -q -- '--iterations INT:>= 1=20 '"
 

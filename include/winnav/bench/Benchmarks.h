@@ -5,6 +5,7 @@
 #include <cstdint>
 #include <filesystem>
 #include <string>
+#include <vector>
 
 namespace winnav::bench {
 
@@ -22,6 +23,15 @@ struct EnvBenchResult {
 EnvBenchResult runEnvBench(const std::filesystem::path& root, const std::string& split,
                            int32_t batchSize, int32_t repeats);
 
+/// One command run as a whole process, several times: what a user waits for and the memory it
+/// takes, start-up (loading shared libraries) included.
+struct ProcessTiming {
+  std::string command;  ///< the program and its first word, e.g. "winnav eval"
+  double medianMs = 0;  ///< median wall time over the runs
+  double peakRssMb = 0;  ///< largest peak resident memory of a run
+  int32_t runs = 0;
+};
+
 struct EvalBenchResult {
   int64_t trajectories = 0;
   double cppScoreMs = 0;     ///< scoring only (graphs and episodes loaded)
@@ -36,6 +46,10 @@ struct EvalBenchResult {
   double allScansPeakRssMb = 0;  ///< process peak resident memory after that load
   double allScansTableMb = 0;    ///< bytes held by the GraphSet
   int64_t allScansNodes = 0;
+  /// The same scoring as whole processes: `winnav eval` (no LibTorch), the same command in
+  /// winnav-torch (every command, LibTorch loaded: what `winnav eval` was before the split), and
+  /// the Python reference. Empty when the programs are not beside this one.
+  std::vector<ProcessTiming> processes;
 };
 
 /// Scores random-agent trajectories of `split` (R2R) with winnav and with
@@ -43,6 +57,10 @@ struct EvalBenchResult {
 /// missing, with the package to install.
 EvalBenchResult runEvalBench(const std::filesystem::path& root, const std::string& split,
                              int32_t repeats);
+
+/// Runs `argv` (argv[0] a path) `runs` times with its output discarded; throws Error naming the
+/// command when it cannot start or exits non-zero.
+ProcessTiming timeProcess(const std::vector<std::string>& argv, const std::string& label, int32_t runs);
 
 /// Peak resident set size of this process so far, MiB.
 double peakRssMb();

@@ -65,16 +65,26 @@ TORCH_MODULE(EncoderLayer);
 /// Additive attention mask [B, 1, L] from a key padding mask [B, L] (true = attend).
 torch::Tensor additiveKeyMask(const torch::Tensor& keyMask, torch::ScalarType dtype);
 
+/// Our parameter name ("layer0.query.weight") -> Hugging Face BertModel's
+/// ("encoder.layer.0.attention.self.query.weight").
+std::string huggingFaceName(const std::string& ours);
+/// A name of a BERT checkpoint as BertModel's: without a "module." (DataParallel) or "bert."
+/// (BertFor* models) prefix, LayerNorm.gamma/beta (the original TF-converted checkpoint) as
+/// LayerNorm.weight/bias.
+std::string bertModelName(std::string name);
+
 class TextEncoderImpl : public torch::nn::Module {
  public:
   explicit TextEncoderImpl(const TextEncoderOptions& options);
   /// ids [B, L] int64, mask [B, L] bool (true = real token). Returns [B, L, hidden]; position
   /// 0 ([CLS]) summarises the instruction.
   torch::Tensor forward(const torch::Tensor& ids, const torch::Tensor& mask);
-  /// Copies every tensor of `file` (a torch archive of named tensors, e.g. converted from a
-  /// Hugging Face checkpoint) into the parameter of the same name. Throws Error naming the
-  /// file and the first missing or misshapen name; names of the file without a parameter are
-  /// ignored (e.g. a pooler).
+  /// Copies every tensor of `file` into the parameter of the same Hugging Face name
+  /// (huggingFaceName). `file` is a torch.save state dict (Hugging Face's pytorch_model.bin of
+  /// bert-base-uncased, a BertModel's state_dict(), `winnav export`'s file; names as
+  /// bertModelName reads them) or a TorchScript archive of named tensors (saveNamedWeights).
+  /// Throws Error naming the file and the first missing, misshapen or non-float name; names of
+  /// the file without a parameter are ignored (the pooler, the pre-training heads).
   void loadNamedWeights(const std::filesystem::path& file);
   /// Writes the parameters as a torch archive of named tensors (the loadNamedWeights format).
   void saveNamedWeights(const std::filesystem::path& file);

@@ -1,0 +1,37 @@
+// winnav-torch: the program with every command. The model groups register themselves, and the
+// hooks that commands without a model call when an option asks for one run LibTorch here.
+#include <optional>
+
+#include "Commands.h"
+#include "winnav/train/AgentTrainer.h"
+#include "winnav/train/RoomClassifier.h"
+
+namespace winnav::cli {
+
+void registerModelGroups(CLI::App& app) {
+  registerLocalityCommands(app);
+  registerAgentCommands(app);
+  registerDemoCommands(app);
+  registerResultsCommands(app);
+}
+
+void registerModelBenches(CLI::App& bench) {
+  registerAgentBench(bench);
+  registerLocalityBench(bench);
+}
+
+void handOverToOtherPrograms(int, char**) {}
+
+RoomClassifierFns loadRoomClassifier(const std::filesystem::path& model) {
+  const auto classifier = std::make_shared<train::RoomClassifier>(train::RoomClassifier::load(model));
+  return {[classifier](const std::vector<world::ViewImage>& v) { return classifier->classify(v); },
+          [classifier](const std::vector<std::vector<world::ViewImage>>& p) { return classifier->classifyBatch(p); }};
+}
+
+std::vector<eval::Prediction> trainedAgentPredictions(const std::string& root, const std::string& run,
+                                                      const std::string& split, const std::string& map) {
+  return train::runTrainedAgent(root, run, split,
+                                map.empty() ? std::nullopt : std::optional(train::parseMapSource(map)));
+}
+
+}  // namespace winnav::cli

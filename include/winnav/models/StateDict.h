@@ -1,0 +1,44 @@
+#pragma once
+/// State dicts as PyTorch writes and reads them (`torch.save(model.state_dict(), f)`,
+/// `torch.load(f)`, Hugging Face's `pytorch_model.bin`), and winnav's own checkpoints (the
+/// nested TorchScript archives `torch::save(module)` writes) as flat lists of named tensors.
+#include <torch/torch.h>
+
+#include <filesystem>
+#include <string>
+#include <utility>
+#include <vector>
+
+namespace winnav::models {
+
+using NamedTensors = std::vector<std::pair<std::string, torch::Tensor>>;
+
+/// True when `file` is a torch.save archive (a zip holding data.pkl and no TorchScript code),
+/// false for anything else (a TorchScript archive such as a winnav checkpoint included).
+bool isTorchSaveFile(const std::filesystem::path& file);
+
+/// The tensors of a torch.save file, in file order. Reads the zip format (torch >= 1.6, the
+/// default since 2020) with a pickle reader that knows only what a state dict holds: dicts
+/// (OrderedDict included, its _metadata ignored), tensors and parameters of any dtype and
+/// layout, strings and numbers. Nested dicts give dotted names ({"model": {"w": t}} -> "model.w");
+/// values that are not tensors are skipped. Nothing of the file is executed: any other Python
+/// object is refused by name, as torch.load(weights_only=True) does. Throws Error naming the
+/// file for a missing file, the legacy format (re-save with a current torch), a damaged archive
+/// or a file without tensors.
+NamedTensors readStateDict(const std::filesystem::path& file);
+
+/// Writes `tensors` as a dict in torch.save's format (Python's torch.load returns a dict of
+/// the same names and values), atomically. Throws Error naming the file on a failed write or a
+/// repeated name.
+void writeStateDict(const NamedTensors& tensors, const std::filesystem::path& file);
+
+/// The parameters and buffers of a checkpoint written by torch::save(module) (best.pt, last.pt),
+/// with the module's dotted names ("text.layer0.query.weight"), in archive order. Throws Error
+/// naming the file when it cannot be read.
+NamedTensors readModuleArchive(const std::filesystem::path& file);
+
+/// Writes `tensors` (dotted names) as the nested archive torch::save(module) writes, so that
+/// torch::load(module) reads it into a module with those parameter names; atomically.
+void writeModuleArchive(const NamedTensors& tensors, const std::filesystem::path& file);
+
+}  // namespace winnav::models
