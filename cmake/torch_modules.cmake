@@ -25,7 +25,9 @@ set(WINNAV_TRAIN_SOURCES
     # data-parallel ranks over c10d / Gloo
     Distributed.cpp GradientSync.cpp
     # shared by the three trainers
-    RunFolder.cpp)
+    RunFolder.cpp
+    # a trained agent to and from PyTorch state dicts
+    Interop.cpp)
 list(TRANSFORM WINNAV_TRAIN_SOURCES PREPEND ${CMAKE_SOURCE_DIR}/src/train/)
 winnav_add_module(train SOURCES ${WINNAV_TRAIN_SOURCES}
                   DEPS winnav_models winnav_features winnav_world winnav_knowledge winnav_eval winnav_agents
@@ -39,6 +41,7 @@ winnav_add_module(experiments SOURCES ${CMAKE_SOURCE_DIR}/src/experiments/Result
                   ${CMAKE_SOURCE_DIR}/src/experiments/TrainJobs.cpp
                   ${CMAKE_SOURCE_DIR}/src/experiments/Demo.cpp
                   ${CMAKE_SOURCE_DIR}/src/experiments/ResultsFile.cpp
+                  ${CMAKE_SOURCE_DIR}/src/experiments/Report.cpp
                   DEPS winnav_train winnav_model_bench winnav_experiments_base winnav_agents winnav_eval winnav_viz)
 
 # The feature store and the LibTorch models on synthetic inputs (the other benchmarks are in
@@ -54,7 +57,9 @@ if(WINNAV_BUILD_TESTS)
                   ${CMAKE_SOURCE_DIR}/tests/models/test_locality_predictor.cpp
                   ${CMAKE_SOURCE_DIR}/tests/models/test_text_encoder.cpp
                   ${CMAKE_SOURCE_DIR}/tests/models/test_cross_modal.cpp
-                  ${CMAKE_SOURCE_DIR}/tests/models/test_nav_agent.cpp)
+                  ${CMAKE_SOURCE_DIR}/tests/models/test_nav_agent.cpp
+                  ${CMAKE_SOURCE_DIR}/tests/models/test_state_dict.cpp)
+  target_link_libraries(test_models PRIVATE nlohmann_json::nlohmann_json)
   winnav_add_test(train winnav_train ${CMAKE_SOURCE_DIR}/tests/train/test_cnn_trainer.cpp
                   ${CMAKE_SOURCE_DIR}/tests/train/test_locality_trainer.cpp
                   ${CMAKE_SOURCE_DIR}/tests/train/test_agent_trainer.cpp

@@ -8,7 +8,7 @@ packages=(
   nlohmann-json3-dev libcli11-dev libspdlog-dev libfmt-dev libicu-dev
   libgtest-dev libgmock-dev libbenchmark-dev
   clang-14 libclang-rt-14-dev
-  python3 python3-networkx python3-h5py
+  python3 python3-networkx python3-h5py python3-torch chromium
 )
 missing=()
 for p in "${packages[@]}"; do

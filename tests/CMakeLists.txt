@@ -68,3 +68,7 @@ set_tests_properties(Cli.Contract PROPERTIES LABELS "integration" TIMEOUT 600)
 add_test(NAME Cli.HostileInputs COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/test_hostile.sh
                                         $<TARGET_FILE:winnav> ${CMAKE_SOURCE_DIR})
 set_tests_properties(Cli.HostileInputs PROPERTIES LABELS "integration" TIMEOUT 600)
+# The HTML report of a tiny run in headless Chromium (issue 20): DOM, decoded images, console.
+add_test(NAME Report.OpensInABrowser COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/report/test_report.sh
+                                      $<TARGET_FILE:winnav> ${CMAKE_SOURCE_DIR} ${CMAKE_BINARY_DIR})
+set_tests_properties(Report.OpensInABrowser PROPERTIES LABELS "integration" TIMEOUT 600)

@@ -16,7 +16,7 @@ target_link_libraries(winnav_cli_world PUBLIC winnav_cli_core winnav_bench_world
 winnav_set_warnings(winnav_cli_world)
 
 add_executable(winnav-torch ModelProgram.cpp FeatureCommands.cpp CnnCommands.cpp LocalityCommands.cpp
-               AgentCommands.cpp DemoCommands.cpp ResultsCommands.cpp)
+               AgentCommands.cpp DemoCommands.cpp ResultsCommands.cpp InteropCommands.cpp)
 target_link_libraries(winnav-torch PRIVATE winnav_cli_core winnav_cli_world winnav_experiments winnav_model_bench
                       winnav_features winnav_train)
 winnav_set_warnings(winnav-torch)

@@ -63,8 +63,10 @@ void registerWorldBench(CLI::App& bench);
 // (LeanProgram.cpp); they define the register functions of the groups they do not run as
 // listings for --help.
 
-/// locality, train, demo, results (features: registerFeatureCommands).
+/// locality, train, demo, results, export, import (features: registerFeatureCommands).
 void registerModelGroups(CLI::App& app);
+/// export | import (InteropCommands.cpp).
+void registerInteropCommands(CLI::App& app);
 /// bench agent | train | locality.
 void registerModelBenches(CLI::App& bench);
 /// In `winnav` and `winnav-world`: keeps argv for a later hand-over, and hands the whole command

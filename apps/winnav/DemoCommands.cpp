@@ -9,6 +9,7 @@
 #include "Commands.h"
 #include "winnav/core/Error.h"
 #include "winnav/experiments/Demo.h"
+#include "winnav/experiments/Report.h"
 
 namespace winnav::cli {
 namespace {
@@ -45,6 +46,13 @@ void demo(const experiments::DemoOptions& o) {
   std::printf("\n%s\n", r.caption.c_str());
   std::cout << r.table.text();
   std::printf("wrote %s/results.md and results.json (%.0f s in all)\n", o.out.c_str(), r.seconds);
+  // The page to look at: tables, curves, the predictor's maps, episodes on the plans.
+  experiments::ReportConfig report;
+  report.inputs = {o.out};
+  report.out = std::filesystem::path(o.out) / "report";
+  report.episodes = 2;
+  const experiments::ReportResult page = experiments::writeReport(report, logLine);
+  std::printf("report: %s (%d tables, %d pictures and charts)\n", page.html.c_str(), page.tables, page.images);
 }
 
 }  // namespace

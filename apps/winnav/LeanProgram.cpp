@@ -44,6 +44,9 @@ constexpr HandedCommand kHandedCommands[] = {
     {"", "train", "Train a navigation agent (IL + A2C) into a run folder", 2},
     {"", "demo", "The main job: world, features, knowledge, predictor, the four agents and the results table", 2},
     {"", "results", "Results files (docs/results/*.json), their tables and curves", 2},
+    {"", "report", "Write an HTML page (and Markdown) of run folders: tables, curves, maps, episodes on the plans", 2},
+    {"", "export", "Write a trained agent as a PyTorch state dict (torch.load reads it; BERT under Hugging Face names)", 2},
+    {"", "import", "Read a PyTorch state dict (winnav export's, changed in Python) into a new agent run folder", 2},
     {"bench", "features", "Feature store lookup latency and CNN extraction views/s", 2},
     {"bench", "train", "Real training iterations on a dataset root, timed by phase (default 20 iterations)", 2},
     {"bench", "agent", "Agent step latency (batch 1) and training episodes/s (batch 8)", 2},
@@ -122,7 +125,7 @@ void registerWorldBench(CLI::App& bench) { addStub(bench, "bench", "world"); }
 #endif
 void registerFeatureCommands(CLI::App& app) { addStub(app, "", "features"); }
 void registerModelGroups(CLI::App& app) {
-  for (const char* name : {"locality", "train", "demo", "results"}) addStub(app, "", name);
+  for (const char* name : {"locality", "train", "demo", "results", "report", "export", "import"}) addStub(app, "", name);
 }
 void registerFeatureBench(CLI::App& bench) { addStub(bench, "bench", "features"); }
 void registerModelBenches(CLI::App& bench) {

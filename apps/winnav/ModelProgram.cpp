@@ -13,6 +13,7 @@ void registerModelGroups(CLI::App& app) {
   registerAgentCommands(app);
   registerDemoCommands(app);
   registerResultsCommands(app);
+  registerInteropCommands(app);
 }
 
 void registerModelBenches(CLI::App& bench) {

@@ -7,6 +7,7 @@
 #include "Commands.h"
 #include "winnav/core/AtomicFile.h"
 #include "winnav/core/Error.h"
+#include "winnav/experiments/Report.h"
 #include "winnav/experiments/ResultsFile.h"
 
 namespace winnav::cli {
@@ -87,6 +88,22 @@ void registerResultsCommands(CLI::App& app) {
   curvesCmd->callback([curves] {
     experiments::drawRunCurves(curves->first, curves->second);
     std::cout << "learning curves of " << curves->first.string() << " written to " << curves->second.string() << "\n";
+  });
+
+  auto rep = std::make_shared<experiments::ReportConfig>();
+  auto* reportCmd = app.add_subcommand(
+      "report", "Write an HTML page (and Markdown) of run folders: tables, curves, maps, episodes on the plans");
+  reportCmd->add_option("--runs", rep->inputs, "run folders, folders of runs (a demo's --out) or dataset roots")
+      ->required()
+      ->expected(1, -1);
+  reportCmd->add_option("--out", rep->out, "folder for index.html, report.md and img/")->required();
+  reportCmd->add_option("--episodes", rep->episodes, "val_unseen episodes drawn per agent")->check(CLI::Range(0, 50));
+  reportCmd->add_option("--locality-views", rep->localityViews, "viewpoints drawn per predictor")->check(CLI::Range(0, 50));
+  reportCmd->callback([rep] {
+    const experiments::ReportResult page = experiments::writeReport(*rep, logLine);
+    std::printf("report: %s (%d tables, %d pictures and charts; %d agent runs, %d predictor runs, %d worlds) and %s\n",
+                page.html.c_str(), page.tables, page.images, page.agentRuns, page.localityRuns, page.worlds,
+                page.markdown.c_str());
   });
 }
 

@@ -11,6 +11,7 @@
 
 #include "winnav/core/AtomicFile.h"
 #include "winnav/core/Error.h"
+#include "winnav/models/TextEncoder.h"
 
 namespace winnav::models {
 namespace {
@@ -245,8 +246,10 @@ class Unpickler {
     return v;
   }
   ValuePtr global(const std::string& name) {
+    // torch::pickle_save (C++) tags its dict with its type: restore_type_tag(dict, "Dict[str, Tensor]").
     static const std::set<std::string> allowed = {"collections.OrderedDict", "torch._utils._rebuild_tensor_v2",
-                                                  "torch._utils._rebuild_parameter"};
+                                                  "torch._utils._rebuild_parameter",
+                                                  "torch.jit._pickle.restore_type_tag"};
     WINNAV_CHECK(allowed.count(name) > 0 || storageTypes().count(name) > 0, file_, ": data.pkl refers to ", name,
                  ", which a state dict of tensors does not hold; winnav does not run pickled Python objects");
     auto v = make(Value::Kind::kGlobal);
@@ -296,6 +299,10 @@ class Unpickler {
           "a call of something that is not a known function");
     const std::string& name = callable->s;
     if (name == "collections.OrderedDict") return make(Value::Kind::kDict);
+    if (name == "torch.jit._pickle.restore_type_tag") {
+      check(!args->items.empty(), at, "a type tag without its value");
+      return args->items[0];
+    }
     if (name == "torch._utils._rebuild_parameter") {
       check(!args->items.empty() && args->items[0]->kind == Value::Kind::kTensor, at, "a parameter without a tensor");
       return args->items[0];
@@ -381,24 +388,23 @@ void readArchive(torch::serialize::InputArchive& archive, const std::string& pre
   }
 }
 
-void writeArchive(torch::serialize::OutputArchive& archive, const NamedTensors& tensors) {
-  // Tensors of this level, then one nested archive per first name component, in order.
-  std::vector<std::string> children;
-  std::map<std::string, NamedTensors> byChild;
-  for (const auto& [name, t] : tensors) {
-    const size_t dot = name.find('.');
-    if (dot == std::string::npos) {
-      archive.write(name, t);
+void mirrorArchive(torch::serialize::InputArchive& in, torch::serialize::OutputArchive& out, const std::string& prefix,
+                   const std::map<std::string, torch::Tensor>& tensors, const std::string& source) {
+  for (const std::string& key : in.keys()) {
+    const std::string name = prefix.empty() ? key : prefix + "." + key;
+    torch::Tensor t;
+    if (in.try_read(key, t)) {
+      const auto it = tensors.find(name);
+      WINNAV_CHECK(it != tensors.end(), source, ": no tensor '", name, "' to write");
+      out.write(key, it->second);
       continue;
     }
-    const std::string child = name.substr(0, dot);
-    if (byChild.find(child) == byChild.end()) children.push_back(child);
-    byChild[child].emplace_back(name.substr(dot + 1), t);
-  }
-  for (const std::string& child : children) {
-    torch::serialize::OutputArchive nested(archive.compilation_unit());
-    writeArchive(nested, byChild[child]);
-    archive.write(child, nested);
+    torch::serialize::InputArchive child;
+    if (in.try_read(key, child)) {
+      torch::serialize::OutputArchive nested(out.compilation_unit());
+      mirrorArchive(child, nested, name, tensors, source);
+      out.write(key, nested);
+    }
   }
 }
 
@@ -463,10 +469,24 @@ NamedTensors readModuleArchive(const std::filesystem::path& file) {
   return out;
 }
 
-void writeModuleArchive(const NamedTensors& tensors, const std::filesystem::path& file) {
-  torch::serialize::OutputArchive archive;
-  writeArchive(archive, tensors);
-  writeFileAtomically(file, archiveBytes(archive));
+void writeModuleArchiveLike(const std::filesystem::path& like, const NamedTensors& tensors,
+                            const std::filesystem::path& file) {
+  torch::serialize::InputArchive in;
+  try {
+    in.load_from(like.string());
+  } catch (const c10::Error& e) {
+    fail(like.string(), ": not a winnav checkpoint (a torch::save archive): ", e.what_without_backtrace());
+  }
+  std::map<std::string, torch::Tensor> byName(tensors.begin(), tensors.end());
+  torch::serialize::OutputArchive out;
+  mirrorArchive(in, out, "", byName, "writing " + file.string() + " like " + like.string());
+  writeFileAtomically(file, archiveBytes(out));
+}
+
+std::string exportedAgentName(const std::string& ours) {
+  static const std::string text = "text.";
+  if (ours.rfind(text, 0) == 0) return "bert." + huggingFaceName(ours.substr(text.size()));
+  return ours;
 }
 
 }  // namespace winnav::models

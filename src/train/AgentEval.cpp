@@ -60,12 +60,12 @@ struct LoadedRun {
 };
 
 LoadedRun loadRun(const fs::path& root, const fs::path& runDir, const std::string& split,
-                  std::optional<MapSource> map) {
+                  std::optional<MapSource> map, int32_t maxEpisodes = 0) {
   detail::AgentRunConfig run = detail::readAgentRunConfig(runDir);
   if (map) run.config.map = *map;
   setTorchThreads(run.config.threads);
   LoadedRun r{detail::loadAgentContext(root, run.config, {}), {}, nullptr};
-  r.data = detail::loadAgentSplit(r.context, split, 0);
+  r.data = detail::loadAgentSplit(r.context, split, maxEpisodes);
   r.net = detail::loadAgentModel(r.context, runDir / "best.pt");
   return r;
 }
@@ -73,8 +73,8 @@ LoadedRun loadRun(const fs::path& root, const fs::path& runDir, const std::strin
 }  // namespace
 
 std::vector<eval::Prediction> runTrainedAgent(const fs::path& root, const fs::path& runDir, const std::string& split,
-                                              std::optional<MapSource> map) {
-  LoadedRun r = loadRun(root, runDir, split, map);
+                                              std::optional<MapSource> map, int32_t maxEpisodes) {
+  LoadedRun r = loadRun(root, runDir, split, map, maxEpisodes);
   return detail::runGreedy(r.context, r.net, r.data);
 }
 

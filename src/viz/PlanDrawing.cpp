@@ -147,9 +147,11 @@ void drawPlan(const House& house, const PlanOverlay& overlay, const std::filesys
     WINNAV_CHECK(a >= 0 && a < numPoints && b >= 0 && b < numPoints, file, ": overlay edge ", i,
                  " (", a, ", ", b, ") is out of range for ", numPoints, " viewpoints");
   }
-  for (size_t i = 0; i < overlay.path.size(); ++i) {
-    WINNAV_CHECK(overlay.path[i] >= 0 && overlay.path[i] < numPoints, file, ": overlay path step ",
-                 i, " (", overlay.path[i], ") is out of range for ", numPoints, " viewpoints");
+  for (const auto* path : {&overlay.path, &overlay.referencePath}) {
+    for (size_t i = 0; i < path->size(); ++i) {
+      WINNAV_CHECK((*path)[i] >= 0 && (*path)[i] < numPoints, file, ": overlay path step ", i, " (", (*path)[i],
+                   ") is out of range for ", numPoints, " viewpoints");
+    }
   }
 
   cv::Mat img(L.heightPx, L.widthPx, CV_8UC3, rgb(250, 250, 248));
@@ -289,16 +291,18 @@ void drawPlan(const House& house, const PlanOverlay& overlay, const std::filesys
     cv::circle(img, p, dot, rgb(40, 80, 170), cv::FILLED, cv::LINE_AA);
     cv::circle(img, p, dot, rgb(255, 255, 255), 1, cv::LINE_AA);
   }
-  if (!overlay.path.empty()) {
-    const cv::Scalar pathColour = rgb(235, 110, 20);
-    const int thick = std::max(3, static_cast<int>(std::lround(ppm / 10.0)));
-    for (size_t k = 1; k < overlay.path.size(); ++k) {
-      const int32_t a = overlay.path[k - 1], b = overlay.path[k];
-      const int32_t fa = floorOfPoint[static_cast<size_t>(a)],
-                    fb = floorOfPoint[static_cast<size_t>(b)];
-      cv::line(img, px(a, fa), px(b, fa), pathColour, thick, cv::LINE_AA);
-      if (fb != fa) cv::line(img, px(a, fb), px(b, fb), pathColour, thick, cv::LINE_AA);
+  const int thick = std::max(3, static_cast<int>(std::lround(ppm / 10.0)));
+  auto polyline = [&](const std::vector<int32_t>& path, const cv::Scalar& colour, int width) {
+    for (size_t k = 1; k < path.size(); ++k) {
+      const int32_t a = path[k - 1], b = path[k];
+      const int32_t fa = floorOfPoint[static_cast<size_t>(a)], fb = floorOfPoint[static_cast<size_t>(b)];
+      cv::line(img, px(a, fa), px(b, fa), colour, width, cv::LINE_AA);
+      if (fb != fa) cv::line(img, px(a, fb), px(b, fb), colour, width, cv::LINE_AA);
     }
+  };
+  polyline(overlay.referencePath, rgb(120, 175, 240), thick * 2 + 2);
+  if (!overlay.path.empty()) {
+    polyline(overlay.path, rgb(235, 110, 20), thick);
     const int32_t first = overlay.path.front(), last = overlay.path.back();
     const int marker = dot * 2 + 2;
     const cv::Point s = px(first, floorOfPoint[static_cast<size_t>(first)]);

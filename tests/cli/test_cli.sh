@@ -34,7 +34,7 @@ for cmd in "" "sim" "sim inspect" "agent" "agent run" "eval" "baselines" "bench"
            "knowledge" "knowledge build" "knowledge adjacency" "knowledge map" "knowledge score" \
            "locality" "locality train" "locality eval" "locality show" "bench locality" "tokenize" \
            "train" "demo" "bench agent" "bench train" "augment" "results" "results collect" "results table" \
-           "results readme" "results curves"; do
+           "results readme" "results curves" "report" "export" "import"; do
   # shellcheck disable=SC2086
   check "--help for '$cmd'" "$W" $cmd --help >/dev/null
 done
@@ -167,6 +167,29 @@ printf '[PAD]\n[UNK]\n[CLS]\n[SEP]\nwalk\nthe\n' > "$T/agentvocab.txt"
 check "train tdstp" bash -c "'$W' train --data '$T/world' --features sem --agent tdstp --iterations 2 --validate-every 2 --max-eval 6 --vocab '$T/agentvocab.txt' --out '$T/agent' > '$T/train.txt' 2>&1 && grep -q 'best model' '$T/train.txt' && test -s '$T/agent/report.json' -a -s '$T/agent/last.optim.pt'"
 check "agent run --run" bash -c "'$W' agent run --run '$T/agent' --data '$T/world' --split val_seen --out '$T/agent.json' 2>/dev/null && test -s '$T/agent.json'"
 check "eval of a trained agent" bash -c "'$W' eval --data '$T/world' --split val_seen --preds '$T/agent.json' --json > '$T/agent_eval.json'"
+# The agent to PyTorch and back (train/Interop.h): export, torch.load where python3-torch is,
+# import into a new run folder whose agent takes the same trajectories.
+check "export" bash -c "'$W' export --run '$T/agent' --out '$T/agent_sd.pt' | grep -q 'as bert.\* Hugging Face names' && test -s '$T/agent_sd.pt.json'"
+check "export into the run folder refused" one_error_line "inside the run folder" "$W" export --run "$T/agent" --out "$T/agent/sd.pt"
+if /usr/bin/python3 -c 'import torch' 2>/dev/null; then
+  check "torch.load reads the export with Hugging Face names" /usr/bin/python3 - "$T/agent_sd.pt" <<'PY'
+import sys, torch
+sd = torch.load(sys.argv[1])
+assert isinstance(sd, dict) and all(torch.is_tensor(v) for v in sd.values()), type(sd)
+assert "bert.embeddings.word_embeddings.weight" in sd and "bert.encoder.layer.0.attention.self.query.weight" in sd
+assert not any(k.startswith("text.") for k in sd), [k for k in sd if k.startswith("text.")][:3]
+# Changed in Python and saved the usual way, for import below.
+sd["action_head.0.bias"] = sd["action_head.0.bias"] + 0.0
+torch.save(sd, sys.argv[1] + ".py.pt")
+PY
+else
+  echo "skipped: torch.load of the export (no python3-torch at /usr/bin/python3)"
+  cp "$T/agent_sd.pt" "$T/agent_sd.pt.py.pt"
+fi
+check "import" bash -c "'$W' import --state-dict '$T/agent_sd.pt.py.pt' --run '$T/agent' --out '$T/agent2' | grep -q 'imported' && test -s '$T/agent2/best.pt'"
+check "the imported agent takes the same trajectories" bash -c "'$W' agent run --run '$T/agent2' --data '$T/world' --split val_seen --out '$T/agent2.json' 2>/dev/null && cmp -s '$T/agent.json' '$T/agent2.json'"
+check "import over a run refused" one_error_line "not empty" "$W" import --state-dict "$T/agent_sd.pt" --run "$T/agent" --out "$T/agent2"
+check "import into a run of another model" one_error_line "has no tensor" "$W" import --state-dict "$T/agent_sd.pt" --run "$T/loc" --out "$T/agent3"
 check "eval keys of a trained agent" json_keys "$T/agent_eval.json" tl ne sr osr spl ndtw sdtw cls
 check "train --nproc 2" bash -c "'$W' train --data '$T/world' --features sem --agent tdstp --iterations 2 --validate-every 2 --max-eval 6 --vocab '$T/agentvocab.txt' --nproc 2 --out '$T/agent2' > '$T/train2.txt' 2>&1 && grep -q '2 ranks of 8' '$T/train2.txt' && grep -q 'best model' '$T/train2.txt' && test -f '$T/agent2/rank1.log' && grep -q '\"iteration\": *2' '$T/agent2/last.json'"
 check "bench train phase table" bash -c "'$W' bench train --data '$T/world' --features sem --iterations 2 --max-eval 4 --vocab '$T/agentvocab.txt' 2>/dev/null | grep -q 'model: cross-modal layers'"

@@ -37,8 +37,18 @@ void writeStateDict(const NamedTensors& tensors, const std::filesystem::path& fi
 /// naming the file when it cannot be read.
 NamedTensors readModuleArchive(const std::filesystem::path& file);
 
-/// Writes `tensors` (dotted names) as the nested archive torch::save(module) writes, so that
-/// torch::load(module) reads it into a module with those parameter names; atomically.
-void writeModuleArchive(const NamedTensors& tensors, const std::filesystem::path& file);
+/// The checkpoint `like` (a torch::save(module) archive) with every tensor replaced by the one
+/// of the same dotted name in `tensors`, written atomically to `file`: torch::load reads it into
+/// the module `like` was saved from (its archive keeps even the submodules without parameters,
+/// which torch::load requires). Throws Error naming the tensor `tensors` lacks.
+void writeModuleArchiveLike(const std::filesystem::path& like, const NamedTensors& tensors,
+                            const std::filesystem::path& file);
+
+/// A navigation agent's parameter name in an exported state dict: the text encoder's
+/// ("text.layer0.query.weight") under Hugging Face names with the "bert." prefix of BertFor*
+/// checkpoints ("bert.encoder.layer.0.attention.self.query.weight"), so that
+/// {k[5:]: v for k, v in sd.items() if k.startswith("bert.")} loads into a BertModel; every
+/// other name as winnav has it.
+std::string exportedAgentName(const std::string& ours);
 
 }  // namespace winnav::models

@@ -56,7 +56,7 @@ struct AgentTrainConfig {
   std::filesystem::path features;     ///< feature store file (.hdf5/.h5/.tsv)
   std::filesystem::path locality;     ///< Locality Predictor run folder (WIN agents)
   std::filesystem::path vocab;        ///< WordPiece vocabulary; empty: bert-base-uncased
-  std::filesystem::path textWeights;  ///< converted BERT weights for the text encoder; empty: none
+  std::filesystem::path textWeights;  ///< BERT weights for the text encoder (TextEncoder::loadNamedWeights); empty: none
   /// A model of the same shape to start from (another run's best.pt or last.pt: fine-tuning,
   /// or pre-training on a procedural world); the optimizer starts fresh. Empty: random weights.
   std::filesystem::path init;
@@ -100,7 +100,11 @@ struct AgentTrainConfig {
     visit(Field("features", "feature file"), c.features);
     visit(Field("locality", "Locality Predictor run folder (WIN agents)").flag("--locality"), c.locality);
     visit(Field("vocab", "WordPiece vocabulary (default: bert-base-uncased)").flag("--vocab"), c.vocab);
-    visit(Field("textWeights", "converted BERT weights for the text encoder").flag("--text-weights"), c.textWeights);
+    visit(Field("textWeights",
+                "BERT weights for the text encoder: a Hugging Face pytorch_model.bin (any torch.save state dict "
+                "under its names) or a TorchScript archive of named tensors")
+              .flag("--text-weights"),
+          c.textWeights);
     visit(Field("init", "start from this model (a run's best.pt or last.pt; the optimizer starts fresh)")
               .flag("--init")
               .addedLater(),

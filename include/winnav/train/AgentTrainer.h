@@ -114,9 +114,11 @@ inline AgentTrainReport trainAgent(const std::filesystem::path& root, const std:
 
 /// Runs best.pt of `runDir` greedily on `split` of `root`: one prediction per instruction in
 /// split order, every hop of a multi-hop move in the trajectory. `map`, when given, overrides
-/// the run's map source.
+/// the run's map source; `maxEpisodes` > 0 runs only the split's first paths, whole, up to that
+/// many instructions.
 std::vector<eval::Prediction> runTrainedAgent(const std::filesystem::path& root, const std::filesystem::path& runDir,
-                                              const std::string& split, std::optional<MapSource> map = {});
+                                              const std::string& split, std::optional<MapSource> map = {},
+                                              int32_t maxEpisodes = 0);
 
 /// runTrainedAgent followed by the official metrics.
 AgentScores scoreTrainedAgent(const std::filesystem::path& root, const std::filesystem::path& runDir,

@@ -4,7 +4,7 @@
 /// RoomColours.h) and labelled with roomTypeName(), walls as dark lines with gaps at the doors (and
 /// a door swing), stairs hatched with an arrow pointing up the flight, furniture as outlined boxes
 /// labelled with their category, viewpoints as dots, graph edges as thin lines, a path as a thick
-/// polyline with a start (green) and an end (red) marker, a legend of the room types and a title
+/// polyline with a start (green) and an end (red) marker (over a reference path, light blue), a legend of the room types and a title
 /// with the scan. Image frame: north (+y) is up, east (+x) to the right.
 #include <array>
 #include <cstdint>
@@ -26,6 +26,9 @@ struct PlanOverlay {
   std::vector<std::pair<int32_t, int32_t>> edges;
   /// A path as indices into viewpoints, start first.
   std::vector<int32_t> path;
+  /// Another path drawn under `path`, wider and light blue: the reference an agent's `path`
+  /// is compared with.
+  std::vector<int32_t> referencePath;
 };
 
 /// Pixel layout of a plan image. The house extents are the bounding box of all rooms (all
