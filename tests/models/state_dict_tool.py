@@ -9,11 +9,14 @@ Run with Debian's /usr/bin/python3 (python3-torch).
   state_dict_tool.py describe STATE_DICT OUT_JSON
   state_dict_tool.py write-mixed OUT
   state_dict_tool.py write-evil OUT
+  state_dict_tool.py tdstp-logits EXPORTED INPUTS STEPS OUT_JSON
 """
 import collections
+import importlib.util
 import json
 import math
 import os
+import re
 import sys
 
 import torch
@@ -136,6 +139,51 @@ def write_evil(out):
     torch.save({"w": torch.ones(2), "payload": Evil()}, out)
 
 
+# winnav export's names -> the names of bench/tdstp_torch.py's TdStp (the same architecture as
+# models/NavAgent's STP branch, written in PyTorch).
+TDSTP_NAMES = [
+    (r"^bert\.embeddings\.word_embeddings\.", "words."),
+    (r"^bert\.embeddings\.position_embeddings\.", "positions."),
+    (r"^bert\.embeddings\.token_type_embeddings\.", "types."),
+    (r"^bert\.embeddings\.LayerNorm\.", "emb_norm."),
+    (r"^bert\.encoder\.layer\.(\d+)\.attention\.self\.(query|key|value)\.", r"text_layers.\1.\2."),
+    (r"^bert\.encoder\.layer\.(\d+)\.attention\.output\.dense\.", r"text_layers.\1.attn_out."),
+    (r"^bert\.encoder\.layer\.(\d+)\.attention\.output\.LayerNorm\.", r"text_layers.\1.attn_norm."),
+    (r"^bert\.encoder\.layer\.(\d+)\.intermediate\.dense\.", r"text_layers.\1.inter."),
+    (r"^bert\.encoder\.layer\.(\d+)\.output\.dense\.", r"text_layers.\1.out."),
+    (r"^bert\.encoder\.layer\.(\d+)\.output\.LayerNorm\.", r"text_layers.\1.out_norm."),
+    (r"^cross(\d+)\.", r"cross.\1."),
+]
+
+
+def tdstp_logits(exported, inputs, steps, out):
+    here = os.path.dirname(os.path.abspath(__file__))
+    spec = importlib.util.spec_from_file_location("tdstp_torch", os.path.join(here, "..", "..", "bench", "tdstp_torch.py"))
+    tdstp = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(tdstp)
+    sd = {}
+    for k, v in torch.load(exported).items():
+        for pattern, repl in TDSTP_NAMES:
+            k = re.sub(pattern, repl, k)
+        sd[k] = v
+    net = tdstp.TdStp()
+    missing, unexpected = net.load_state_dict(sd, strict=False)
+    # scene_pos is a buffer TdStp computes, as winnav does (NavAgent::scenePositions).
+    if list(missing) != ["scene_pos"] or unexpected:
+        sys.exit("tdstp-logits: names do not match: missing %s, unexpected %s" % (missing, unexpected))
+    net.eval()
+    x = torch.load(inputs)
+    logits = []
+    with torch.no_grad():
+        s = net.start(x["ids"], x["mask"])
+        for t in range(steps):
+            keys = ("obs_feat", "obs_angle", "obs_type", "obs_pos", "obs_mask", "obs_action", "hist_feat",
+                    "hist_angle", "hist_pos", "step", "hist_valid", "hist_adj", "hist_action")
+            out_logits, _, _ = net.step({k: x["t%d.%s" % (t, k)] for k in keys}, s)
+            logits.append(out_logits.flatten().tolist())
+    json.dump({"logits": logits}, open(out, "w"))
+
+
 if __name__ == "__main__":
     cmd, args = sys.argv[1], sys.argv[2:]
     if cmd == "write-bert":
@@ -148,5 +196,7 @@ if __name__ == "__main__":
         write_mixed(args[0])
     elif cmd == "write-evil":
         write_evil(args[0])
+    elif cmd == "tdstp-logits":
+        tdstp_logits(args[0], args[1], int(args[2]), args[3])
     else:
         sys.exit("unknown command " + cmd)

@@ -17,6 +17,8 @@
 #include <nlohmann/json.hpp>
 
 #include "winnav/core/Error.h"
+#include "winnav/models/AgentKind.h"
+#include "winnav/models/NavAgent.h"
 #include "winnav/models/StateDict.h"
 #include "winnav/models/TextEncoder.h"
 
@@ -260,6 +262,73 @@ TEST(StateDictFiles, ABertOfAnotherShapeIsRefusedNamingTheTensor) {
   TextEncoder enc(bertOptions());
   const std::string e = errorOf([&] { enc->loadNamedWeights(hf); });
   EXPECT_NE(e.find("wide.bin: 'embeddings.word_embeddings.weight' has shape [50, 24]"), std::string::npos) << e;
+}
+
+// A whole agent: winnav's TD-STP exported, loaded by the PyTorch model of bench/tdstp_torch.py
+// (the same architecture written in Python), and both given the same instructions and three
+// decision steps: the action logits agree.
+TEST(StateDictFiles, AnExportedTdStpGivesPyTorchsActionLogits) {
+  SKIP_WITHOUT_PYTHON_TORCH();
+  TempDir dir;
+  torch::NoGradGuard noGrad;
+  torch::manual_seed(21);
+  NavAgent net(NavAgentOptions::small(AgentKind::kTdStp, 74));
+  net->eval();
+  NamedTensors exported;
+  for (const auto& p : net->named_parameters()) exported.emplace_back(exportedAgentName(p.key()), p.value());
+  writeStateDict(exported, dir.path / "agent.pt");
+
+  constexpr int64_t B = 2, L = 9, O = 1 + 3 + 36, D = 74, kSteps = 3;
+  torch::manual_seed(22);
+  const torch::Tensor ids = torch::randint(1000, 2000, {B, L}, torch::kInt64);
+  torch::Tensor mask = torch::ones({B, L}, torch::kBool);
+  mask.index_put_({1, torch::indexing::Slice(6, L)}, false);  // a shorter second instruction
+  NamedTensors inputs = {{"ids", ids}, {"mask", mask}};
+  std::vector<NavStepInput> steps(kSteps);
+  for (int64_t t = 0; t < kSteps; ++t) {
+    NavStepInput& in = steps[static_cast<size_t>(t)];
+    in.obsFeat = torch::rand({B, O, D});
+    in.obsAngle = torch::rand({B, O, 4});
+    in.obsType = torch::randint(0, 3, {B, O}, torch::kInt64);
+    in.obsPos = torch::randn({B, O, 3});
+    in.obsMask = torch::ones({B, O}, torch::kBool);
+    in.obsAction = torch::zeros({B, O}, torch::kBool);
+    in.obsAction.index_put_({torch::indexing::Slice(), torch::indexing::Slice(0, 4)}, true);
+    in.histFeat = torch::rand({B, D});
+    in.histAngle = torch::rand({B, 4});
+    in.histPos = torch::randn({B, 3});
+    in.step = torch::full({B}, t, torch::kInt64);
+    in.histValid = torch::ones({B, t + 1}, torch::kBool);
+    in.histAdjacency = torch::ones({B, t + 1, t + 1}, torch::kBool);
+    in.histAction = torch::ones({B, t + 1}, torch::kBool);
+    const std::string p = "t" + std::to_string(t) + ".";
+    for (const auto& [name, tensor] : std::vector<std::pair<std::string, torch::Tensor>>{
+             {"obs_feat", in.obsFeat}, {"obs_angle", in.obsAngle}, {"obs_type", in.obsType}, {"obs_pos", in.obsPos},
+             {"obs_mask", in.obsMask}, {"obs_action", in.obsAction}, {"hist_feat", in.histFeat},
+             {"hist_angle", in.histAngle}, {"hist_pos", in.histPos}, {"step", in.step}, {"hist_valid", in.histValid},
+             {"hist_adj", in.histAdjacency}, {"hist_action", in.histAction}}) {
+      inputs.emplace_back(p + name, tensor);
+    }
+  }
+  writeStateDict(inputs, dir.path / "inputs.pt");
+  tool("tdstp-logits '" + (dir.path / "agent.pt").string() + "' '" + (dir.path / "inputs.pt").string() + "' " +
+       std::to_string(kSteps) + " '" + (dir.path / "logits.json").string() + "'");
+  const nlohmann::ordered_json python = readJson(dir.path / "logits.json");
+  NavState state = net->start(ids, mask);
+  for (int64_t t = 0; t < kSteps; ++t) {
+    const NavStepOutput out = net->step(steps[static_cast<size_t>(t)], state);
+    const std::vector<double> mine = asDoubles(out.logits),
+                              theirs = python["logits"][static_cast<size_t>(t)].get<std::vector<double>>();
+    ASSERT_EQ(mine.size(), theirs.size());
+    // Impossible actions carry a large negative logit on both sides (their constants differ).
+    std::vector<double> allowedMine, allowedTheirs;
+    for (size_t i = 0; i < mine.size(); ++i) {
+      EXPECT_EQ(mine[i] < -1e3, theirs[i] < -1e3) << "step " << t << ", slot " << i;
+      if (theirs[i] >= -1e3) allowedMine.push_back(mine[i]), allowedTheirs.push_back(theirs[i]);
+    }
+    EXPECT_EQ(allowedMine.size(), static_cast<size_t>(B * (t + 1 + 4)));  // history jumps, stop, 3 candidates
+    EXPECT_LT(maxDiff(allowedMine, allowedTheirs), 1e-4) << "step " << t;
+  }
 }
 
 }  // namespace
