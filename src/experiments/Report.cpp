@@ -179,7 +179,8 @@ std::string svgChart(const std::string& title, const std::string& xLabel, const 
     svg << "<line x1=\"" << L << "\" x2=\"" << W - R << "\" y1=\"" << py(yv) << "\" y2=\"" << py(yv)
         << "\" stroke=\"#e4e4e4\"/><text x=\"" << L - 6 << "\" y=\"" << py(yv) + 4
         << "\" text-anchor=\"end\" font-size=\"11\">" << buf << "</text>";
-    std::snprintf(buf, sizeof buf, "%.4g", xv);
+    // Iterations read as whole numbers (12000, not 1.2e+04).
+    std::snprintf(buf, sizeof buf, std::abs(x1) >= 1000 ? "%.0f" : "%.4g", xv);
     svg << "<text x=\"" << px(xv) << "\" y=\"" << H - B + 16 << "\" text-anchor=\"middle\" font-size=\"11\">" << buf
         << "</text>";
   }
@@ -446,7 +447,9 @@ void episodesSection(Page& page, const fs::path& run, const std::string& label, 
       train::runTrainedAgent(root, run, "val_unseen", std::nullopt, static_cast<int32_t>(needed));
   const io::Json config = io::readJsonFile(run / "config.json");
   const std::string locality = config["train"].value("locality", std::string());
-  const std::string map = config["train"].value("map", std::string("none"));
+  // Only the WIN agents read the map (the others' configs name a map source they ignore).
+  const std::string agent = config["train"].value("agent", std::string());
+  const bool usesMap = agent.rfind("win-", 0) == 0 && config["train"].value("map", std::string("none")) != "none";
   const bool procedural = fs::exists(fs::path(root) / "world.json");
   for (size_t k = 0; k < chosen.size(); ++k) {
     const sim::Episode& ep = data.episodes[chosen[k]];
@@ -483,7 +486,7 @@ void episodesSection(Page& page, const fs::path& run, const std::string& label, 
     } else {
       page.chart(slug(label) + "_episode" + std::to_string(k), graphSvg(g, ep.path, taken, title));
     }
-    if (!locality.empty() && map != "none" && fs::exists(fs::path(locality) / "best.pt")) {
+    if (usesMap && !locality.empty() && fs::exists(fs::path(locality) / "best.pt")) {
       const std::string file = slug(label) + "_belief" + std::to_string(k) + ".png";
       train::showLocalityPrediction(root, locality, g.scan(), g.viewpointId(ep.start), ep.headingRad, page.img(file));
       page.picture(file, "the locality map the agent's predictor gave at the start (right), next to the ground truth (left)");
