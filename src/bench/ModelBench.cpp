@@ -24,35 +24,12 @@ std::vector<AgentBenchRow> benchAgents(train::Profile profile, int64_t featureDi
     AgentBenchRow row;
     row.agent = models::agentKindName(kind);
     for (const auto& p : net->parameters()) row.parameters += p.numel();
-    auto input = [&](int64_t b, int64_t t) {
-      models::NavStepInput in;
-      const int64_t obsLen = 1 + kCands + kNumViews;
-      in.obsFeat = torch::rand({b, obsLen, featureDim});
-      in.obsAngle = torch::rand({b, obsLen, 4});
-      in.obsType = torch::randint(0, 3, {b, obsLen}, torch::kInt64);
-      in.obsPos = torch::randn({b, obsLen, 3});
-      in.obsMask = torch::ones({b, obsLen}, torch::kBool);
-      in.obsAction = torch::zeros({b, obsLen}, torch::kBool);
-      in.obsAction.narrow(1, 0, 1 + kCands).fill_(true);
-      in.histFeat = torch::rand({b, featureDim});
-      in.histAngle = torch::rand({b, 4});
-      in.histPos = torch::randn({b, 3});
-      in.step = torch::full({b}, t, torch::kInt64);
-      in.histValid = torch::ones({b, t + 1}, torch::kBool);
-      in.histAdjacency = torch::ones({b, t + 1, t + 1}, torch::kBool);
-      in.histAction = torch::ones({b, t + 1}, torch::kBool);
-      in.sceneMap = torch::rand({b, o.sceneCells(), o.sceneMapDim()});
-      in.viewRoom = torch::rand({b, obsLen, o.viewRoomDim()});
-      in.roomPrior = torch::rand({b, obsLen});
-      in.histPrior = torch::rand({b, t + 1});
-      return in;
-    };
     auto episode = [&](int64_t b, bool grad) {
       const torch::Tensor ids = torch::randint(1000, 2000, {b, kTokens}, torch::kInt64);
       models::NavState s = net->start(ids, torch::ones({b, kTokens}, torch::kBool));
       torch::Tensor loss = torch::zeros({});
       for (int64_t t = 0; t < kSteps; ++t) {
-        const models::NavStepOutput out = net->step(input(b, t), s);
+        const models::NavStepOutput out = net->step(models::randomStepInput(o, b, t, kCands), s);
         if (grad) loss = loss + torch::nn::functional::cross_entropy(out.logits, torch::zeros({b}, torch::kInt64));
       }
       return loss;

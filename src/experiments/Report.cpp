@@ -4,7 +4,6 @@
 #include <cmath>
 #include <cstdio>
 #include <ctime>
-#include <fstream>
 #include <map>
 #include <optional>
 #include <set>
@@ -207,8 +206,12 @@ std::string svgChart(const std::string& title, const std::string& xLabel, const 
   return svg.str();
 }
 
-/// Running mean over `window` values, for per-iteration losses.
-std::vector<double> smooth(const std::vector<double>& v, size_t window) {
+/// The window smoothed() uses: a hundredth of the series, at least 1.
+size_t smoothingWindow(size_t values) { return std::max<size_t>(1, values / 100); }
+
+/// Running mean over smoothingWindow values, for per-iteration series.
+std::vector<double> smoothed(const std::vector<double>& v) {
+  const size_t window = smoothingWindow(v.size());
   std::vector<double> out(v.size());
   double sum = 0;
   for (size_t i = 0; i < v.size(); ++i) {
@@ -301,13 +304,7 @@ void agentCurves(Page& page, const fs::path& run, const std::string& label) {
   std::vector<double> agreementAt, trainSrAt;
   Series seenSr{"val_seen SR", "#1f77b4", {}, {}}, unseenSr{"val_unseen SR", "#d62728", {}, {}},
       seenSpl{"val_seen SPL", "#7fb2dc", {}, {}}, unseenSpl{"val_unseen SPL", "#f29a9b", {}, {}};
-  std::ifstream in(run / "log.jsonl");
-  std::string line;
-  int64_t number = 0;
-  while (std::getline(in, line)) {
-    ++number;
-    if (line.empty()) continue;
-    const io::Json j = io::parseJson(line, (run / "log.jsonl").string() + ": line " + std::to_string(number));
+  for (const io::Json& j : jsonLines(run / "log.jsonl")) {
     if (!j.contains("iteration")) continue;
     const double it = j["iteration"].get<double>();
     if (j.contains("train")) {
@@ -328,20 +325,19 @@ void agentCurves(Page& page, const fs::path& run, const std::string& label) {
     }
   }
   if (!losses.empty()) {
-    const size_t window = std::max<size_t>(1, losses.size() / 100);
+    const size_t window = smoothingWindow(losses.size());
     page.chart(slug(label) + "_loss",
                svgChart(label + ": training loss" + (window > 1 ? " (mean of " + std::to_string(window) + " iterations)" : ""),
-                        "iteration", "loss", {{"loss", "#444", iterations, smooth(losses, window)}}));
+                        "iteration", "loss", {{"loss", "#444", iterations, smoothed(losses)}}));
   }
   std::vector<Series> success;
   for (const Series* s : {&seenSr, &unseenSr, &seenSpl, &unseenSpl}) {
     if (!s->x.empty()) success.push_back(*s);
   }
   if (!agreement.empty()) {
-    success.push_back({"teacher's action chosen (train)", "#2ca02c", agreementAt,
-                       smooth(agreement, std::max<size_t>(1, agreement.size() / 100))});
+    success.push_back({"teacher's action chosen (train)", "#2ca02c", agreementAt, smoothed(agreement)});
   }
-  if (!trainSr.empty()) success.push_back({"train SR", "#9467bd", trainSrAt, smooth(trainSr, std::max<size_t>(1, trainSr.size() / 100))});
+  if (!trainSr.empty()) success.push_back({"train SR", "#9467bd", trainSrAt, smoothed(trainSr)});
   if (!success.empty()) page.chart(slug(label) + "_sr", svgChart(label + ": success", "iteration", "percent", success));
 }
 
@@ -350,17 +346,11 @@ void localitySection(Page& page, const fs::path& run, const std::string& label, 
   Series pred{"predictor", "#d62728", {}, {}}, prior{"prior only", "#7f7f7f", {}, {}},
       visible{"visible only", "#1f77b4", {}, {}};
   std::vector<double> epochs, loss;
-  std::ifstream in(run / "log.jsonl");
-  std::string line;
   std::ostringstream md;
   md << "| epoch | mIoU predictor | mIoU prior only | mIoU visible only | accuracy | hidden-cell accuracy |\n"
      << "|---|---:|---:|---:|---:|---:|\n";
-  int64_t number = 0;
   char buf[256];
-  while (std::getline(in, line)) {
-    ++number;
-    if (line.empty()) continue;
-    const io::Json j = io::parseJson(line, (run / "log.jsonl").string() + ": line " + std::to_string(number));
+  for (const io::Json& j : jsonLines(run / "log.jsonl")) {
     if (!j.contains("epoch") || !j.contains("val_unseen")) continue;
     const double e = j["epoch"].get<double>();
     const io::Json& v = j["val_unseen"];

@@ -23,6 +23,13 @@ namespace {
 const std::vector<std::string> kSplits = {"val_seen", "val_unseen"};
 const std::vector<std::string> kRowMetrics = {"sr", "spl", "ne", "ndtw"};
 
+Json statistics(const std::vector<double>& values) {
+  const MeanStd s = sampleMeanStd(values);
+  return Json{{"mean", s.mean}, {"std", s.std}, {"values", values}};
+}
+
+}  // namespace
+
 std::vector<Json> jsonLines(const fs::path& file) {
   std::vector<Json> out;
   std::ifstream in(file);
@@ -34,13 +41,6 @@ std::vector<Json> jsonLines(const fs::path& file) {
   }
   return out;
 }
-
-Json statistics(const std::vector<double>& values) {
-  const MeanStd s = sampleMeanStd(values);
-  return Json{{"mean", s.mean}, {"std", s.std}, {"values", values}};
-}
-
-}  // namespace
 
 RunRecord readRunRecord(const fs::path& run, const std::string& label) {
   RunRecord r;

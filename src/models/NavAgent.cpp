@@ -6,6 +6,7 @@
 #include "winnav/core/EgoGrid.h"
 #include "winnav/core/Error.h"
 #include "winnav/core/PhaseClock.h"
+#include "winnav/core/ViewGrid.h"
 
 namespace winnav::models {
 
@@ -269,6 +270,30 @@ NavStepOutput NavAgentImpl::step(const NavStepInput& in, NavState& state) {
   state.historyCls = v.narrow(1, 0, 1);
   state.scene = sceneOut;
   return out;
+}
+
+NavStepInput randomStepInput(const NavAgentOptions& options, int64_t batch, int64_t step, int64_t candidates) {
+  NavStepInput in;
+  const int64_t b = batch, t = step, obsLen = 1 + candidates + kNumViews, d = options.featureDim;
+  in.obsFeat = torch::rand({b, obsLen, d});
+  in.obsAngle = torch::rand({b, obsLen, 4});
+  in.obsType = torch::randint(0, 3, {b, obsLen}, torch::kInt64);
+  in.obsPos = torch::randn({b, obsLen, 3});
+  in.obsMask = torch::ones({b, obsLen}, torch::kBool);
+  in.obsAction = torch::zeros({b, obsLen}, torch::kBool);
+  in.obsAction.narrow(1, 0, 1 + candidates).fill_(true);
+  in.histFeat = torch::rand({b, d});
+  in.histAngle = torch::rand({b, 4});
+  in.histPos = torch::randn({b, 3});
+  in.step = torch::full({b}, t, torch::kInt64);
+  in.histValid = torch::ones({b, t + 1}, torch::kBool);
+  in.histAdjacency = torch::ones({b, t + 1, t + 1}, torch::kBool);
+  in.histAction = torch::ones({b, t + 1}, torch::kBool);
+  in.sceneMap = torch::rand({b, options.sceneCells(), options.sceneMapDim()});
+  in.viewRoom = torch::rand({b, obsLen, options.viewRoomDim()});
+  in.roomPrior = torch::rand({b, obsLen});
+  in.histPrior = torch::rand({b, t + 1});
+  return in;
 }
 
 }  // namespace winnav::models

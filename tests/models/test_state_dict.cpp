@@ -278,7 +278,7 @@ TEST(StateDictFiles, AnExportedTdStpGivesPyTorchsActionLogits) {
   for (const auto& p : net->named_parameters()) exported.emplace_back(exportedAgentName(p.key()), p.value());
   writeStateDict(exported, dir.path / "agent.pt");
 
-  constexpr int64_t B = 2, L = 9, O = 1 + 3 + 36, D = 74, kSteps = 3;
+  constexpr int64_t B = 2, L = 9, kSteps = 3;
   torch::manual_seed(22);
   const torch::Tensor ids = torch::randint(1000, 2000, {B, L}, torch::kInt64);
   torch::Tensor mask = torch::ones({B, L}, torch::kBool);
@@ -287,20 +287,7 @@ TEST(StateDictFiles, AnExportedTdStpGivesPyTorchsActionLogits) {
   std::vector<NavStepInput> steps(kSteps);
   for (int64_t t = 0; t < kSteps; ++t) {
     NavStepInput& in = steps[static_cast<size_t>(t)];
-    in.obsFeat = torch::rand({B, O, D});
-    in.obsAngle = torch::rand({B, O, 4});
-    in.obsType = torch::randint(0, 3, {B, O}, torch::kInt64);
-    in.obsPos = torch::randn({B, O, 3});
-    in.obsMask = torch::ones({B, O}, torch::kBool);
-    in.obsAction = torch::zeros({B, O}, torch::kBool);
-    in.obsAction.index_put_({torch::indexing::Slice(), torch::indexing::Slice(0, 4)}, true);
-    in.histFeat = torch::rand({B, D});
-    in.histAngle = torch::rand({B, 4});
-    in.histPos = torch::randn({B, 3});
-    in.step = torch::full({B}, t, torch::kInt64);
-    in.histValid = torch::ones({B, t + 1}, torch::kBool);
-    in.histAdjacency = torch::ones({B, t + 1, t + 1}, torch::kBool);
-    in.histAction = torch::ones({B, t + 1}, torch::kBool);
+    in = randomStepInput(net->options(), B, t, 3);
     const std::string p = "t" + std::to_string(t) + ".";
     for (const auto& [name, tensor] : std::vector<std::pair<std::string, torch::Tensor>>{
              {"obs_feat", in.obsFeat}, {"obs_angle", in.obsAngle}, {"obs_type", in.obsType}, {"obs_pos", in.obsPos},

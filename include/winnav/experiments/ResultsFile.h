@@ -42,6 +42,11 @@ struct RunRecord {
   io::Json recipe;          ///< the training recipe: weights, augmentation, schedule, init
 };
 
+/// The JSON values of a .jsonl file (log.jsonl, sessions.jsonl), one per non-empty line, each
+/// line bounded in length; an absent file gives none. Throws Error naming the file and line of
+/// a value that is not JSON.
+std::vector<io::Json> jsonLines(const std::filesystem::path& file);
+
 /// Reads config.json, last.json, sessions.jsonl and report.json (or log.jsonl) of `run`.
 /// Throws Error naming the file and field when one is missing or malformed.
 RunRecord readRunRecord(const std::filesystem::path& run, const std::string& label);

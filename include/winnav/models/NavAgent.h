@@ -113,6 +113,12 @@ struct NavStepInput {
   NavStepInput rows(const torch::Tensor& index) const;
 };
 
+/// A well-formed random step input for benchmarks and tests: `batch` agents at decision `step`
+/// (step + 1 history tokens, all valid, adjacent and allowed), observation slots stop +
+/// `candidates` + 36 views with the stop and candidates possible, random features, angles,
+/// types and positions, and the WIN inputs `options` calls for.
+NavStepInput randomStepInput(const NavAgentOptions& options, int64_t batch, int64_t step, int64_t candidates);
+
 /// Recurrent state of a batch between steps.
 struct NavState {
   torch::Tensor text, textMask;  ///< [B, L, H] encoded once per episode, [B, L] bool
