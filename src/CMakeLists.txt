@@ -25,7 +25,7 @@ winnav_add_module(world SOURCES world/House.cpp world/Camera.cpp world/Calibrati
                   DEPS winnav_graph ${WINNAV_OPENCV_LIBS} PNG::PNG)
 target_include_directories(winnav_world SYSTEM PRIVATE ${OpenCV_INCLUDE_DIRS})
 
-winnav_add_module(features SOURCES features/FeatureStore.cpp features/SemanticSensor.cpp
+winnav_add_module(features SOURCES features/FeatureStore.cpp features/SemanticSensor.cpp features/ObjectCategories.cpp
                   DEPS winnav_world ${HDF5_C_LIBRARIES})
 target_include_directories(winnav_features SYSTEM PUBLIC ${HDF5_C_INCLUDE_DIRS})
 

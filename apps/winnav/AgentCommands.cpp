@@ -92,7 +92,7 @@ void trainAgent(const TrainOptions& o) {
       {}};
   row.add(r.valSeen);
   row.add(r.valUnseen);
-  std::cout << experiments::resultsTable({row}, {"val_seen", "val_unseen"}).text();
+  std::cout << experiments::resultsTable({row}, {"val_seen", "val_unseen"}, r.config.task).text();
 }
 
 /// Real training iterations on a dataset root, timed by phase (core/PhaseClock.h).

@@ -160,8 +160,7 @@ void agentRun(const AgentRunOptions& o) {
   const eval::TaskData data = eval::TaskData::load(root, task, o.split);
   std::vector<eval::Prediction> predictions;
   if (!o.run.empty()) {
-    WINNAV_CHECK(task == io::Task::kR2R, "agent run --run: trained agents navigate R2R instructions (--task r2r)");
-    predictions = trainedAgentPredictions(root, o.run, o.split, o.map);
+    predictions = trainedAgentPredictions(root, o.run, o.split, o.map, task);
   } else {
     predictions = agents::runRuleAgent(agents::parseRuleAgent(o.agent), data, o.seed);
   }

@@ -86,7 +86,8 @@ struct RoomClassifierFns {
 RoomClassifierFns loadRoomClassifier(const std::filesystem::path& model);
 /// best.pt of `run` greedily on `split` of `root` (`map`: a map source name, empty: the run's).
 std::vector<eval::Prediction> trainedAgentPredictions(const std::string& root, const std::string& run,
-                                                      const std::string& split, const std::string& map);
+                                                      const std::string& split, const std::string& map,
+                                                      io::Task task);
 
 /// A left-aligned first column, right-aligned others, and a rule under the header (stdout).
 void printTable(const std::vector<std::string>& header, const std::vector<std::vector<std::string>>& rows);

@@ -45,7 +45,8 @@ void demo(const experiments::DemoOptions& o) {
   const experiments::DemoResult r = experiments::runDemo(o, steps, selfExecutable(), logLine);
   std::printf("\n%s\n", r.caption.c_str());
   std::cout << r.table.text();
-  std::printf("wrote %s/results.md and results.json (%.0f s in all)\n", o.out.c_str(), r.seconds);
+  const char* prefix = o.task == io::Task::kReverie ? "reverie_" : "";
+  std::printf("wrote %s/%sresults.md and %sresults.json (%.0f s in all)\n", o.out.c_str(), prefix, prefix, r.seconds);
   // The page to look at: tables, curves, the predictor's maps, episodes on the plans.
   experiments::ReportConfig report;
   report.inputs = {o.out};
@@ -69,7 +70,13 @@ void registerDemoCommands(CLI::App& app) {
   demoCmd->add_option("--grid", dm->grid, "locality map cells per side, odd (default: 5 on the procedural world, 9 with --data)")
       ->check(CLI::Range(1, 63));
   demoCmd->add_option("--jobs", dm->jobs, "training runs at a time (default: the number of cores)")->check(CLI::Range(1, 64));
-  demoCmd->callback([dm] { demo(*dm); });
+  auto task = std::make_shared<std::string>("r2r");
+  demoCmd->add_option("--task", *task, "r2r (the main table) | reverie (object grounding)")
+      ->check(CLI::IsMember({"r2r", "reverie"}));
+  demoCmd->callback([dm, task] {
+    dm->task = io::parseTask(*task);
+    demo(*dm);
+  });
 }
 
 }  // namespace winnav::cli

@@ -30,9 +30,10 @@ RoomClassifierFns loadRoomClassifier(const std::filesystem::path& model) {
 }
 
 std::vector<eval::Prediction> trainedAgentPredictions(const std::string& root, const std::string& run,
-                                                      const std::string& split, const std::string& map) {
+                                                      const std::string& split, const std::string& map,
+                                                      io::Task task) {
   return train::runTrainedAgent(root, run, split,
-                                map.empty() ? std::nullopt : std::optional(train::parseMapSource(map)));
+                                map.empty() ? std::nullopt : std::optional(train::parseMapSource(map)), 0, task);
 }
 
 }  // namespace winnav::cli

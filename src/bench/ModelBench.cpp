@@ -14,23 +14,33 @@ std::vector<AgentBenchRow> benchAgents(train::Profile profile, int64_t featureDi
   train::setTorchThreads(threads);
   constexpr int64_t kTokens = 60, kCands = 5, kSteps = 6;
   std::vector<AgentBenchRow> rows;
-  for (models::AgentKind kind : {models::AgentKind::kVlnBert, models::AgentKind::kWinVlnBert, models::AgentKind::kTdStp,
-                                 models::AgentKind::kWinStp}) {
+  // R2R's four agents, then the STP agents' REVERIE step: kObjects object tokens per
+  // viewpoint (REVERIE's 99th percentile is 20, its mean 3.7) and the grounding loss.
+  constexpr int64_t kObjects = 8;
+  using models::AgentKind;
+  const std::vector<std::pair<AgentKind, bool>> agents = {{AgentKind::kVlnBert, false}, {AgentKind::kWinVlnBert, false},
+                                                          {AgentKind::kTdStp, false},   {AgentKind::kWinStp, false},
+                                                          {AgentKind::kTdStp, true},    {AgentKind::kWinStp, true}};
+  for (const auto& [kind, objects] : agents) {
     torch::manual_seed(0);
     models::NavAgentOptions o = profile == train::Profile::kPaper ? models::NavAgentOptions::paper(kind, featureDim)
                                                    : models::NavAgentOptions::small(kind, featureDim);
+    o.objects = objects;
     models::NavAgent net(o);
     net->setShortcuts(shortcuts);
     AgentBenchRow row;
-    row.agent = models::agentKindName(kind);
+    row.agent = std::string(models::agentKindName(kind)) + (objects ? " (REVERIE, 8 objects)" : "");
     for (const auto& p : net->parameters()) row.parameters += p.numel();
     auto episode = [&](int64_t b, bool grad) {
       const torch::Tensor ids = torch::randint(1000, 2000, {b, kTokens}, torch::kInt64);
       models::NavState s = net->start(ids, torch::ones({b, kTokens}, torch::kBool));
       torch::Tensor loss = torch::zeros({});
       for (int64_t t = 0; t < kSteps; ++t) {
-        const models::NavStepOutput out = net->step(models::randomStepInput(o, b, t, kCands), s);
+        const models::NavStepOutput out = net->step(models::randomStepInput(o, b, t, kCands, kObjects), s);
         if (grad) loss = loss + torch::nn::functional::cross_entropy(out.logits, torch::zeros({b}, torch::kInt64));
+        if (grad && objects) {
+          loss = loss + torch::nn::functional::cross_entropy(out.objectLogits, torch::zeros({b}, torch::kInt64));
+        }
       }
       return loss;
     };

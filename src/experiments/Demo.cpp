@@ -51,6 +51,15 @@ void requireSameGrid(const fs::path& locality, int32_t grid) {
   }
 }
 
+/// REVERIE scores with the biggest box's grounding in place of the head's: navigation is the same.
+train::AgentScores biggestBoxScores(const train::AgentScores& s) {
+  train::AgentScores r = s;
+  for (auto& [key, value] : r.summary) {
+    if (key == "rgs" || key == "rgspl") value = s.get(key + "_biggest");
+  }
+  return r;
+}
+
 }  // namespace
 
 DemoResult runDemo(const DemoOptions& o, const DemoSteps& steps, const fs::path& winnav, const ProgressFn& progress) {
@@ -71,14 +80,20 @@ DemoResult runDemo(const DemoOptions& o, const DemoSteps& steps, const fs::path&
   };
   using models::AgentKind;
   using train::MapSource;
-  const std::vector<AgentSpec> specs = {
+  const bool reverie = o.task == io::Task::kReverie;
+  std::vector<AgentSpec> specs = {
       {AgentKind::kVlnBert, MapSource::kPredicted, models::agentKindLabel(AgentKind::kVlnBert)},
       {AgentKind::kWinVlnBert, MapSource::kPredicted, models::agentKindLabel(AgentKind::kWinVlnBert)},
       {AgentKind::kTdStp, MapSource::kPredicted, models::agentKindLabel(AgentKind::kTdStp)},
-      {AgentKind::kWinStp, MapSource::kPredicted, models::agentKindLabel(AgentKind::kWinStp)},
-      {AgentKind::kWinStp, MapSource::kGroundTruth, std::string(models::agentKindLabel(AgentKind::kWinStp)) + " (gt map)"}};
+      {AgentKind::kWinStp, MapSource::kPredicted, models::agentKindLabel(AgentKind::kWinStp)}};
+  if (!reverie) {
+    specs.emplace_back(AgentKind::kWinStp, MapSource::kGroundTruth,
+                       std::string(models::agentKindLabel(AgentKind::kWinStp)) + " (gt map)");
+  }
+  // REVERIE's runs beside R2R's in one --out: the locality predictor is the same.
+  const fs::path runsDir = reverie ? out / "runs" / "reverie" : out / "runs";
   auto runDir = [&](const AgentSpec& s, uint64_t seed) {
-    return out / "runs" / (s.agent + (s.mapSource == MapSource::kPredicted ? "" : "-" + s.map)) /
+    return runsDir / (s.agent + (s.mapSource == MapSource::kPredicted ? "" : "-" + s.map)) /
            ("seed" + std::to_string(seed));
   };
   // R2R's train split is about 4x the procedural one, and 600 iterations are a third of an epoch
@@ -133,13 +148,17 @@ DemoResult runDemo(const DemoOptions& o, const DemoSteps& steps, const fs::path&
   std::vector<ResultRow> rows;
   rows.push_back({"random walk", {}});
   for (const auto& s : specs) rows.push_back({s.label, {}});
+  // REVERIE: the STP agents' own trajectories with the biggest box of the stop viewpoint.
+  const std::vector<size_t> biggestBoxOf = reverie ? std::vector<size_t>{2, 3} : std::vector<size_t>{};
+  for (const size_t i : biggestBoxOf) rows.push_back({specs[i].label + ", then the biggest box", {}});
   std::vector<RunRecord> records;
   std::vector<TrainJob> jobs;
   for (int32_t k = 0; k < o.seeds; ++k) {
     const uint64_t seed = o.seed + static_cast<uint64_t>(k);
-    for (const std::string split : {"val_seen", "val_unseen"}) rows[0].add(scoreRandom(root, split, seed));
+    for (const std::string split : {"val_seen", "val_unseen"}) rows[0].add(scoreRandom(root, split, seed, o.task));
     // The slowest (STP) runs first, so the short ones fill the cores at the end.
     for (const size_t i : {size_t{3}, size_t{4}, size_t{2}, size_t{0}, size_t{1}}) {
+      if (i >= specs.size()) continue;
       const AgentSpec& s = specs[i];
       const fs::path run = runDir(s, seed);
       if (fs::exists(run / "report.json")) continue;  // finished earlier
@@ -148,6 +167,10 @@ DemoResult runDemo(const DemoOptions& o, const DemoSteps& steps, const fs::path&
                   "--locality", locality.string(), "--seed", std::to_string(seed), "--iterations",
                   std::to_string(iterations), "--validate-every", std::to_string(validateEvery), "--out",
                   run.string()}};
+      if (reverie) {
+        j.args.push_back("--task");
+        j.args.push_back("reverie");
+      }
       if (fs::exists(run / "last.json")) j.args.push_back("--resume");
       jobs.push_back(j);
     }
@@ -170,25 +193,32 @@ DemoResult runDemo(const DemoOptions& o, const DemoSteps& steps, const fs::path&
       rows[i + 1].add(seen);
       rows[i + 1].add(unseen);
       records.push_back(readRunRecord(run, s.label));
+      const auto ref = std::find(biggestBoxOf.begin(), biggestBoxOf.end(), i);
+      if (ref != biggestBoxOf.end()) {
+        for (const train::AgentScores& sc : {seen, unseen}) rows[specs.size() + 1 + (ref - biggestBoxOf.begin())].add(biggestBoxScores(sc));
+      }
     }
   }
+  const std::string task = reverie ? "REVERIE" : "R2R";
+  const std::string units = reverie ? "SR/OSR/SPL/RGS/RGSPL percent" : "TL/NE metres, SR/SPL/nDTW percent";
   DemoResult result;
-  result.caption = "R2R on " + (procedural ? std::string("the procedural world") : root) + ", " +
+  result.caption = task + " on " + (procedural ? std::string("the procedural world") : root) + ", " +
                    std::to_string(o.seeds) + " seed(s), " + std::to_string(iterations) + " iterations, locality map " +
-                   mapSize + " (TL/NE metres, SR/SPL/nDTW percent)";
-  result.table = resultsTable(rows, {"val_seen", "val_unseen"});
+                   mapSize + " (" + units + ")";
+  result.table = resultsTable(rows, {"val_seen", "val_unseen"}, o.task);
   std::ostringstream md;
   md << "# winnav demo: " << (procedural ? "procedural world" : root) << "\n\n"
-     << "R2R metrics (TL, NE in metres; SR, SPL, nDTW in percent) of best.pt (model selection on val_unseen SPL), "
+     << task << " metrics (" << units << ") of best.pt (model selection on val_unseen SPL), "
      << o.seeds << " seed(s)" << (o.seeds > 1 ? ", mean ± std" : "") << ", " << iterations
      << " iterations, locality map " << mapSize << ".\n\n"
      << result.table.markdown();
-  writeFileAtomically(out / "results.md", md.str());
+  const std::string prefix = reverie ? "reverie_" : "";
+  writeFileAtomically(out / (prefix + "results.md"), md.str());
   // The docs/results/ schema (ResultsFile.h), so `winnav results table` reads it and a copy
   // under docs/results/ feeds a README table.
-  io::Json results = resultsJson("demo", result.caption, records);
+  io::Json results = resultsJson(reverie ? "demo_reverie" : "demo", result.caption, records);
   results["data"] = root;
-  writeFileAtomically(out / "results.json", results.dump(1) + "\n");
+  writeFileAtomically(out / (prefix + "results.json"), results.dump(1) + "\n");
   result.seconds = timer.seconds();
   return result;
 }

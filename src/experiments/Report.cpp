@@ -370,7 +370,9 @@ void localitySection(Page& page, const fs::path& run, const std::string& label, 
   if (!loss.empty()) page.chart(slug(label) + "_loss", svgChart(label + ": training loss", "epoch", "loss", {{"loss", "#444", epochs, loss}}));
   // Predicted next to the ground truth at the starts of the first val_unseen paths.
   const std::string root = dataRootOf(run);
-  const eval::TaskData data = eval::TaskData::load(root, io::Task::kR2R, "val_unseen", eval::TaskData::Use::kScore);
+  const io::Json config = io::readJsonFile(run / "config.json");
+  const io::Task task = io::parseTask(config["train"].value("task", std::string("r2r")));
+  const eval::TaskData data = eval::TaskData::load(root, task, "val_unseen", eval::TaskData::Use::kScore);
   std::set<int32_t> records;
   int32_t drawn = 0;
   for (size_t i = 0; i < data.episodes.size() && drawn < views; ++i) {
@@ -425,7 +427,9 @@ std::string graphSvg(const graph::NavGraph& g, const std::vector<graph::NodeId>&
 
 void episodesSection(Page& page, const fs::path& run, const std::string& label, int32_t count) {
   const std::string root = dataRootOf(run);
-  const eval::TaskData data = eval::TaskData::load(root, io::Task::kR2R, "val_unseen", eval::TaskData::Use::kScore);
+  const io::Json config = io::readJsonFile(run / "config.json");
+  const io::Task task = io::parseTask(config["train"].value("task", std::string("r2r")));
+  const eval::TaskData data = eval::TaskData::load(root, task, "val_unseen", eval::TaskData::Use::kScore);
   // Instructions of different paths: the split lists a path's instructions together.
   std::vector<size_t> chosen;
   std::set<int32_t> records;
@@ -435,7 +439,6 @@ void episodesSection(Page& page, const fs::path& run, const std::string& label, 
   }
   const auto predictions =
       train::runTrainedAgent(root, run, "val_unseen", std::nullopt, static_cast<int32_t>(needed));
-  const io::Json config = io::readJsonFile(run / "config.json");
   const std::string locality = config["train"].value("locality", std::string());
   // Only the WIN agents read the map (the others' configs name a map source they ignore).
   const std::string agent = config["train"].value("agent", std::string());
@@ -449,11 +452,20 @@ void episodesSection(Page& page, const fs::path& run, const std::string& label, 
       if (auto n = g.find(p.viewpoint); n && (taken.empty() || taken.back() != *n)) taken.push_back(*n);
     }
     const double ne = taken.empty() ? std::nan("") : g.distanceM(taken.back(), ep.goal);
-    const bool success = ne < 3.0;
+    bool success = ne < 3.0;
+    std::string grounding;
+    if (task == io::Task::kReverie && data.objects && ep.objId && !taken.empty()) {
+      // REVERIE: success is a stop where the goal object is visible; then the object chosen.
+      const auto& goals = data.objects->goalNodes(ep.scanIndex, *ep.objId);
+      success = std::binary_search(goals.begin(), goals.end(), taken.back());
+      const int64_t picked = predictions[chosen[k]].predObjId.value_or(-1);
+      grounding = picked == *ep.objId ? "; picked the goal object " + std::to_string(picked)
+                                      : "; picked object " + std::to_string(picked) + ", the goal is " + std::to_string(*ep.objId);
+    }
     const std::string& instruction = data.episodes.records()[static_cast<size_t>(ep.record)].instructions[static_cast<size_t>(ep.instruction)];
-    char outcome[160];
-    std::snprintf(outcome, sizeof outcome, "%s: stopped %.1f m from the goal after %zu moves", success ? "success" : "failure",
-                  ne, taken.size() > 0 ? taken.size() - 1 : 0);
+    char outcome[240];
+    std::snprintf(outcome, sizeof outcome, "%s: stopped %.1f m from the goal after %zu moves%s", success ? "success" : "failure",
+                  ne, taken.size() > 0 ? taken.size() - 1 : 0, grounding.c_str());
     page.raw("<div class=\"episode\"><p><b>" + escape(label + ", " + ep.instrId) + "</b> (scan " + escape(g.scan()) +
                  ") <span class=\"" + (success ? "ok" : "fail") + "\">" + escape(outcome) + "</span><br>&ldquo;" +
                  escape(instruction) + "&rdquo;</p>\n",
@@ -521,11 +533,21 @@ ReportResult writeReport(const ReportConfig& config, const std::function<void(co
                  std::to_string(roots.size()) + " world(s).");
   ReportResult result;
   if (!found.agents.empty()) {
-    page.heading(2, "Navigation agents (R2R)");
+    page.heading(2, "Navigation agents");
     std::vector<RunRecord> records;
     for (const auto& r : found.agents) records.push_back(readRunRecord(r, runLabel(r, inputOf[r])));
-    page.table(resultsMarkdown(resultsJson("report", "best.pt of each run; runs sharing a name are seeds (mean ± std)", records),
-                               "report"));
+    // A table per task: their metrics differ.
+    for (const io::Task task : {io::Task::kR2R, io::Task::kReverie}) {
+      std::vector<RunRecord> mine;
+      for (const RunRecord& r : records) {
+        if (r.task == task) mine.push_back(r);
+      }
+      if (mine.empty()) continue;
+      page.table(resultsMarkdown(resultsJson("report", std::string(task == io::Task::kR2R ? "R2R" : "REVERIE") +
+                                                           ": best.pt of each run; runs sharing a name are seeds (mean ± std)",
+                                             mine),
+                                 "report"));
+    }
     std::set<std::string> curvesDrawn;
     for (size_t i = 0; i < found.agents.size(); ++i) {
       const std::string label = records[i].label + (curvesDrawn.count(records[i].label) ? " (" + found.agents[i].filename().string() + ")" : "");

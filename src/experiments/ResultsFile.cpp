@@ -21,7 +21,10 @@ using io::Json;
 namespace {
 
 const std::vector<std::string> kSplits = {"val_seen", "val_unseen"};
-const std::vector<std::string> kRowMetrics = {"sr", "spl", "ne", "ndtw"};
+const std::vector<std::string>& rowMetrics(io::Task task) {
+  static const std::vector<std::string> kR2R = {"sr", "spl", "ne", "ndtw"};
+  return task == io::Task::kReverie ? resultMetrics(task) : kR2R;
+}
 
 Json statistics(const std::vector<double>& values) {
   const MeanStd s = sampleMeanStd(values);
@@ -54,6 +57,7 @@ RunRecord readRunRecord(const fs::path& run, const std::string& label) {
       train::AgentTrainConfig::fromJson(io::requireField(config, "train", where), configFile.string());
   const fs::path data = io::asString(io::requireField(config, "data", where), where.field("data"));
   r.world = fs::exists(data / "world.json") ? "procedural" : "mp3d";
+  r.task = c.task;
   r.agent = models::agentKindName(c.agent);
   const bool local = models::usesLocality(c.agent);
   r.map = local ? enumName(c.map) : "none";
@@ -133,11 +137,11 @@ RunRecord readRunRecord(const fs::path& run, const std::string& label) {
 }
 
 Json resultsJson(const std::string& experiment, const std::string& caption, const std::vector<RunRecord>& runs) {
-  using Key = std::tuple<std::string, std::string, std::string, int32_t, std::string, int32_t>;
+  using Key = std::tuple<std::string, std::string, std::string, int32_t, std::string, int32_t, io::Task>;
   std::vector<Key> order;
   std::map<Key, std::vector<const RunRecord*>> groups;
   for (const RunRecord& r : runs) {
-    const Key key{r.label, r.agent, r.map, r.grid, r.world, r.iterations};
+    const Key key{r.label, r.agent, r.map, r.grid, r.world, r.iterations, r.task};
     if (!groups.count(key)) order.push_back(key);
     groups[key].push_back(&r);
   }
@@ -145,7 +149,8 @@ Json resultsJson(const std::string& experiment, const std::string& caption, cons
   for (const Key& key : order) {
     const auto& group = groups[key];
     for (const std::string& split : kSplits) {
-      Json row{{"label", std::get<0>(key)}, {"world", std::get<4>(key)}, {"task", "r2r"},  {"split", split},
+      const io::Task task = std::get<6>(key);
+      Json row{{"label", std::get<0>(key)}, {"world", std::get<4>(key)}, {"task", io::taskName(task)}, {"split", split},
                {"agent", std::get<1>(key)}, {"map", std::get<2>(key)},   {"grid", std::get<3>(key)},
                {"iterations", std::get<5>(key)}};
       Json seeds = Json::array(), dirs = Json::array(), from = Json::array();
@@ -157,12 +162,12 @@ Json resultsJson(const std::string& experiment, const std::string& caption, cons
         dirs.push_back(fs::absolute(r->dir).lexically_normal().string());
         from.push_back(r->scoresFrom);
         const train::AgentScores& s = split == "val_seen" ? r->valSeen : r->valUnseen;
-        for (const std::string& m : kRowMetrics) values[m].push_back(s.get(m));
+        for (const std::string& m : rowMetrics(task)) values[m].push_back(s.get(m));
         minutes += r->minutes;
         cores = std::max(cores, r->cores);
       }
       row["seeds"] = seeds;
-      for (const std::string& m : kRowMetrics) row[m] = statistics(values[m]);
+      for (const std::string& m : rowMetrics(task)) row[m] = statistics(values[m]);
       row["minutes"] = minutes / static_cast<double>(group.size());
       row["cores"] = cores;
       row["recipe"] = group.front()->recipe;
@@ -177,7 +182,16 @@ Json resultsJson(const std::string& experiment, const std::string& caption, cons
 std::string resultsMarkdown(const Json& results, const std::string& file) {
   const io::JsonWhere where(file);
   const Json& rows = io::asArray(io::requireField(results, "rows", where), where.field("rows"));
-  Table table{{"run", "split", "iterations", "seeds", "SR", "SPL", "NE", "nDTW", "minutes", "cores"}, {}};
+  // One task per file: its metrics are the columns.
+  io::Task task = io::Task::kR2R;
+  if (!rows.empty() && rows[0].contains("task") && rows[0]["task"].is_string()) {
+    task = io::parseTask(rows[0]["task"].get<std::string>());
+  }
+  const std::vector<std::string>& metrics = rowMetrics(task);
+  Table table{{"run", "split", "iterations", "seeds"}, {}};
+  for (const std::string& m : metrics) table.header.push_back(metricLabel(m));
+  table.header.push_back("minutes");
+  table.header.push_back("cores");
   for (size_t i = 0; i < rows.size(); ++i) {
     const Json& row = rows[i];
     const io::JsonWhere at = where.field("rows").element(i);
@@ -190,14 +204,19 @@ std::string resultsMarkdown(const Json& results, const std::string& file) {
       WINNAV_CHECK(!v.empty(), at.field(metric).str(), ": no values");
       return meanStd(v, digits);
     };
-    table.rows.push_back(
-        {io::asString(io::requireField(row, "label", at), at.field("label")),
-         io::asString(io::requireField(row, "split", at), at.field("split")),
-         std::to_string(io::asInt(io::requireField(row, "iterations", at), at.field("iterations"))),
-         std::to_string(io::asArray(io::requireField(row, "seeds", at), at.field("seeds")).size()), cell("sr", 1),
-         cell("spl", 1), cell("ne", 2), cell("ndtw", 1),
-         cores > 0 ? fixed(io::asFiniteNumber(io::requireField(row, "minutes", at), at.field("minutes")), 0) : "-",
-         cores > 0 ? std::to_string(cores) : "-"});
+    const std::string rowTask = row.contains("task") && row["task"].is_string() ? row["task"].get<std::string>() : "r2r";
+    WINNAV_CHECK(io::parseTask(rowTask) == task, at.field("task").str(), ": '", rowTask, "', but the file's first row is ",
+                 io::taskName(task), " (one task per results file)");
+    std::vector<std::string> line{
+        io::asString(io::requireField(row, "label", at), at.field("label")),
+        io::asString(io::requireField(row, "split", at), at.field("split")),
+        std::to_string(io::asInt(io::requireField(row, "iterations", at), at.field("iterations"))),
+        std::to_string(io::asArray(io::requireField(row, "seeds", at), at.field("seeds")).size())};
+    for (const std::string& m : metrics) line.push_back(cell(m, m == "ne" || m == "tl" ? 2 : 1));
+    line.push_back(cores > 0 ? fixed(io::asFiniteNumber(io::requireField(row, "minutes", at), at.field("minutes")), 0)
+                             : "-");
+    line.push_back(cores > 0 ? std::to_string(cores) : "-");
+    table.rows.push_back(std::move(line));
   }
   std::string caption = results.contains("caption") && results["caption"].is_string() ? results["caption"].get<std::string>() : "";
   return (caption.empty() ? "" : caption + "\n\n") + table.markdown();

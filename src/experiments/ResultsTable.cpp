@@ -1,13 +1,27 @@
 #include "winnav/experiments/ResultsTable.h"
 
+#include <cctype>
 #include <cmath>
 
 namespace winnav::experiments {
 
 const std::vector<std::string> kResultMetrics = {"tl", "ne", "sr", "spl", "ndtw"};
 
+const std::vector<std::string>& resultMetrics(io::Task task) {
+  static const std::vector<std::string> kReverie = {"sr", "osr", "spl", "rgs", "rgspl"};
+  return task == io::Task::kReverie ? kReverie : kResultMetrics;
+}
+
+std::string metricLabel(const std::string& m) {
+  if (m == "ndtw") return "nDTW";
+  if (m == "rgspl") return "RGSPL";
+  std::string up = m;
+  for (char& ch : up) ch = static_cast<char>(std::toupper(static_cast<unsigned char>(ch)));
+  return up;
+}
+
 void ResultRow::add(const train::AgentScores& scores) {
-  for (const std::string& m : kResultMetrics) values[scores.split][m].push_back(scores.get(m));
+  for (const std::string& m : resultMetrics(scores.task)) values[scores.split][m].push_back(scores.get(m));
 }
 
 MeanStd sampleMeanStd(const std::vector<double>& values) {
@@ -27,20 +41,22 @@ std::string meanStd(const std::vector<double>& values, int digits) {
   return fixed(s.mean, digits) + " ± " + fixed(s.std, digits);
 }
 
-Table resultsTable(const std::vector<ResultRow>& rows, const std::vector<std::string>& splits) {
+Table resultsTable(const std::vector<ResultRow>& rows, const std::vector<std::string>& splits, io::Task task) {
+  const std::vector<std::string>& metrics = resultMetrics(task);
   Table table{{"agent"}, {}};
   for (const std::string& sp : splits) {
-    for (const std::string& m : kResultMetrics) {
-      std::string name = m == "ndtw" ? "nDTW" : m == "tl" ? "TL" : m == "ne" ? "NE" : m == "sr" ? "SR" : "SPL";
-      table.header.push_back(sp + " " + name);
-    }
+    for (const std::string& m : metrics) table.header.push_back(sp + " " + metricLabel(m));
   }
   for (const ResultRow& r : rows) {
     std::vector<std::string> line{r.label};
     for (const std::string& sp : splits) {
-      for (const std::string& m : kResultMetrics) {
+      for (const std::string& m : metrics) {
         const auto it = r.values.find(sp);
-        line.push_back(it == r.values.end() ? "-" : meanStd(it->second.at(m), m == "tl" || m == "ne" ? 2 : 1));
+        if (it == r.values.end() || it->second.count(m) == 0) {
+          line.push_back("-");
+        } else {
+          line.push_back(meanStd(it->second.at(m), m == "tl" || m == "ne" ? 2 : 1));
+        }
       }
     }
     table.rows.push_back(line);

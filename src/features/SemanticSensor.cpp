@@ -16,6 +16,7 @@
 #include "winnav/core/Rng.h"
 #include "winnav/core/RoomTypes.h"
 #include "winnav/core/ViewGrid.h"
+#include "winnav/features/ObjectCategories.h"
 #include "winnav/io/CategoryMapping.h"
 #include "winnav/io/Connectivity.h"
 #include "winnav/io/DatasetPaths.h"
@@ -292,8 +293,7 @@ std::unique_ptr<InMemoryStore> buildSemanticFeatures(
 
   std::optional<io::RoomLabels> labels;
   std::vector<int32_t> labelToRoom;  // file label index → room-part index
-  std::optional<io::CategoryMapping> mapping;
-  const std::filesystem::path mappingFile = root / "metadata" / "category_mapping.tsv";
+  const ObjectCategories objectCategories(root);
   if (anyMatterport) {
     labels = io::loadRoomLabels(paths.roomLabels());
     for (const std::string& code : labels->codes) {
@@ -301,7 +301,6 @@ std::unique_ptr<InMemoryStore> buildSemanticFeatures(
       WINNAV_CHECK(labelToRoom.back() >= 0, paths.roomLabels().string(), ": label code '", code,
                    "' is not one of the 30 Matterport3D region codes");
     }
-    if (std::filesystem::exists(mappingFile)) mapping = io::CategoryMapping::load(mappingFile);
   }
 
   auto store = std::make_unique<InMemoryStore>(semanticDim(), "semantic sensor: " + root.string());
@@ -315,15 +314,8 @@ std::unique_ptr<InMemoryStore> buildSemanticFeatures(
     const bool procedural = std::filesystem::exists(houseFile(scan));
     std::optional<world::House> house;
     std::vector<int32_t> roomOf(conn.viewpoints.size(), -1);  // room-part index (Matterport3D)
-    std::unordered_map<int64_t, int32_t> objectCategory;      // procedural objId → mpcat40
     if (procedural) {
       house = world::readHouse(houseFile(scan));
-      for (const world::Object& o : house->objects) {
-        const int32_t cat = mpcat40Index(o.category);
-        WINNAV_CHECK(cat >= 0, houseFile(scan).string(), ": object ", o.objId,
-                     ": field 'category': '", o.category, "' is not an mpcat40 category");
-        objectCategory[o.objId] = cat;
-      }
     } else {
       for (size_t i = 0; i < conn.viewpoints.size(); ++i) {
         const io::RoomLabel* label = labels->find(scan, conn.viewpoints[i].id);
@@ -335,19 +327,9 @@ std::unique_ptr<InMemoryStore> buildSemanticFeatures(
         }
       }
     }
-    auto categoryOf = [&](const io::BBoxObject& o, const std::filesystem::path& file) -> int32_t {
-      if (procedural) {
-        const auto it = objectCategory.find(o.objId);
-        WINNAV_CHECK(it != objectCategory.end(), file.string(), ": object ", o.objId, " is not in ",
-                     houseFile(scan).string());
-        return it->second;
-      }
-      WINNAV_CHECK(mapping.has_value(), file.string(), ": object ", o.objId,
-                   ": cannot map its category without ", mappingFile.string());
-      const int32_t cat = mapping->find(o.name);
-      WINNAV_CHECK(cat >= 0, file.string(), ": object ", o.objId, ": field 'name': '", o.name, "' is not in ",
-                   mappingFile.string());
-      return cat;
+    const ScanObjectCategories categories = objectCategories.scan(scan);
+    auto categoryOf = [&](const io::BBoxObject& o, const std::filesystem::path& file) {
+      return categories.of(o.objId, o.name, file.string());
     };
 
     std::vector<float> values, depth;

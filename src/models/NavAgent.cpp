@@ -93,13 +93,20 @@ NavAgentImpl::NavAgentImpl(const NavAgentOptions& options) : options_(options) {
         "view_room_proj", torch::nn::Sequential(torch::nn::Linear(options_.viewRoomDim(), h),
                                                 torch::nn::LayerNorm(torch::nn::LayerNormOptions({h}))));
   }
+  if (options_.objects) {
+    objProj_ = register_module("obj_proj", torch::nn::Linear(NavAgentOptions::objectFeatureDim(), h));
+    objNorm_ = register_module("obj_norm", norm());
+    objType_ = register_parameter("obj_type", torch::randn({h}) * 0.02);
+    groundHead_ = register_module("ground_head", mlp(h, h, 1, p));
+  }
 }
 
 NavStepInput NavStepInput::rows(const torch::Tensor& index) const {
   NavStepInput r = *this;
   for (torch::Tensor* t : {&r.obsFeat, &r.obsAngle, &r.obsType, &r.obsPos, &r.obsMask, &r.obsAction, &r.histFeat,
                            &r.histAngle, &r.histPos, &r.step, &r.histValid, &r.histAdjacency, &r.histAction,
-                           &r.sceneMap, &r.viewRoom, &r.roomPrior, &r.histPrior}) {
+                           &r.sceneMap, &r.viewRoom, &r.roomPrior, &r.histPrior, &r.objFeat, &r.objAngle,
+                           &r.objName, &r.objMask}) {
     if (t->defined()) *t = t->index_select(0, index.to(t->device()));
   }
   return r;
@@ -170,6 +177,27 @@ torch::Tensor NavAgentImpl::embedObservation(const NavStepInput& in) {
   return drop_(tokNorm_(x));
 }
 
+torch::Tensor NavAgentImpl::embedObjects(const NavStepInput& in) {
+  if (!options_.objects) return {};
+  const phases::PhaseScope phase("model: observation tokens");
+  const int64_t b = in.obsFeat.size(0);
+  WINNAV_CHECK(in.objFeat.defined() && in.objFeat.dim() == 3 && in.objFeat.size(0) == b,
+               "NavAgent: input 'objFeat' must be [B, K, ", NavAgentOptions::objectFeatureDim(), "]");
+  const int64_t k = in.objFeat.size(1);
+  checkShape(in.objFeat, {b, k, NavAgentOptions::objectFeatureDim()}, "objFeat");
+  checkShape(in.objAngle, {b, k, 4}, "objAngle");
+  checkShape(in.objMask, {b, k}, "objMask");
+  WINNAV_CHECK(in.objName.defined() && in.objName.dim() == 3 && in.objName.size(0) == b && in.objName.size(1) == k,
+               "NavAgent: input 'objName' must be [B, K, W]");
+  // The name: the mean of its word pieces' embeddings (id 0, [PAD], is no word).
+  const torch::Tensor present = in.objName.ne(0).unsqueeze(-1).to(in.objFeat.scalar_type());
+  const torch::Tensor words = (text_->embedWords(in.objName) * present).sum(2) / present.sum(2).clamp_min(1);
+  // The agent's position: the stop slot's.
+  const torch::Tensor here = encodePosition(in.obsPos.narrow(1, 0, 1));
+  const torch::Tensor x = objNorm_(objProj_(in.objFeat)) + words + angleNorm_(angleProj_(in.objAngle)) + here + objType_;
+  return drop_(tokNorm_(x));
+}
+
 NavStepOutput NavAgentImpl::step(const NavStepInput& in, NavState& state) {
   const phases::PhaseScope phase("model: heads, masks, glue");
   const int64_t b = state.text.size(0);
@@ -182,12 +210,33 @@ NavStepOutput NavAgentImpl::step(const NavStepInput& in, NavState& state) {
   checkShape(in.obsMask, {b, o}, "obsMask");
   checkShape(in.obsAction, {b, o}, "obsAction");
   const torch::Tensor obs = embedObservation(in);
+  const torch::Tensor objects = embedObjects(in);
+  const int64_t k = objects.defined() ? objects.size(1) : 0;
+  // The object tokens and their key mask, after the observation's (empty without objects).
+  auto withObjects = [&](std::vector<torch::Tensor> tokens, std::vector<torch::Tensor> masks) {
+    if (k > 0) {
+      tokens.push_back(objects);
+      masks.push_back(in.objMask);
+    }
+    return std::pair{torch::cat(tokens, 1), torch::cat(masks, 1)};
+  };
+  // Grounding: the objects' outputs against `query` [B, 1, H].
+  auto groundObjects = [&](const torch::Tensor& objOut, const torch::Tensor& query, NavStepOutput& out) {
+    if (!options_.objects) return;
+    if (k == 0) {
+      out.objectLogits = torch::zeros({b, 0}, query.options());
+      return;
+    }
+    out.objectLogits =
+        groundHead_->forward(objOut * query).squeeze(-1).masked_fill(in.objMask.logical_not(), kMaskedLogit);
+  };
   NavStepOutput out;
   if (!usesStp(options_.kind)) {
-    // [state | observation]
-    const torch::Tensor visual = torch::cat({state.state.unsqueeze(1), obs}, 1);
-    const torch::Tensor keyMask = torch::cat({torch::ones({b, 1}, in.obsMask.options()), in.obsMask}, 1);
-    const torch::Tensor selfMask = additiveKeyMask(keyMask, visual.scalar_type()).expand({b, o + 1, o + 1});
+    // [state | observation | objects]
+    const torch::Tensor one = torch::ones({b, 1}, in.obsMask.options());
+    const auto [visual, keyMask] = withObjects({state.state.unsqueeze(1), obs}, {one, in.obsMask});
+    const int64_t lv = visual.size(1);
+    const torch::Tensor selfMask = additiveKeyMask(keyMask, visual.scalar_type()).expand({b, lv, lv});
     torch::Tensor t = state.text, v = visual;
     // Recurrent VLN-BERT: the instruction is keys and values only; the state token carries it.
     {
@@ -198,6 +247,7 @@ NavStepOutput NavAgentImpl::step(const NavStepInput& in, NavState& state) {
     }
     const torch::Tensor stateOut = v.select(1, 0);
     const torch::Tensor obsOut = v.narrow(1, 1, o);
+    groundObjects(v.narrow(1, 1 + o, k), stateOut.unsqueeze(1), out);
     torch::Tensor logits = actionHead_->forward(obsOut * stateOut.unsqueeze(1)).squeeze(-1);
     if (options_.kind == AgentKind::kWinVlnBert) {
       checkShape(in.roomPrior, {b, o}, "roomPrior");
@@ -234,11 +284,10 @@ NavStepOutput NavAgentImpl::step(const NavStepInput& in, NavState& state) {
     const torch::Tensor cellPos = encodePosition(scenePositions().to(state.text.device())).unsqueeze(0);
     scene = scene + cellPos * cls.unsqueeze(1) * mapProj_->forward(in.sceneMap);
   }
-  const torch::Tensor visual = torch::cat({state.historyCls, history, obs, scene}, 1);
-  const torch::Tensor keyMask =
-      torch::cat({torch::ones({b, 1}, in.obsMask.options()), in.histValid, in.obsMask,
-                  torch::ones({b, g2}, in.obsMask.options())},
-                 1);
+  const torch::Tensor one = torch::ones({b, 1}, in.obsMask.options());
+  auto [front, frontMask] = withObjects({state.historyCls, history, obs}, {one, in.histValid, in.obsMask});
+  const torch::Tensor visual = torch::cat({front, scene}, 1);
+  const torch::Tensor keyMask = torch::cat({frontMask, torch::ones({b, g2}, in.obsMask.options())}, 1);
   const torch::Tensor selfMask = historyConnectivityMask(keyMask, in.histAdjacency, 1);
   tokens.reset();
   torch::Tensor t = state.text, v = visual;
@@ -251,9 +300,11 @@ NavStepOutput NavAgentImpl::step(const NavStepInput& in, NavState& state) {
           layers_[i]->forward(t, state.textMask, v, keyMask, selfMask, true, projectedText(state, i), textQueries);
     }
   }
-  WINNAV_ASSERT(v.size(1) == 1 + n + o + g2);
+  WINNAV_ASSERT(v.size(1) == 1 + n + o + k + g2);
   const torch::Tensor textCls = t.select(1, 0).unsqueeze(1);
-  const torch::Tensor histOut = v.narrow(1, 1, n), obsOut = v.narrow(1, 1 + n, o), sceneOut = v.narrow(1, 1 + n + o, g2);
+  const torch::Tensor histOut = v.narrow(1, 1, n), obsOut = v.narrow(1, 1 + n, o);
+  const torch::Tensor sceneOut = v.narrow(1, 1 + n + o + k, g2);
+  groundObjects(v.narrow(1, 1 + n + o, k), textCls, out);
   const torch::Tensor candidates = torch::cat({historyMapper_->forward(histOut), obsOut}, 1);
   torch::Tensor logits = actionHead_->forward(candidates * textCls).squeeze(-1);
   if (options_.kind == AgentKind::kWinStp) {
@@ -272,7 +323,8 @@ NavStepOutput NavAgentImpl::step(const NavStepInput& in, NavState& state) {
   return out;
 }
 
-NavStepInput randomStepInput(const NavAgentOptions& options, int64_t batch, int64_t step, int64_t candidates) {
+NavStepInput randomStepInput(const NavAgentOptions& options, int64_t batch, int64_t step, int64_t candidates,
+                             int64_t objects) {
   NavStepInput in;
   const int64_t b = batch, t = step, obsLen = 1 + candidates + kNumViews, d = options.featureDim;
   in.obsFeat = torch::rand({b, obsLen, d});
@@ -293,6 +345,12 @@ NavStepInput randomStepInput(const NavAgentOptions& options, int64_t batch, int6
   in.viewRoom = torch::rand({b, obsLen, options.viewRoomDim()});
   in.roomPrior = torch::rand({b, obsLen});
   in.histPrior = torch::rand({b, t + 1});
+  if (options.objects) {
+    in.objFeat = torch::rand({b, objects, NavAgentOptions::objectFeatureDim()});
+    in.objAngle = torch::rand({b, objects, 4});
+    in.objName = torch::randint(1, options.text.vocabSize, {b, objects, 3}, torch::kInt64);
+    in.objMask = torch::ones({b, objects}, torch::kBool);
+  }
   return in;
 }
 

@@ -8,8 +8,10 @@ ObjectIndex::ObjectIndex(const graph::GraphSet& graphs,
                          const std::vector<io::ViewpointObjects>& records) {
   goals_.resize(static_cast<size_t>(graphs.numScans()));
   objects_.resize(static_cast<size_t>(graphs.numScans()));
+  seen_.resize(static_cast<size_t>(graphs.numScans()));
   for (int32_t s = 0; s < graphs.numScans(); ++s) {
     objects_[s].resize(static_cast<size_t>(graphs.graph(s).numNodes()));
+    seen_[s].resize(static_cast<size_t>(graphs.graph(s).numNodes()));
   }
   for (const auto& rec : records) {
     const auto scan = graphs.find(rec.scan);
@@ -20,6 +22,16 @@ ObjectIndex::ObjectIndex(const graph::GraphSet& graphs,
       if (obj.visibleViews.empty()) continue;
       goals_[*scan][obj.objId].push_back(*node);
       objects_[*scan][*node].push_back(obj.objId);
+      SeenObject seen{obj.objId, obj.name, obj.visibleViews[0], obj.boxesPx[0],
+                      static_cast<int32_t>(obj.visibleViews.size())};
+      for (size_t k = 1; k < obj.visibleViews.size(); ++k) {
+        const auto& b = obj.boxesPx[k];
+        if (static_cast<double>(b[2]) * b[3] > static_cast<double>(seen.boxPx[2]) * seen.boxPx[3]) {
+          seen.view = obj.visibleViews[k];
+          seen.boxPx = b;
+        }
+      }
+      seen_[*scan][*node].push_back(std::move(seen));
     }
   }
   for (auto& scan : goals_) {
@@ -40,6 +52,23 @@ const std::vector<int64_t>& ObjectIndex::visibleObjects(int32_t scanIndex,
                                                         graph::NodeId node) const {
   if (scanIndex < 0 || static_cast<size_t>(scanIndex) >= objects_.size()) return noObjects_;
   return objects_[scanIndex][node];
+}
+
+const std::vector<SeenObject>& ObjectIndex::seenObjects(int32_t scanIndex, graph::NodeId node) const {
+  if (scanIndex < 0 || static_cast<size_t>(scanIndex) >= seen_.size()) return noneSeen_;
+  return seen_[scanIndex][node];
+}
+
+int64_t ObjectIndex::biggestObject(int32_t scanIndex, graph::NodeId node) const {
+  int64_t best = -1;
+  double bestArea = -1;
+  for (const SeenObject& o : seenObjects(scanIndex, node)) {
+    if (o.area() > bestArea) {
+      bestArea = o.area();
+      best = o.objId;
+    }
+  }
+  return best;
 }
 
 }  // namespace winnav::sim

@@ -7,8 +7,11 @@
 #include "RunFolder.h"
 #include "winnav/core/Error.h"
 #include "winnav/core/Rng.h"
+#include "winnav/features/ObjectCategories.h"
+#include "winnav/io/DatasetPaths.h"
 #include "winnav/io/Episodes.h"
 #include "winnav/io/JsonReader.h"
+#include "winnav/models/StateDict.h"
 
 namespace winnav::train::detail {
 namespace fs = std::filesystem;
@@ -23,6 +26,7 @@ models::NavAgentOptions agentOptions(const AgentContext& c) {
   o.text.dropout = c.config.dropout;
   o.featureDropout = c.config.featureDropout;
   o.maxSteps = std::max<int64_t>(o.maxSteps, c.config.maxActions + 1);
+  o.objects = c.config.task == io::Task::kReverie;
   return o;
 }
 
@@ -48,6 +52,32 @@ size_t permuted(uint64_t seed, size_t k, size_t n) {
   return order[k % n];
 }
 
+// Category and name pieces of every object the split's viewpoints see.
+void objectWords(const AgentContext& c, AgentSplit& d) {
+  const features::ObjectCategories categories(c.root);
+  const graph::GraphSet& graphs = d.task.graphs;
+  const io::DatasetPaths paths = io::DatasetPaths::open(c.root);
+  d.objectWords.resize(static_cast<size_t>(graphs.numScans()));
+  for (int32_t s = 0; s < graphs.numScans(); ++s) {
+    const graph::NavGraph& g = graphs.graph(s);
+    const features::ScanObjectCategories scan = categories.scan(g.scan());
+    auto& words = d.objectWords[static_cast<size_t>(s)];
+    for (graph::NodeId n = 0; n < g.numNodes(); ++n) {
+      for (const sim::SeenObject& o : d.task.objects->seenObjects(s, n)) {
+        if (words.count(o.objId) > 0) continue;
+        ObjectWords w;
+        const std::string file = (paths.bboxDir() / (g.scan() + "_" + g.viewpointId(n) + ".json")).string();
+        w.category = scan.of(o.objId, o.name, file);
+        std::string name = o.name;
+        std::replace(name.begin(), name.end(), '#', ' ');
+        const auto enc = c.tokenizer->encode(name, static_cast<int32_t>(kObjectNamePieces + 2));
+        w.nameIds.assign(enc.ids.begin() + 1, enc.ids.end() - 1);  // without [CLS] and [SEP]
+        words.emplace(o.objId, std::move(w));
+      }
+    }
+  }
+}
+
 }  // namespace
 
 // Without an augmented file A = 0 and every slot is the train split's, as before augmentation.
@@ -71,7 +101,8 @@ std::vector<size_t> iterationBatch(int32_t iteration, const AgentTrainConfig& co
 
 AgentSplit loadAgentSplit(const AgentContext& c, const std::string& split, int32_t maxEpisodes) {
   AgentSplit d;
-  d.task = eval::TaskData::load(c.root, io::Task::kR2R, split);
+  const io::Task task = c.config.task;
+  d.task = eval::TaskData::load(c.root, task, split);
   if (maxEpisodes > 0 && d.task.episodes.size() > static_cast<size_t>(maxEpisodes)) {
     std::vector<io::EpisodeRecord> records;
     // Keep whole records (all instructions of a path) up to the limit.
@@ -81,9 +112,10 @@ AgentSplit loadAgentSplit(const AgentContext& c, const std::string& split, int32
       records.push_back(r);
       count += r.instructions.size();
     }
-    d.task.episodes = sim::EpisodeSet::resolve(std::move(records), io::Task::kR2R, d.task.episodesFile.string(),
+    d.task.episodes = sim::EpisodeSet::resolve(std::move(records), task, d.task.episodesFile.string(),
                                                d.task.graphs);
   }
+  if (task == io::Task::kReverie) objectWords(c, d);
   WINNAV_CHECK(d.task.episodes.size() > 0, d.task.episodesFile.string(), ": no instructions");
   tokenize(c, d, 0);
   d.firstAugmented = d.task.episodes.size();
@@ -155,6 +187,30 @@ models::NavAgent loadAgentModel(const AgentContext& c, const fs::path& file) {
   RunFolder(file.parent_path()).loadModel(net, file.filename().string(), "agent", "the run has not validated yet");
   net->to(c.device);
   return net;
+}
+
+void loadInitialModel(models::NavAgent& net, const fs::path& file) {
+  WINNAV_CHECK(fs::exists(file), file.string(), ": missing (--init: give a run's best.pt or last.pt)");
+  const models::NamedTensors from = models::readModuleArchive(file);
+  std::unordered_map<std::string, torch::Tensor> mine;
+  for (auto& p : net->named_parameters()) mine.emplace(p.key(), p.value());
+  for (auto& b : net->named_buffers()) mine.emplace(b.key(), b.value());
+  torch::NoGradGuard noGrad;
+  std::unordered_map<std::string, bool> copied;
+  for (const auto& [name, tensor] : from) {
+    const auto it = mine.find(name);
+    WINNAV_CHECK(it != mine.end(), file.string(), ": tensor '", name,
+                 "' has no place in this agent (--init needs a run of the same agent kind and profile)");
+    WINNAV_CHECK(it->second.sizes() == tensor.sizes(), file.string(), ": tensor '", name, "' has shape ",
+                 tensor.sizes(), ", this agent's has ", it->second.sizes(), " (same features, vocabulary and profile?)");
+    it->second.copy_(tensor);
+    copied[name] = true;
+  }
+  for (const auto& [name, tensor] : mine) {
+    const bool objectPart = name.rfind("obj_", 0) == 0 || name.rfind("ground_head.", 0) == 0;
+    WINNAV_CHECK(copied.count(name) > 0 || objectPart, file.string(), ": has no tensor '", name,
+                 "' (--init needs a run of the same agent kind and profile)");
+  }
 }
 
 AgentRunConfig readAgentRunConfig(const fs::path& runDir) {

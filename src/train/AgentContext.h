@@ -9,6 +9,7 @@
 #include <memory>
 #include <optional>
 #include <string>
+#include <unordered_map>
 #include <vector>
 
 #include "LocalityRun.h"
@@ -22,9 +23,20 @@
 
 namespace winnav::train::detail {
 
+/// What an object token needs of one REVERIE object beyond its box.
+struct ObjectWords {
+  int32_t category = 0;               ///< mpcat40 index (features/ObjectCategories.h)
+  std::vector<int64_t> nameIds;       ///< the name's first word pieces, without [CLS]/[SEP]
+};
+/// Word pieces of an object name kept per token.
+constexpr int64_t kObjectNamePieces = 4;
+
 /// One split with what the rollouts need per instruction.
 struct AgentSplit {
   eval::TaskData task;
+  /// REVERIE: per scan index, objId → its category and name pieces (every object the split's
+  /// viewpoints see).
+  std::vector<std::unordered_map<int64_t, ObjectWords>> objectWords;
   std::vector<std::vector<int64_t>> ids;  ///< WordPiece ids with [CLS]/[SEP]
   std::vector<int32_t> roomType;          ///< instructed room type, or a negative value for none
   /// Episodes [firstAugmented, size) come from the run's augmented file (train only).
@@ -46,7 +58,7 @@ struct AgentContext {
 /// Validates `config` and loads what it names; throws Error naming the missing file or field.
 AgentContext loadAgentContext(const std::filesystem::path& root, const AgentTrainConfig& config,
                               const AgentProgressFn& progress);
-/// The R2R split `split` of the context's root, tokenized; maxEpisodes > 0 keeps whole paths
+/// The split `split` of the context's task and root, tokenized (REVERIE: objectWords too); maxEpisodes > 0 keeps whole paths
 /// up to that many instructions.
 AgentSplit loadAgentSplit(const AgentContext& c, const std::string& split, int32_t maxEpisodes);
 /// The train split as above, followed by the instructions of config.aug when it names a file.
@@ -63,6 +75,12 @@ std::vector<size_t> iterationBatch(int32_t iteration, const AgentTrainConfig& co
 models::NavAgentOptions agentOptions(const AgentContext& c);
 /// A network of that shape with the weights of `file`, on the context's device.
 models::NavAgent loadAgentModel(const AgentContext& c, const std::filesystem::path& file);
+
+/// The weights of `file` (--init: a run's best.pt or last.pt) copied into `net` by name. Every
+/// tensor of the file must exist in `net` with its shape; `net` may have more only where they
+/// are REVERIE's object parameters (obj_*, ground_head.*), so that an R2R model can start a
+/// REVERIE one (those stay at their initial values). Throws Error naming the file and tensor.
+void loadInitialModel(models::NavAgent& net, const std::filesystem::path& file);
 
 /// config.json of an agent run folder.
 struct AgentRunConfig {

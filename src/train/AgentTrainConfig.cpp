@@ -11,6 +11,9 @@ void AgentTrainConfig::validate() const {
   validateFields(*this, "train");
   WINNAV_CHECK(ilWeight > 0 || rlWeight > 0 || historyTeacherWeight > 0,
                "train: ilWeight, rlWeight and historyTeacherWeight are all 0: nothing to learn from");
+  WINNAV_CHECK(task == io::Task::kR2R || aug.empty(), "train: --aug ", aug.string(),
+               ": augmented files are R2R paths without a goal object; REVERIE (--task reverie) trains on its own "
+               "split only");
 }
 
 double AgentTrainConfig::learningRate(int32_t iteration) const {

@@ -100,10 +100,7 @@ AgentTrainReport trainAgent(const fs::path& root, const fs::path& runDir, const 
   if (!config.textWeights.empty()) net->textEncoder()->loadNamedWeights(config.textWeights);
   net->to(c.device);
   torch::optim::AdamW optimizer(net->parameters(), torch::optim::AdamWOptions(config.lr).weight_decay(config.weightDecay));
-  if (!config.init.empty() && !session.resume) {
-    detail::RunFolder(config.init.parent_path())
-        .loadModel(net, config.init.filename().string(), "initial model (--init)", "give a run's best.pt or last.pt");
-  }
+  if (!config.init.empty() && !session.resume) detail::loadInitialModel(net, config.init);
   if (session.resume) {
     run.loadLast(net, optimizer);
   } else if (lead) {
@@ -119,6 +116,7 @@ AgentTrainReport trainAgent(const fs::path& root, const fs::path& runDir, const 
   if (say) {
     const std::string kind = models::agentKindName(config.agent);
     say("agent " + kind + (models::usesLocality(config.agent) ? std::string(" (map ") + enumName(config.map) + ")" : "") +
+        (config.task == io::Task::kReverie ? ", REVERIE" : "") +
         ", profile " + enumName(config.profile) + ": " + std::to_string(params) + " parameters; " +
         std::to_string(train.firstAugmented) + " train " +
         (train.numAugmented() > 0 ? "+ " + std::to_string(train.numAugmented()) + " augmented (" +
@@ -160,7 +158,7 @@ AgentTrainReport trainAgent(const fs::path& root, const fs::path& runDir, const 
       optimizer.zero_grad();
     }
     // This rank's loss terms and the sampled pass's success (averaged over ranks below).
-    enum Term : size_t { kLoss, kIl, kRl, kTarget, kHistory, kSuccess, kAgreement, kNumTerms };
+    enum Term : size_t { kLoss, kIl, kRl, kTarget, kHistory, kGrounding, kSuccess, kAgreement, kNumTerms };
     std::vector<double> terms(kNumTerms, 0.0);
     if (config.ilWeight > 0) {
       detail::Rollout r(c, net, train, batch, detail::RolloutMode::kTeacher,
@@ -173,6 +171,7 @@ AgentTrainReport trainAgent(const fs::path& root, const fs::path& runDir, const 
       terms[kLoss] += res.loss.item<double>();
       terms[kIl] += res.ilLoss;
       terms[kTarget] += res.targetLoss;
+      terms[kGrounding] += res.groundingLoss;
       terms[kAgreement] = res.teacherAgreement;
     }
     if (sampled) {
@@ -187,6 +186,7 @@ AgentTrainReport trainAgent(const fs::path& root, const fs::path& runDir, const 
       terms[kRl] += res.rlLoss;
       terms[kTarget] += res.targetLoss;
       terms[kHistory] += res.historyLoss;
+      terms[kGrounding] += res.groundingLoss;
       terms[kSuccess] = res.success;
     }
     // Rank 0 decides when time is up; the decision travels with the gradients.
@@ -226,6 +226,7 @@ AgentTrainReport trainAgent(const fs::path& root, const fs::path& runDir, const 
         scalars["train_sr"] = 100 * terms[kSuccess];
       }
       if (config.ilWeight > 0) scalars["teacher_agreement"] = 100 * terms[kAgreement];
+      if (config.task == io::Task::kReverie) scalars["grounding"] = terms[kGrounding];
       run.appendLog(io::Json{{"iteration", it}, {"train", scalars}});
     }
     const int32_t tick = std::max(1, config.validateEvery / 5);

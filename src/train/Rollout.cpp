@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 
+#include "winnav/core/Error.h"
 #include "winnav/core/PhaseClock.h"
 #include "winnav/core/ViewGrid.h"
 #include "winnav/eval/Metrics.h"
@@ -12,12 +13,15 @@ namespace winnav::train::detail {
 
 Rollout::Rollout(const AgentContext& c, models::NavAgent& net, const AgentSplit& split,
                  const std::vector<size_t>& episodes, RolloutMode mode, uint64_t seed)
-    : c_(c), net_(net), mode_(mode), b_(static_cast<int32_t>(episodes.size())) {
+    : c_(c), net_(net), mode_(mode), b_(static_cast<int32_t>(episodes.size())), split_(split) {
   const phases::PhaseScope phase("rollout: episodes and instructions");
   const models::NavAgentOptions& o = net_->options();
   const SceneGrid sceneGrid{o.sceneGrid, o.sceneSpacingM};
   stp_ = models::usesStp(c_.config.agent);
   win_ = models::usesLocality(c_.config.agent);
+  objects_ = o.objects;
+  WINNAV_CHECK(!objects_ || split.task.objects.has_value(), split.task.episodesFile.string(),
+               ": the agent has object tokens, but the split has no REVERIE objects");
   sim::EnvConfig ec;
   ec.batchSize = b_;
   ec.maxActions = c_.config.maxActions;
@@ -33,6 +37,7 @@ Rollout::Rollout(const AgentContext& c, models::NavAgent& net, const AgentSplit&
     ItemFrame& fr = frames_[b];
     it.ep = eps[b];
     fr.graph = &split.task.graphs.graph(it.ep->scanIndex);
+    fr.scanIndex = it.ep->scanIndex;
     it.explored.emplace(*fr.graph);
     fr.start = fr.graph->position(it.ep->start);
     fr.startHeadingRad = env_->observation().headingRad[b];
@@ -70,6 +75,10 @@ models::NavStepInput Rollout::buildInput(int64_t cmax, const torch::Tensor& ego)
   const sim::BatchObservation& obs = env_->observation();
   models::NavStepInput in;
   fillObservationTokens(in, obs, frames_, *c_.store, cmax);
+  if (objects_) {
+    fillObjectTokens(in, obs, frames_, *split_.task.objects, split_.objectWords, c_.config.maxObjects, objIds_);
+    for (torch::Tensor* t : {&in.objFeat, &in.objAngle, &in.objName, &in.objMask}) *t = t->to(c_.device);
+  }
   const torch::Tensor egoC = win_ ? ego.contiguous() : ego;
   torch::Tensor roomPrior;
   if (win_) {
@@ -154,6 +163,10 @@ models::NavStepOutput Rollout::decide(const models::NavStepInput& in) {
   out.logits = torch::full({b, part.logits.size(1)}, models::kMaskedLogit, part.logits.options())
                    .index_copy(0, index, part.logits);
   out.value = torch::zeros({b}, part.value.options()).index_copy(0, index, part.value);
+  if (part.objectLogits.defined()) {
+    out.objectLogits = torch::full({b, part.objectLogits.size(1)}, models::kMaskedLogit, part.objectLogits.options())
+                           .index_copy(0, index, part.objectLogits);
+  }
   if (part.targetLogits.defined()) {
     out.targetLogits =
         torch::zeros({b, part.targetLogits.size(1)}, part.targetLogits.options()).index_copy(0, index, part.targetLogits);
@@ -167,7 +180,8 @@ RolloutResult Rollout::run() {
   const bool train = mode_ != RolloutMode::kGreedy;
   const AgentTrainConfig& cfg = c_.config;
   torch::Tensor il = torch::zeros({}, torch::TensorOptions().device(c_.device));
-  torch::Tensor target = il.clone(), history = il.clone();
+  torch::Tensor target = il.clone(), history = il.clone(), ground = il.clone();
+  std::vector<int64_t> predObj(static_cast<size_t>(b_), -1);
   SampledDecisions sampled;
   std::vector<std::vector<graph::NodeId>> routes(static_cast<size_t>(b_));
   std::vector<uint8_t> stopped(static_cast<size_t>(b_), 0);
@@ -206,6 +220,17 @@ RolloutResult Rollout::run() {
     const torch::Tensor teacherDev = teacher.to(c_.device);
     if (train && mode_ == RolloutMode::kTeacher) il = il + summedCrossEntropy(out.logits, teacherDev);
     if (train && stp_) target = target + summedCrossEntropy(out.targetLogits, goalCells.to(c_.device));
+    if (train && objects_ && out.objectLogits.size(1) > 0) {
+      // Grounding: the goal object's token wherever it is among this viewpoint's.
+      torch::Tensor goalObj = torch::full({b_}, kIgnore, torch::kInt64);
+      for (int32_t b = 0; b < b_; ++b) {
+        if (!obs.active[b] || !items_[b].ep->objId) continue;
+        const auto& ids = objIds_[b];
+        const auto at = std::find(ids.begin(), ids.end(), *items_[b].ep->objId);
+        if (at != ids.end()) goalObj[b] = at - ids.begin();
+      }
+      ground = ground + summedCrossEntropy(out.objectLogits, goalObj.to(c_.device));
+    }
     // Choose.
     torch::Tensor chosen;
     if (mode_ == RolloutMode::kTeacher) {
@@ -274,6 +299,11 @@ RolloutResult Rollout::run() {
         routes[b] = {obs.candNode[static_cast<size_t>(b) * obs.maxCandidates + (slot - n - 1)]};
       } else {
         stopped[b] = 1;
+        if (objects_ && !objIds_[b].empty()) {
+          // The stop viewpoint's objects are this decision's tokens.
+          const int64_t best = out.objectLogits[b].argmax().item<int64_t>();
+          predObj[b] = objIds_[b][static_cast<size_t>(best)];
+        }
       }
       if (!routes[b].empty()) {
         // The predictor's next previous-move input: the last hop against the heading before it.
@@ -308,15 +338,26 @@ RolloutResult Rollout::run() {
   for (int32_t b = 0; b < b_; ++b) {
     res.trajectories.push_back(env_->trajectory(b));
     const Item& it = items_[b];
-    if (it.ep->hasReference() && frames_[b].graph->distanceM(it.path.back(), it.ep->goal) < eval::kSuccessRadiusM) {
+    if (objects_) {
+      const graph::NodeId last = it.path.back();
+      const int64_t biggest = split_.task.objects->biggestObject(it.ep->scanIndex, last);
+      res.biggestObjId.push_back(biggest);
+      res.predObjId.push_back(stopped[b] ? predObj[b] : biggest);
+      if (it.ep->objId) {
+        const auto& goals = split_.task.objects->goalNodes(it.ep->scanIndex, *it.ep->objId);
+        successes += std::binary_search(goals.begin(), goals.end(), last) ? 1 : 0;
+      }
+    } else if (it.ep->hasReference() &&
+               frames_[b].graph->distanceM(it.path.back(), it.ep->goal) < eval::kSuccessRadiusM) {
       ++successes;
     }
   }
   res.success = successes / b_;
   res.teacherAgreement = decisions > 0 ? static_cast<double>(agreed) / static_cast<double>(decisions) : 0.0;
   if (!train) return res;
-  torch::Tensor loss = cfg.targetWeight * target;
+  torch::Tensor loss = cfg.targetWeight * target + cfg.groundingWeight * ground;
   res.targetLoss = target.item<double>();
+  res.groundingLoss = ground.item<double>();
   if (mode_ == RolloutMode::kTeacher) {
     loss = loss + cfg.ilWeight * il;
     res.ilLoss = il.item<double>();

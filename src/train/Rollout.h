@@ -25,8 +25,14 @@ enum class RolloutMode { kTeacher, kSample, kGreedy };
 
 struct RolloutResult {
   torch::Tensor loss;  ///< weighted sum of this pass's losses (undefined for greedy)
-  double ilLoss = 0, rlLoss = 0, targetLoss = 0, historyLoss = 0;
-  double success = 0;  ///< fraction of episodes ending within 3 m of the goal
+  double ilLoss = 0, rlLoss = 0, targetLoss = 0, historyLoss = 0, groundingLoss = 0;
+  /// Fraction of episodes ending within 3 m of the goal (REVERIE: at a viewpoint that sees
+  /// the goal object).
+  double success = 0;
+  /// REVERIE, per episode: the grounding head's choice among the objects of the viewpoint
+  /// where the agent stopped (an episode cut by maxActions, whose last viewpoint no decision
+  /// saw: its biggest box), and the biggest box there; −1 where that viewpoint sees none.
+  std::vector<int64_t> predObjId, biggestObjId;
   /// Teacher forcing: the fraction of decisions where the agent's own choice (the argmax of
   /// its penalised logits, what greedy acting takes) is the teacher's action.
   double teacherAgreement = 0;
@@ -61,7 +67,9 @@ class Rollout {
   models::NavAgent& net_;
   RolloutMode mode_;
   int32_t b_;
-  bool stp_ = false, win_ = false;
+  bool stp_ = false, win_ = false, objects_ = false;
+  const AgentSplit& split_;
+  std::vector<std::vector<int64_t>> objIds_;  // REVERIE: this decision's object tokens per item
   std::unique_ptr<sim::BatchEnv> env_;
   std::vector<Item> items_;
   std::vector<ItemFrame> frames_;

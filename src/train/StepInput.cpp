@@ -73,6 +73,60 @@ void fillObservationTokens(models::NavStepInput& in, const sim::BatchObservation
   }
 }
 
+void fillObjectTokens(models::NavStepInput& in, const sim::BatchObservation& obs, const std::vector<ItemFrame>& frames,
+                      const sim::ObjectIndex& objects,
+                      const std::vector<std::unordered_map<int64_t, ObjectWords>>& words, int32_t maxObjects,
+                      std::vector<std::vector<int64_t>>& objIds) {
+  const int64_t b = obs.batchSize;
+  objIds.assign(static_cast<size_t>(b), {});
+  std::vector<std::vector<const sim::SeenObject*>> chosen(static_cast<size_t>(b));
+  int64_t k = 0;
+  for (int32_t i = 0; i < b; ++i) {
+    if (!obs.active[i]) continue;
+    auto& mine = chosen[static_cast<size_t>(i)];
+    for (const sim::SeenObject& o : objects.seenObjects(frames[i].scanIndex, obs.node[i])) mine.push_back(&o);
+    std::stable_sort(mine.begin(), mine.end(),
+                     [](const sim::SeenObject* x, const sim::SeenObject* y) { return x->area() > y->area(); });
+    if (mine.size() > static_cast<size_t>(maxObjects)) mine.resize(static_cast<size_t>(maxObjects));
+    k = std::max<int64_t>(k, static_cast<int64_t>(mine.size()));
+  }
+  constexpr int64_t kCategories = models::NavAgentOptions::kObjectCategories;
+  in.objFeat = torch::zeros({b, k, models::NavAgentOptions::objectFeatureDim()});
+  in.objAngle = torch::zeros({b, k, 4});
+  in.objName = torch::zeros({b, k, kObjectNamePieces}, torch::kInt64);
+  in.objMask = torch::zeros({b, k}, torch::kBool);
+  if (k == 0) return;
+  auto feat = in.objFeat.accessor<float, 3>();
+  auto ang = in.objAngle.accessor<float, 3>();
+  auto name = in.objName.accessor<int64_t, 3>();
+  auto msk = in.objMask.accessor<bool, 2>();
+  // Pixels to angles: the 640x480 camera's focal length for a 60° vertical field of view.
+  const double focalPx = 240.0 / std::tan(M_PI / 6);
+  for (int32_t i = 0; i < b; ++i) {
+    const auto& mine = chosen[static_cast<size_t>(i)];
+    const auto& scanWords = words[static_cast<size_t>(frames[i].scanIndex)];
+    for (size_t j = 0; j < mine.size(); ++j) {
+      const sim::SeenObject& o = *mine[j];
+      objIds[static_cast<size_t>(i)].push_back(o.objId);
+      const ObjectWords& w = scanWords.at(o.objId);
+      const auto& box = o.boxPx;
+      feat[i][j][std::clamp<int64_t>(w.category, 0, kCategories - 1)] = 1.0f;
+      feat[i][j][kCategories] = static_cast<float>(o.area());
+      feat[i][j][kCategories + 1] = box[2] / 640.0f;
+      feat[i][j][kCategories + 2] = box[3] / 480.0f;
+      feat[i][j][kCategories + 3] = static_cast<float>(o.views) / kNumViews;
+      const double dx = box[0] + box[2] / 2.0 - 320.0, dy = box[1] + box[3] / 2.0 - 240.0;
+      const double heading = viewHeadingRad(o.view) + std::atan2(dx, focalPx) - obs.headingRad[i];
+      const double elevation = viewElevationRad(o.view) - std::atan2(dy, focalPx) - obs.elevationRad[i];
+      putAngle(&ang[i][j][0], wrapPi(heading), elevation);
+      for (size_t p = 0; p < w.nameIds.size() && p < static_cast<size_t>(kObjectNamePieces); ++p) {
+        name[i][j][static_cast<int64_t>(p)] = w.nameIds[p];
+      }
+      msk[i][j] = true;
+    }
+  }
+}
+
 EgoSectors::EgoSectors(const EgoGrid& grid) {
   bearingRad_.resize(static_cast<size_t>(grid.cells()));
   rangeM_.resize(static_cast<size_t>(grid.cells()));

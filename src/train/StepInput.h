@@ -10,14 +10,17 @@
 #include <torch/torch.h>
 
 #include <cstdint>
+#include <unordered_map>
 #include <vector>
 
+#include "AgentContext.h"
 #include "MapClasses.h"
 #include "winnav/core/EgoGrid.h"
 #include "winnav/features/FeatureStore.h"
 #include "winnav/graph/NavGraph.h"
 #include "winnav/models/NavAgent.h"
 #include "winnav/sim/BatchEnv.h"
+#include "winnav/sim/ObjectIndex.h"
 
 namespace winnav::train::detail {
 
@@ -26,6 +29,7 @@ struct ItemFrame {
   const graph::NavGraph* graph = nullptr;
   graph::Vec3 start{};         ///< the episode's start: origin of positions and of the scene grid
   double startHeadingRad = 0;  ///< origin of the history tokens' headings
+  int32_t scanIndex = 0;       ///< of graph in its GraphSet (REVERIE's objects)
 };
 
 /// The observation stream of one decision: in.obsFeat [B, O, D], obsAngle [B, O, 4] (cos/sin
@@ -33,6 +37,19 @@ struct ItemFrame {
 /// O = 1 + cmax + 36; inactive items stay all zero and masked. On the CPU.
 void fillObservationTokens(models::NavStepInput& in, const sim::BatchObservation& obs,
                            const std::vector<ItemFrame>& frames, const features::FeatureStore& store, int64_t cmax);
+
+/// REVERIE's object tokens of one decision: for each active item the objects seen from its
+/// viewpoint, the largest boxes first (the earlier in the BBox file on ties), at most
+/// `maxObjects`: in.objFeat [B, K, F] (category one-hot, box area, width and height as
+/// fractions of the 640x480 view, share of the 36 views seeing it), in.objAngle [B, K, 4]
+/// (heading and elevation of the box centre, relative to the agent; the camera's 60° vertical
+/// field of view), in.objName [B, K, kObjectNamePieces] and in.objMask [B, K], K the most
+/// objects of any item (0 when none sees any). objIds[b] gets item b's objIds in token order.
+/// On the CPU.
+void fillObjectTokens(models::NavStepInput& in, const sim::BatchObservation& obs, const std::vector<ItemFrame>& frames,
+                      const sim::ObjectIndex& objects,
+                      const std::vector<std::unordered_map<int64_t, ObjectWords>>& words, int32_t maxObjects,
+                      std::vector<std::vector<int64_t>>& objIds);
 
 /// The 60° sectors of an egocentric map: for a direction (bearing from the agent's heading),
 /// the mean class distribution of the cells whose centres lie within 30° of it (the agent's

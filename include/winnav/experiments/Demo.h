@@ -10,6 +10,7 @@
 #include <string>
 
 #include "winnav/experiments/Table.h"
+#include "winnav/io/Episodes.h"
 #include "winnav/experiments/TrainJobs.h"
 
 namespace winnav::experiments {
@@ -22,6 +23,10 @@ struct DemoOptions {
   int32_t jobs = 0;              ///< training runs at a time; 0: the number of cores (at most 5)
   int32_t grid = 0;              ///< locality map cells per side; 0: 5 on the procedural world, 9 with --data
   uint64_t seed = 0;
+  /// R2R: the paper's main table. REVERIE: the four agents with object tokens and the
+  /// grounding head (runs under runs/reverie/), beside the random walk and each STP agent's
+  /// trajectories grounded by the biggest box; reverie_results.md / .json.
+  io::Task task = io::Task::kR2R;
 };
 
 /// The demo's first steps, each a CLI command of its own (`world generate`, `features build`,
@@ -38,7 +43,7 @@ struct DemoSteps {
 /// What the demo shows at the end; results.md and results.json are written by then.
 struct DemoResult {
   std::string caption;  ///< "R2R on <world>, N seed(s), N iterations, locality map GxG (units)"
-  Table table;          ///< random walk and the five agent rows, val_seen and val_unseen
+  Table table;          ///< random walk and the agent rows, val_seen and val_unseen
   double seconds = 0;   ///< the whole demo, wall clock
 };
 

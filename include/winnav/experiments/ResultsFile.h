@@ -4,8 +4,9 @@
 ///
 /// A file is {"experiment", "caption", "rows": [...]} with one row per label × agent × map ×
 /// grid × world × split:
-///   {"label", "world": "mp3d"|"procedural", "task": "r2r", "split", "agent", "map", "grid",
-///    "iterations", "seeds": [...], "sr": {"mean", "std", "values"}, "spl", "ne", "ndtw",
+///   {"label", "world": "mp3d"|"procedural", "task": "r2r"|"reverie", "split", "agent", "map", "grid",
+///    "iterations", "seeds": [...], "sr": {"mean", "std", "values"}, "spl", "ne", "ndtw" (REVERIE:
+///    "sr", "osr", "spl", "rgs", "rgspl"),
 ///    "minutes", "cores", "recipe": {...}, "runs": [run folders], "scores_from": [...]}
 /// Runs that share label, agent, map, grid, world and iterations are the seeds of one row;
 /// std is the sample std (0 for one seed); minutes is the mean over seeds of each run's
@@ -28,6 +29,7 @@ struct RunRecord {
   std::filesystem::path dir;
   std::string label;        ///< the row's name ("TD-STP + RL")
   std::string world;        ///< "mp3d" or "procedural" (the data root has world.json)
+  io::Task task = io::Task::kR2R;
   std::string agent, map;   ///< CLI names; map "none" for agents without a locality map
   int32_t grid = 0;         ///< the locality map's grid (0: none)
   int32_t iterations = 0;   ///< of the run's last checkpoint
@@ -54,8 +56,8 @@ RunRecord readRunRecord(const std::filesystem::path& run, const std::string& lab
 /// The results file of `runs` (rows in first-appearance order, val_seen before val_unseen).
 io::Json resultsJson(const std::string& experiment, const std::string& caption, const std::vector<RunRecord>& runs);
 
-/// The Markdown table of a results file: label, split, iterations, seeds, SR, SPL, NE, nDTW,
-/// minutes and cores ("-" where the runs recorded no sessions), mean ± std where there are
+/// The Markdown table of a results file: label, split, iterations, seeds, SR, SPL, NE, nDTW
+/// (REVERIE files: SR, OSR, SPL, RGS, RGSPL), minutes and cores ("-" where the runs recorded no sessions), mean ± std where there are
 /// several seeds, preceded by its caption.
 /// Throws Error naming `file` and the field of a malformed row.
 std::string resultsMarkdown(const io::Json& results, const std::string& file);

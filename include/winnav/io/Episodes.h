@@ -9,9 +9,15 @@
 #include <string>
 #include <vector>
 
+#include "winnav/core/EnumNames.h"
+
 namespace winnav::io {
 
 enum class Task { kR2R, kReverie };
+inline const NameTable<Task, 2>& names(Task) {
+  static constexpr NameTable<Task, 2> kNames{{{Task::kR2R, "r2r"}, {Task::kReverie, "reverie"}}};
+  return kNames;
+}
 
 /// "r2r" / "reverie" ⇄ Task. Throws Error on an unknown name.
 Task parseTask(const std::string& name);

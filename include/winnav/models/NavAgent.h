@@ -24,6 +24,15 @@
 ///    a jump back adds log(roomPriorEps + histPrior), the map's probability of the instructed
 ///    room at that node when it was visited.
 ///
+/// REVERIE (options.objects): the objects seen from the agent's viewpoint become tokens of the
+/// visual stream after the observation ([state | observation | objects] for VLN-BERT,
+/// [history CLS | history | observation | objects | scene] for STP). An object token is
+/// f_O(category one-hot, box area, width, height, views seeing it) + the mean word embedding
+/// of its name + f_A(heading, elevation of the box centre) + the agent's position + an object
+/// type vector; objects are keys for every token and take part in no action. A grounding head
+/// scores them from their outputs times the instruction's [CLS] output (STP) or the state's
+/// output (VLN-BERT): objectLogits, masked where objMask is false.
+///
 /// Observation layout, every kind: slot 0 is stop, slots 1..C the candidates, then the other
 /// panorama views; obsMask says which slots exist. Angles are [cos θ, sin θ, cos φ, sin φ] of
 /// the heading θ and elevation φ relative to the agent. Positions are metres relative to the
@@ -57,6 +66,7 @@ struct NavAgentOptions {
   double dropout = 0.1;
   double featureDropout = 0.3;  ///< on the raw view features, training only
   double roomPriorEps = 0.1;    ///< WIN agents: floor of the multiplied map probability
+  bool objects = false;         ///< REVERIE: object tokens and the grounding head
   /// The agent's own fields (text lists its own).
   template <typename Self, typename Visit>
   static void fields(Self& c, Visit&& visit) {
@@ -70,6 +80,7 @@ struct NavAgentOptions {
     visit(Field("dropout", "dropout").inOpen(0, 1), c.dropout);
     visit(Field("featureDropout", "dropout on the raw view features").inOpen(0, 1), c.featureDropout);
     visit(Field("roomPriorEps", "floor of the multiplied map probability").above(0).atMost(1), c.roomPriorEps);
+    visit(Field("objects", "object tokens and the grounding head (REVERIE)"), c.objects);
   }
   /// 128-d, 4 heads, 2 text + 2 cross-modal layers: trains on 2 CPU cores in minutes.
   static NavAgentOptions small(AgentKind kind, int64_t featureDim);
@@ -83,6 +94,10 @@ struct NavAgentOptions {
   /// Per-view size of viewRoom: class distribution in the view's sector + probability of the
   /// instructed room type there + cos, sin, distance.
   int64_t viewRoomDim() const { return mapClasses + 4; }
+  /// Per-object size of objFeat: the 42 mpcat40 slots (one-hot) + box area, width, height
+  /// (fractions of the view) + the share of the 36 views that see the object.
+  static constexpr int64_t kObjectCategories = 42;
+  static constexpr int64_t objectFeatureDim() { return kObjectCategories + 4; }
   /// Throws Error naming the field.
   void validate() const;
 };
@@ -109,6 +124,11 @@ struct NavStepInput {
   torch::Tensor viewRoom;   ///< [B, O, viewRoomDim] (kWinStp)
   torch::Tensor roomPrior;  ///< [B, O] in [0, 1] (WIN agents; 1 = no information)
   torch::Tensor histPrior;  ///< [B, N] in [0, 1] (kWinStp): roomPrior's stop slot at each history node
+  // REVERIE only (options.objects); K may be 0.
+  torch::Tensor objFeat;   ///< [B, K, objectFeatureDim()]
+  torch::Tensor objAngle;  ///< [B, K, 4] of the box centre, relative to the agent
+  torch::Tensor objName;   ///< [B, K, W] int64 word-piece ids of the object's name, 0 = none
+  torch::Tensor objMask;   ///< [B, K] bool, object exists
   /// The items `index` [B'] (int64) of the batch, every defined tensor.
   NavStepInput rows(const torch::Tensor& index) const;
 };
@@ -116,8 +136,10 @@ struct NavStepInput {
 /// A well-formed random step input for benchmarks and tests: `batch` agents at decision `step`
 /// (step + 1 history tokens, all valid, adjacent and allowed), observation slots stop +
 /// `candidates` + 36 views with the stop and candidates possible, random features, angles,
-/// types and positions, and the WIN inputs `options` calls for.
-NavStepInput randomStepInput(const NavAgentOptions& options, int64_t batch, int64_t step, int64_t candidates);
+/// types and positions, the WIN inputs `options` calls for and, with options.objects,
+/// `objects` objects per item (all present).
+NavStepInput randomStepInput(const NavAgentOptions& options, int64_t batch, int64_t step, int64_t candidates,
+                             int64_t objects = 8);
 
 /// Recurrent state of a batch between steps.
 struct NavState {
@@ -139,6 +161,7 @@ struct NavStepOutput {
   torch::Tensor logits;
   torch::Tensor value;         ///< [B], the critic
   torch::Tensor targetLogits;  ///< [B, G²] STP, else undefined
+  torch::Tensor objectLogits;  ///< [B, K] with options.objects (masked objects kMaskedLogit), else undefined
   int64_t historyTokens = 0;   ///< N (0 for VLN-BERT): where the observation slots start
 };
 
@@ -168,6 +191,8 @@ class NavAgentImpl : public torch::nn::Module {
 
  private:
   torch::Tensor embedObservation(const NavStepInput& in);
+  /// [B, K, H] object tokens, or undefined without options.objects.
+  torch::Tensor embedObjects(const NavStepInput& in);
   torch::Tensor encodePosition(const torch::Tensor& pos);
 
   NavAgentOptions options_;
@@ -186,6 +211,11 @@ class NavAgentImpl : public torch::nn::Module {
   torch::nn::Linear stateInit_{nullptr}, stateUpdate_{nullptr};
   // WIN
   torch::nn::Sequential mapProj_{nullptr}, viewRoomProj_{nullptr};
+  // REVERIE
+  torch::nn::Linear objProj_{nullptr};
+  torch::nn::LayerNorm objNorm_{nullptr};
+  torch::Tensor objType_;
+  torch::nn::Sequential groundHead_{nullptr};
 };
 TORCH_MODULE(NavAgent);
 

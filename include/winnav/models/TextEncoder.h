@@ -88,6 +88,8 @@ class TextEncoderImpl : public torch::nn::Module {
   void loadNamedWeights(const std::filesystem::path& file);
   /// Writes the parameters as a torch archive of named tensors (the loadNamedWeights format).
   void saveNamedWeights(const std::filesystem::path& file);
+  /// The word-piece table's rows for `ids` (any shape): [..., hidden].
+  torch::Tensor embedWords(const torch::Tensor& ids) { return words_(ids); }
   const TextEncoderOptions& options() const { return options_; }
 
  private:

@@ -7,6 +7,7 @@
 
 #include "winnav/core/EnumNames.h"
 #include "winnav/core/Fields.h"
+#include "winnav/io/Episodes.h"
 #include "winnav/io/JsonReader.h"
 #include "winnav/models/AgentKind.h"
 
@@ -49,6 +50,8 @@ inline const NameTable<LrSchedule, 3>& names(LrSchedule) {
 }
 
 struct AgentTrainConfig {
+  /// r2r, or reverie: REVERIE's instructions and splits, object tokens and the grounding head.
+  io::Task task = io::Task::kR2R;
   models::AgentKind agent = models::AgentKind::kTdStp;
   MapSource map = MapSource::kPredicted;  ///< WIN agents
   Profile profile = Profile::kSmall;
@@ -77,6 +80,10 @@ struct AgentTrainConfig {
   double gamma = 0.9;
   double historyTeacherWeight = 0.4;  ///< STP, sampled pass
   double targetWeight = 0.1;          ///< STP target-cell loss
+  /// REVERIE: the grounding loss, cross-entropy of the object tokens to the goal object at
+  /// every decision where the goal object is among them.
+  double groundingWeight = 1.0;
+  int32_t maxObjects = 32;  ///< REVERIE: object tokens per viewpoint, the largest boxes first
   double dropout = 0.1;
   double featureDropout = 0.3;
   int32_t maxTrainEpisodes = 0;  ///< 0: all train instructions, else the first N (whole paths)
@@ -93,6 +100,7 @@ struct AgentTrainConfig {
   /// own (the CLI resolves NAME to ROOT/features/NAME.hdf5).
   template <typename Self, typename Visit>
   static void fields(Self& c, Visit&& visit) {
+    visit(Field("task", "r2r | reverie").flag("--task").addedLater(), c.task);
     visit(Field("agent", "agent kind").flag("--agent"), c.agent);
     visit(Field("map", "where a WIN agent's locality map comes from").flag("--map"), c.map);
     visit(Field("profile", "model size (paper: BERT-base text encoder)").flag("--profile"), c.profile);
@@ -137,6 +145,13 @@ struct AgentTrainConfig {
               .atLeast(0),
           c.historyTeacherWeight);
     visit(Field("targetWeight", "STP target-cell loss").flag("--target-weight").atLeast(0), c.targetWeight);
+    visit(Field("groundingWeight", "REVERIE grounding loss").flag("--grounding-weight").atLeast(0).addedLater(),
+          c.groundingWeight);
+    visit(Field("maxObjects", "REVERIE object tokens per viewpoint (largest boxes first)")
+              .flag("--max-objects")
+              .in(1, 200)
+              .addedLater(),
+          c.maxObjects);
     visit(Field("dropout", "dropout in the model").flag("--dropout").inOpen(0, 1), c.dropout);
     visit(Field("featureDropout", "dropout on the view features").flag("--feature-dropout").inOpen(0, 1),
           c.featureDropout);

@@ -49,10 +49,12 @@
 
 namespace winnav::train {
 
-/// Official R2R means of one split (keys as eval::EvalReport::summary: tl, ne, sr, osr, spl,
-/// ndtw, sdtw, cls), and the instruction count.
+/// Official means of one split (keys as eval::EvalReport::summary — R2R: tl, ne, sr, osr, spl,
+/// ndtw, sdtw, cls; REVERIE: sr, osr, spl, rgs, rgspl, tl, then rgs_biggest and rgspl_biggest
+/// of the biggest-box reference), and the instruction count.
 struct AgentScores {
   std::string split;
+  io::Task task = io::Task::kR2R;
   int64_t episodes = 0;
   std::vector<std::pair<std::string, double>> summary;
   double get(const std::string& key) const;
@@ -115,10 +117,12 @@ inline AgentTrainReport trainAgent(const std::filesystem::path& root, const std:
 /// Runs best.pt of `runDir` greedily on `split` of `root`: one prediction per instruction in
 /// split order, every hop of a multi-hop move in the trajectory. `map`, when given, overrides
 /// the run's map source; `maxEpisodes` > 0 runs only the split's first paths, whole, up to that
-/// many instructions.
+/// many instructions. The split is of the task the run was trained on (REVERIE predictions
+/// carry predObjId); `task`, when given, must be that task (Error naming the run's config.json
+/// otherwise).
 std::vector<eval::Prediction> runTrainedAgent(const std::filesystem::path& root, const std::filesystem::path& runDir,
                                               const std::string& split, std::optional<MapSource> map = {},
-                                              int32_t maxEpisodes = 0);
+                                              int32_t maxEpisodes = 0, std::optional<io::Task> task = {});
 
 /// runTrainedAgent followed by the official metrics.
 AgentScores scoreTrainedAgent(const std::filesystem::path& root, const std::filesystem::path& runDir,
