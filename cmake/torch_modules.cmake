@@ -63,6 +63,7 @@ if(WINNAV_BUILD_TESTS)
   winnav_add_test(train winnav_train ${CMAKE_SOURCE_DIR}/tests/train/test_cnn_trainer.cpp
                   ${CMAKE_SOURCE_DIR}/tests/train/test_locality_trainer.cpp
                   ${CMAKE_SOURCE_DIR}/tests/train/test_agent_trainer.cpp
+                  ${CMAKE_SOURCE_DIR}/tests/train/test_reverie_agent.cpp
                   ${CMAKE_SOURCE_DIR}/tests/train/test_step_input.cpp)
   # The trainer's internal units (the step-input adapter, the losses) are tested directly.
   target_include_directories(test_train PRIVATE ${CMAKE_SOURCE_DIR}/src/train)

@@ -168,6 +168,17 @@ Json resultsJson(const std::string& experiment, const std::string& caption, cons
       }
       row["seeds"] = seeds;
       for (const std::string& m : rowMetrics(task)) row[m] = statistics(values[m]);
+      // REVERIE: the grounding of the same trajectories by the biggest box, where every seed has it.
+      for (const std::string m : {"rgs_biggest", "rgspl_biggest"}) {
+        std::vector<double> v;
+        for (const RunRecord* r : group) {
+          const train::AgentScores& s = split == "val_seen" ? r->valSeen : r->valUnseen;
+          for (const auto& [key, value] : s.summary) {
+            if (key == m) v.push_back(value);
+          }
+        }
+        if (task == io::Task::kReverie && v.size() == group.size()) row[m] = statistics(v);
+      }
       row["minutes"] = minutes / static_cast<double>(group.size());
       row["cores"] = cores;
       row["recipe"] = group.front()->recipe;
@@ -187,9 +198,11 @@ std::string resultsMarkdown(const Json& results, const std::string& file) {
   if (!rows.empty() && rows[0].contains("task") && rows[0]["task"].is_string()) {
     task = io::parseTask(rows[0]["task"].get<std::string>());
   }
-  const std::vector<std::string>& metrics = rowMetrics(task);
+  std::vector<std::string> metrics = rowMetrics(task);
+  const bool biggest = task == io::Task::kReverie && !rows.empty() && rows[0].contains("rgs_biggest");
+  if (biggest) metrics.push_back("rgs_biggest");
   Table table{{"run", "split", "iterations", "seeds"}, {}};
-  for (const std::string& m : metrics) table.header.push_back(metricLabel(m));
+  for (const std::string& m : metrics) table.header.push_back(m == "rgs_biggest" ? "RGS, biggest box" : metricLabel(m));
   table.header.push_back("minutes");
   table.header.push_back("cores");
   for (size_t i = 0; i < rows.size(); ++i) {

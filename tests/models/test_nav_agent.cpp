@@ -295,5 +295,95 @@ TEST(NavAgent, ARowSubsetOfTheBatchDecidesAsInTheWholeBatch) {
   }
 }
 
+// REVERIE's object tokens: item 0 sees 3 objects, item 1 one (two padded slots).
+void addObjects(NavStepInput& in, const NavAgentOptions& o) {
+  constexpr int64_t kK = 3;
+  in.objFeat = torch::rand({kB, kK, NavAgentOptions::objectFeatureDim()});
+  in.objAngle = torch::rand({kB, kK, 4});
+  in.objName = torch::randint(1, o.text.vocabSize, {kB, kK, 4}, torch::kInt64);
+  in.objName[0][2][3] = 0;  // a shorter name
+  in.objMask = torch::ones({kB, kK}, torch::kBool);
+  in.objMask[1].narrow(0, 1, 2).fill_(false);
+}
+
+TEST(NavAgentObjects, PaddedObjectsChangeNoOutputAndTheGroundingHeadScoresOnlyRealOnes) {
+  for (const AgentKind kind : {AgentKind::kTdStp, AgentKind::kWinStp, AgentKind::kVlnBert, AgentKind::kWinVlnBert}) {
+    SCOPED_TRACE(agentKindName(kind));
+    NavAgentOptions o = tinyOptions(kind);
+    o.objects = true;
+    NavAgent net = evalNet(o, 3);
+    torch::NoGradGuard noGrad;
+    torch::manual_seed(11);
+    const torch::Tensor ids = randomIds();
+    NavStepInput in = input(o, 0);
+    addObjects(in, o);
+    NavState s1 = net->start(ids, fullMask());
+    const NavStepOutput a = net->step(in, s1);
+    ASSERT_TRUE(a.objectLogits.defined());
+    ASSERT_EQ(a.objectLogits.sizes(), torch::IntArrayRef({kB, 3}));
+    EXPECT_LT(a.objectLogits[1][1].item<double>(), kMaskedLogit / 2);  // padding is never chosen
+    EXPECT_GT(a.objectLogits[1][0].item<double>(), kMaskedLogit / 2);
+    // Anything in the padded slots: the same outputs, to float rounding.
+    NavStepInput changed = in;
+    changed.objFeat = in.objFeat.clone();
+    changed.objFeat[1].narrow(0, 1, 2).uniform_(-50, 50);
+    changed.objAngle = in.objAngle.clone();
+    changed.objAngle[1].narrow(0, 1, 2).uniform_(-5, 5);
+    changed.objName = in.objName.clone();
+    changed.objName[1].narrow(0, 1, 2).fill_(7);
+    NavState s2 = net->start(ids, fullMask());
+    const NavStepOutput b = net->step(changed, s2);
+    EXPECT_TRUE(torch::allclose(a.logits, b.logits, 1e-5, 1e-5));
+    EXPECT_TRUE(torch::allclose(a.value, b.value, 1e-5, 1e-5));
+    EXPECT_TRUE(torch::allclose(a.objectLogits[1][0], b.objectLogits[1][0], 1e-5, 1e-5));
+    EXPECT_TRUE(torch::allclose(a.objectLogits[0], b.objectLogits[0], 1e-5, 1e-5));
+    // A real object does reach the decision: the objects are keys of every token.
+    NavStepInput real = in;
+    real.objFeat = in.objFeat.clone();
+    real.objFeat[1][0].uniform_(-50, 50);
+    NavState s3 = net->start(ids, fullMask());
+    const NavStepOutput c = net->step(real, s3);
+    EXPECT_FALSE(torch::allclose(a.logits[1], c.logits[1], 1e-4, 1e-4));
+    EXPECT_FALSE(torch::allclose(a.objectLogits[1][0], c.objectLogits[1][0], 1e-4, 1e-4));
+    // No object anywhere: an empty score row, and the step still decides.
+    NavStepInput none = in;
+    none.objFeat = torch::zeros({kB, 0, NavAgentOptions::objectFeatureDim()});
+    none.objAngle = torch::zeros({kB, 0, 4});
+    none.objName = torch::zeros({kB, 0, 4}, torch::kInt64);
+    none.objMask = torch::zeros({kB, 0}, torch::kBool);
+    NavState s4 = net->start(ids, fullMask());
+    const NavStepOutput d = net->step(none, s4);
+    EXPECT_EQ(d.objectLogits.sizes(), torch::IntArrayRef({kB, 0}));
+    EXPECT_TRUE(torch::isfinite(d.logits).all().item<bool>());
+  }
+}
+
+TEST(NavAgentObjects, WithoutObjectsTheAgentHasNoObjectParametersAndNoScores) {
+  const NavAgentOptions o = tinyOptions(AgentKind::kTdStp);
+  NavAgent net = evalNet(o, 3);
+  for (const auto& p : net->named_parameters()) {
+    EXPECT_NE(p.key().rfind("obj_", 0), 0u) << p.key();
+    EXPECT_NE(p.key().rfind("ground_head", 0), 0u) << p.key();
+  }
+  torch::NoGradGuard noGrad;
+  NavState s = startState(net);
+  EXPECT_FALSE(net->step(input(o, 0), s).objectLogits.defined());
+  // Missing object inputs for an agent with object tokens are named.
+  NavAgentOptions withObjects = o;
+  withObjects.objects = true;
+  NavAgent reverie = evalNet(withObjects, 3);
+  NavState r = startState(reverie);
+  EXPECT_THROW(
+      {
+        try {
+          reverie->step(input(withObjects, 0), r);
+        } catch (const Error& e) {
+          EXPECT_NE(std::string(e.what()).find("objFeat"), std::string::npos) << e.what();
+          throw;
+        }
+      },
+      Error);
+}
+
 }  // namespace
 }  // namespace winnav::models

@@ -6,7 +6,8 @@
 /// grid × world × split:
 ///   {"label", "world": "mp3d"|"procedural", "task": "r2r"|"reverie", "split", "agent", "map", "grid",
 ///    "iterations", "seeds": [...], "sr": {"mean", "std", "values"}, "spl", "ne", "ndtw" (REVERIE:
-///    "sr", "osr", "spl", "rgs", "rgspl"),
+///    "sr", "osr", "spl", "rgs", "rgspl", and "rgs_biggest", "rgspl_biggest": the same
+///    trajectories grounded by the biggest box, where every seed recorded them),
 ///    "minutes", "cores", "recipe": {...}, "runs": [run folders], "scores_from": [...]}
 /// Runs that share label, agent, map, grid, world and iterations are the seeds of one row;
 /// std is the sample std (0 for one seed); minutes is the mean over seeds of each run's
@@ -57,7 +58,7 @@ RunRecord readRunRecord(const std::filesystem::path& run, const std::string& lab
 io::Json resultsJson(const std::string& experiment, const std::string& caption, const std::vector<RunRecord>& runs);
 
 /// The Markdown table of a results file: label, split, iterations, seeds, SR, SPL, NE, nDTW
-/// (REVERIE files: SR, OSR, SPL, RGS, RGSPL), minutes and cores ("-" where the runs recorded no sessions), mean ± std where there are
+/// (REVERIE files: SR, OSR, SPL, RGS, RGSPL and the biggest box's RGS), minutes and cores ("-" where the runs recorded no sessions), mean ± std where there are
 /// several seeds, preceded by its caption.
 /// Throws Error naming `file` and the field of a malformed row.
 std::string resultsMarkdown(const io::Json& results, const std::string& file);

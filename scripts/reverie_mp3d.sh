@@ -1,0 +1,42 @@
+#!/usr/bin/env bash
+# REVERIE on Matterport3D (issue 19): TD-STP and WIN + STP (the 5x5 Matterport3D predictor of
+# scripts/mp3d_procedural_init.sh) with object tokens and the grounding head, small profile,
+# semantic features at noise 0, teacher forcing, 1500 iterations with a cosine lr, seeds 0-2,
+# the two agents of a seed side by side on one core each (about 15 min a pair here). Every run
+# resumes where a kill stopped it. Then writes docs/results/reverie_mp3d.json, the curves and
+# the README table.
+# Usage: scripts/reverie_mp3d.sh [RUNS (default ../runs/reverie_mp3d)] [MP3D_RUNS (default
+# ../runs/mp3d: mp3d_sem.hdf5 and loc5)] [MP3D_ROOT]
+set -euo pipefail
+cd "$(dirname "$0")/.."
+W=./build/release/winnav
+runs="${1:-../runs/reverie_mp3d}"
+mp3d="${2:-../runs/mp3d}"
+D="${3:-../shared/data/mp3d}"
+F="$mp3d/mp3d_sem.hdf5"
+mkdir -p "$runs" "$mp3d"
+[ -s "$F" ] || $W features build --data "$D" --kind semantic --out "$F"
+[ -f "$mp3d/loc5/best.pt" ] || $W locality train --data "$D" --features "$F" --grid 5 --epochs 2 --threads 1 --out "$mp3d/loc5"
+recipe="--data $D --features $F --task reverie --iterations 1500 --validate-every 500 --lr-schedule cosine --threads 1"
+train() {  # train RUN ARGS...: a fresh run, or the rest of an interrupted one
+  local run="$1"; shift
+  if [ -f "$run/report.json" ]; then return; fi
+  # shellcheck disable=SC2086
+  if [ -f "$run/last.json" ]; then $W train $recipe --out "$run" --resume; else $W train $recipe "$@" --out "$run"; fi
+}
+seeds="${SEEDS:-0 1 2}"
+for s in $seeds; do
+  train "$runs/tdstp/seed$s" --agent tdstp --seed "$s" > "$runs/tdstp_seed$s.log" 2>&1 &
+  train "$runs/win-stp/seed$s" --agent win-stp --locality "$mp3d/loc5" --seed "$s" > "$runs/win-stp_seed$s.log" 2>&1 &
+  wait
+done
+args=()
+for s in $seeds; do
+  args+=(--run "TD-STP=$runs/tdstp/seed$s" --run "WIN + STP (5x5 predicted map)=$runs/win-stp/seed$s")
+done
+$W results collect --out docs/results/reverie_mp3d.json \
+  --caption "REVERIE on Matterport3D: small profile, semantic features at noise 0, teacher forcing, 1500 iterations of 8 instructions with a cosine lr, from scratch, best.pt by val_unseen SPL (scripts/reverie_mp3d.sh); RGS and RGSPL from the grounding head, \"biggest box\" the same trajectories with the stop viewpoint's largest box" \
+  "${args[@]}"
+$W results curves --run "$runs/tdstp/seed0" --out docs/results/reverie_mp3d_tdstp.png
+$W results curves --run "$runs/win-stp/seed0" --out docs/results/reverie_mp3d_winstp.png
+$W results readme
