@@ -6,6 +6,7 @@
 
 #include "RunFolder.h"
 #include "winnav/core/Error.h"
+#include "winnav/core/RoomTypes.h"
 #include "winnav/core/Rng.h"
 #include "winnav/features/ObjectCategories.h"
 #include "winnav/io/DatasetPaths.h"
@@ -72,6 +73,10 @@ void objectWords(const AgentContext& c, AgentSplit& d) {
         std::replace(name.begin(), name.end(), '#', ' ');
         const auto enc = c.tokenizer->encode(name, static_cast<int32_t>(kObjectNamePieces + 2));
         w.nameIds.assign(enc.ids.begin() + 1, enc.ids.end() - 1);  // without [CLS] and [SEP]
+        std::string category = mpcat40Names()[static_cast<size_t>(std::clamp(w.category, 0, kNumObjectCategories - 1))];
+        std::replace(category.begin(), category.end(), '_', ' ');
+        const auto cat = c.tokenizer->encode(category, 16);
+        w.categoryIds.assign(cat.ids.begin() + 1, cat.ids.end() - 1);
         words.emplace(o.objId, std::move(w));
       }
     }

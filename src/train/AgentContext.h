@@ -27,6 +27,7 @@ namespace winnav::train::detail {
 struct ObjectWords {
   int32_t category = 0;               ///< mpcat40 index (features/ObjectCategories.h)
   std::vector<int64_t> nameIds;       ///< the name's first word pieces, without [CLS]/[SEP]
+  std::vector<int64_t> categoryIds;   ///< the word pieces of its mpcat40 name ("chest of drawers")
 };
 /// Word pieces of an object name kept per token.
 constexpr int64_t kObjectNamePieces = 4;

@@ -54,6 +54,7 @@ Rollout::Rollout(const AgentContext& c, models::NavAgent& net, const AgentSplit&
   torch::Tensor mask = torch::zeros({b_, static_cast<int64_t>(longest)}, torch::kBool);
   for (int32_t b = 0; b < b_; ++b) {
     const auto& v = split.ids[episodes[b]];
+    instructions_.push_back(&v);
     roomType_.push_back(split.roomType[episodes[b]]);
     for (size_t k = 0; k < v.size(); ++k) {
       ids[b][static_cast<int64_t>(k)] = v[k];
@@ -76,7 +77,8 @@ models::NavStepInput Rollout::buildInput(int64_t cmax, const torch::Tensor& ego)
   models::NavStepInput in;
   fillObservationTokens(in, obs, frames_, *c_.store, cmax);
   if (objects_) {
-    fillObjectTokens(in, obs, frames_, *split_.task.objects, split_.objectWords, c_.config.maxObjects, objIds_);
+    fillObjectTokens(in, obs, frames_, *split_.task.objects, split_.objectWords, c_.config.maxObjects, instructions_,
+                     objIds_);
     for (torch::Tensor* t : {&in.objFeat, &in.objAngle, &in.objName, &in.objMask}) *t = t->to(c_.device);
   }
   const torch::Tensor egoC = win_ ? ego.contiguous() : ego;

@@ -70,6 +70,7 @@ class Rollout {
   bool stp_ = false, win_ = false, objects_ = false;
   const AgentSplit& split_;
   std::vector<std::vector<int64_t>> objIds_;  // REVERIE: this decision's object tokens per item
+  std::vector<const std::vector<int64_t>*> instructions_;  // each item's word-piece ids
   std::unique_ptr<sim::BatchEnv> env_;
   std::vector<Item> items_;
   std::vector<ItemFrame> frames_;

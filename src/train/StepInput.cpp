@@ -17,6 +17,14 @@ void putAngle(float* dst, double heading, double elevation) {
   dst[3] = static_cast<float>(std::sin(elevation));
 }
 
+// The share of `pieces` that occur in `instruction` (0 for no pieces).
+float mentioned(const std::vector<int64_t>& pieces, const std::vector<int64_t>& instruction) {
+  if (pieces.empty()) return 0.0f;
+  int64_t found = 0;
+  for (const int64_t p : pieces) found += std::find(instruction.begin(), instruction.end(), p) != instruction.end() ? 1 : 0;
+  return static_cast<float>(found) / static_cast<float>(pieces.size());
+}
+
 std::string keyOf(const graph::NavGraph& g, graph::NodeId node) {
   return features::featureKey(g.scan(), g.viewpointId(node));
 }
@@ -76,6 +84,7 @@ void fillObservationTokens(models::NavStepInput& in, const sim::BatchObservation
 void fillObjectTokens(models::NavStepInput& in, const sim::BatchObservation& obs, const std::vector<ItemFrame>& frames,
                       const sim::ObjectIndex& objects,
                       const std::vector<std::unordered_map<int64_t, ObjectWords>>& words, int32_t maxObjects,
+                      const std::vector<const std::vector<int64_t>*>& instructions,
                       std::vector<std::vector<int64_t>>& objIds) {
   const int64_t b = obs.batchSize;
   objIds.assign(static_cast<size_t>(b), {});
@@ -115,6 +124,8 @@ void fillObjectTokens(models::NavStepInput& in, const sim::BatchObservation& obs
       feat[i][j][kCategories + 1] = box[2] / 640.0f;
       feat[i][j][kCategories + 2] = box[3] / 480.0f;
       feat[i][j][kCategories + 3] = static_cast<float>(o.views) / kNumViews;
+      feat[i][j][kCategories + 4] = mentioned(w.nameIds, *instructions[static_cast<size_t>(i)]);
+      feat[i][j][kCategories + 5] = mentioned(w.categoryIds, *instructions[static_cast<size_t>(i)]);
       const double dx = box[0] + box[2] / 2.0 - 320.0, dy = box[1] + box[3] / 2.0 - 240.0;
       const double heading = viewHeadingRad(o.view) + std::atan2(dx, focalPx) - obs.headingRad[i];
       const double elevation = viewElevationRad(o.view) - std::atan2(dy, focalPx) - obs.elevationRad[i];

@@ -44,11 +44,14 @@ void fillObservationTokens(models::NavStepInput& in, const sim::BatchObservation
 /// fractions of the 640x480 view, share of the 36 views seeing it), in.objAngle [B, K, 4]
 /// (heading and elevation of the box centre, relative to the agent; the camera's 60° vertical
 /// field of view), in.objName [B, K, kObjectNamePieces] and in.objMask [B, K], K the most
-/// objects of any item (0 when none sees any). objIds[b] gets item b's objIds in token order.
-/// On the CPU.
+/// objects of any item (0 when none sees any). The last two features say how much of the
+/// object's name and of its category's name (word pieces) item b's instruction `instructions[b]`
+/// holds: REVERIE instructions name their object. objIds[b] gets item b's objIds in token
+/// order. On the CPU.
 void fillObjectTokens(models::NavStepInput& in, const sim::BatchObservation& obs, const std::vector<ItemFrame>& frames,
                       const sim::ObjectIndex& objects,
                       const std::vector<std::unordered_map<int64_t, ObjectWords>>& words, int32_t maxObjects,
+                      const std::vector<const std::vector<int64_t>*>& instructions,
                       std::vector<std::vector<int64_t>>& objIds);
 
 /// The 60° sectors of an egocentric map: for a direction (bearing from the agent's heading),

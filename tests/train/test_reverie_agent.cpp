@@ -96,11 +96,19 @@ TEST_F(ReverieAgentFiles, ObjectTokensListTheViewpointsObjectsLargestBoxFirst) {
   const detail::AgentContext c = detail::loadAgentContext(root(), tiny("tdstp"), {});
   const detail::AgentSplit split = detail::loadAgentSplit(c, "train", 0);
   ASSERT_TRUE(split.task.objects.has_value());
-  // The episodes' start viewpoints, one batch: their objects as tokens.
+  // One batch of episodes, each standing where its goal object is visible: their objects as
+  // tokens.
+  std::vector<sim::Episode> atGoal;
+  std::vector<size_t> index;
+  for (size_t i = 0; i < split.task.episodes.size() && atGoal.size() < 16; i += 3) {
+    sim::Episode ep = split.task.episodes[i];
+    ep.start = split.task.objects->goalNodes(ep.scanIndex, *ep.objId).front();
+    atGoal.push_back(ep);
+    index.push_back(i);
+  }
   std::vector<const sim::Episode*> eps;
   std::vector<detail::ItemFrame> frames;
-  for (size_t i = 0; i < split.task.episodes.size() && eps.size() < 16; i += 3) {
-    const sim::Episode& ep = split.task.episodes[i];
+  for (const sim::Episode& ep : atGoal) {
     eps.push_back(&ep);
     const graph::NavGraph& g = split.task.graphs.graph(ep.scanIndex);
     frames.push_back({&g, g.position(ep.start), 0.0, ep.scanIndex});
@@ -112,9 +120,19 @@ TEST_F(ReverieAgentFiles, ObjectTokensListTheViewpointsObjectsLargestBoxFirst) {
   models::NavStepInput in;
   std::vector<std::vector<int64_t>> ids;
   constexpr int32_t kMax = 4;
-  detail::fillObjectTokens(in, env.observation(), frames, *split.task.objects, split.objectWords, kMax, ids);
+  std::vector<const std::vector<int64_t>*> instructions;
+  std::vector<std::set<std::string>> instructionWords;
+  for (size_t k = 0; k < eps.size(); ++k) {
+    const sim::Episode* ep = eps[k];
+    instructions.push_back(&split.ids[index[k]]);
+    const std::string& text = split.task.episodes.records()[ep->record].instructions[ep->instruction];
+    const auto w = text::basicTokenize(text);
+    instructionWords.emplace_back(w.begin(), w.end());
+  }
+  detail::fillObjectTokens(in, env.observation(), frames, *split.task.objects, split.objectWords, kMax, instructions,
+                           ids);
   const features::ObjectCategories categories(root());
-  int64_t seenAny = 0, capped = 0;
+  int64_t seenAny = 0, capped = 0, mentionedAny = 0;
   for (size_t b = 0; b < eps.size(); ++b) {
     const auto& seen = split.task.objects->seenObjects(eps[b]->scanIndex, eps[b]->start);
     const size_t expected = std::min<size_t>(seen.size(), kMax);
@@ -138,11 +156,23 @@ TEST_F(ReverieAgentFiles, ObjectTokensListTheViewpointsObjectsLargestBoxFirst) {
       EXPECT_NEAR(row[models::NavAgentOptions::kObjectCategories].item<double>(), it->area(), 1e-6);
       // The name's word pieces, never its id.
       EXPECT_NE(in.objName[static_cast<int64_t>(b)][static_cast<int64_t>(k)][0].item<int64_t>(), 0);
+      // How much of the name the instruction holds: all of it, or none.
+      std::string name = it->name;
+      std::replace(name.begin(), name.end(), '#', ' ');
+      const auto nameWords = text::basicTokenize(name);
+      const size_t inInstruction = static_cast<size_t>(std::count_if(
+          nameWords.begin(), nameWords.end(), [&](const std::string& w) { return instructionWords[b].count(w) > 0; }));
+      const double share = row[models::NavAgentOptions::kObjectCategories + 4].item<double>();
+      if (inInstruction == nameWords.size()) EXPECT_DOUBLE_EQ(share, 1.0) << name;
+      if (inInstruction == 0) EXPECT_DOUBLE_EQ(share, 0.0) << name;
+      mentionedAny += share == 1.0 ? 1 : 0;
     }
   }
   EXPECT_GT(seenAny, 0);
-  std::printf("%lld of %zu start viewpoints see objects, %lld more than %d\n", static_cast<long long>(seenAny),
-              eps.size(), static_cast<long long>(capped), kMax);
+  EXPECT_GT(mentionedAny, 0);
+  std::printf("%lld of %zu goal viewpoints see objects, %lld more than %d; %lld objects named by the instruction\n",
+              static_cast<long long>(seenAny), eps.size(), static_cast<long long>(capped), kMax,
+              static_cast<long long>(mentionedAny));
 }
 
 TEST_F(ReverieAgentFiles, TinyRunGroundsBetterThanTheRandomAgent) {

@@ -27,7 +27,8 @@
 /// REVERIE (options.objects): the objects seen from the agent's viewpoint become tokens of the
 /// visual stream after the observation ([state | observation | objects] for VLN-BERT,
 /// [history CLS | history | observation | objects | scene] for STP). An object token is
-/// f_O(category one-hot, box area, width, height, views seeing it) + the mean word embedding
+/// f_O(category one-hot, box area, width, height, views seeing it, how much of its name and of
+/// its category's name the instruction contains) + the mean word embedding
 /// of its name + f_A(heading, elevation of the box centre) + the agent's position + an object
 /// type vector; objects are keys for every token and take part in no action. A grounding head
 /// scores them from their outputs times the instruction's [CLS] output (STP) or the state's
@@ -95,9 +96,10 @@ struct NavAgentOptions {
   /// instructed room type there + cos, sin, distance.
   int64_t viewRoomDim() const { return mapClasses + 4; }
   /// Per-object size of objFeat: the 42 mpcat40 slots (one-hot) + box area, width, height
-  /// (fractions of the view) + the share of the 36 views that see the object.
+  /// (fractions of the view) + the share of the 36 views that see the object + the shares of
+  /// its name's and of its category name's word pieces that the instruction contains.
   static constexpr int64_t kObjectCategories = 42;
-  static constexpr int64_t objectFeatureDim() { return kObjectCategories + 4; }
+  static constexpr int64_t objectFeatureDim() { return kObjectCategories + 6; }
   /// Throws Error naming the field.
   void validate() const;
 };
