@@ -18,6 +18,7 @@
 #include <tuple>
 
 #include "../TestUtil.h"
+#include "WorldVocabulary.h"
 #include "winnav/agents/RuleAgents.h"
 #include "winnav/core/Error.h"
 #include "winnav/eval/Evaluator.h"
@@ -53,20 +54,7 @@ class AgentTrainerFiles : public ::testing::Test {
     world::generateWorld(root(), c);
     const auto store = features::buildSemanticFeatures(root(), features::SemanticConfig{});
     features::writeHdf5(*store, features());
-    // A vocabulary of the world's own words, so the test needs no shared data.
-    std::set<std::string> words;
-    const io::DatasetPaths paths = io::DatasetPaths::open(root());
-    for (const char* split : {"train", "val_seen", "val_unseen"}) {
-      for (const io::EpisodeRecord& r : io::loadR2R(paths.episodes(io::Task::kR2R, split))) {
-        for (const std::string& instr : r.instructions) {
-          for (const std::string& w : text::basicTokenize(instr)) words.insert(w);
-        }
-      }
-    }
-    std::ofstream v(vocab());
-    v << "[PAD]\n[UNK]\n[CLS]\n[SEP]\n";
-    for (const std::string& w : words) v << w << "\n";
-    v.close();
+    test::writeWorldVocabulary(root(), vocab());
     LocalityTrainConfig lc;
     lc.epochs = 2;
     lc.mapChannels = 8;

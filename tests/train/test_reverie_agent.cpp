@@ -13,6 +13,7 @@
 #include <set>
 
 #include "../TestUtil.h"
+#include "WorldVocabulary.h"
 #include "AgentContext.h"
 #include "StepInput.h"
 #include "winnav/agents/RuleAgents.h"
@@ -46,28 +47,7 @@ class ReverieAgentFiles : public ::testing::Test {
     world::generateWorld(root(), c);
     const auto store = features::buildSemanticFeatures(root(), features::SemanticConfig{});
     features::writeHdf5(*store, features());
-    // A vocabulary of the world's own words (instructions of both tasks and object names).
-    std::set<std::string> words;
-    const io::DatasetPaths paths = io::DatasetPaths::open(root());
-    for (const io::Task task : {io::Task::kR2R, io::Task::kReverie}) {
-      for (const char* split : {"train", "val_seen", "val_unseen"}) {
-        for (const io::EpisodeRecord& r : io::loadEpisodes(task, paths.episodes(task, split))) {
-          for (const std::string& instr : r.instructions) {
-            for (const std::string& w : text::basicTokenize(instr)) words.insert(w);
-          }
-        }
-      }
-    }
-    for (const io::ViewpointObjects& v : io::loadBBoxDir(paths.bboxDir(), {})) {
-      for (const io::BBoxObject& o : v.objects) {
-        std::string name = o.name;
-        std::replace(name.begin(), name.end(), '#', ' ');
-        for (const std::string& w : text::basicTokenize(name)) words.insert(w);
-      }
-    }
-    std::ofstream v(vocab());
-    v << "[PAD]\n[UNK]\n[CLS]\n[SEP]\n";
-    for (const std::string& w : words) v << w << "\n";
+    test::writeWorldVocabulary(root(), vocab(), true);
   }
   static void TearDownTestSuite() {
     delete dir_;
@@ -327,20 +307,13 @@ TEST_F(ReverieAgentFiles, AnR2RModelStartsAReverieOneAndOtherShapesAreRefused) {
   trainAgent(root(), vb, other, false);
   AgentTrainConfig wrong = tiny("tdstp");
   wrong.init = vb / "last.pt";
-  try {
-    trainAgent(root(), dir_->path() / "wrong", wrong, false);
-    ADD_FAILURE() << "an init of another kind was accepted";
-  } catch (const Error& e) {
-    EXPECT_NE(std::string(e.what()).find("last.pt"), std::string::npos) << e.what();
-    EXPECT_NE(std::string(e.what()).find("tensor"), std::string::npos) << e.what();
-  }
+  const std::string wrongKind = test::errorMessage([&] { trainAgent(root(), dir_->path() / "wrong", wrong, false); });
+  EXPECT_NE(wrongKind.find("last.pt"), std::string::npos) << wrongKind;
+  EXPECT_NE(wrongKind.find("tensor"), std::string::npos) << wrongKind;
   // A REVERIE run scores only as a REVERIE run.
-  try {
-    runTrainedAgent(root(), run, "val_unseen", std::nullopt, 0, io::Task::kR2R);
-    ADD_FAILURE() << "a REVERIE run navigated R2R";
-  } catch (const Error& e) {
-    EXPECT_NE(std::string(e.what()).find("trained on reverie"), std::string::npos) << e.what();
-  }
+  const std::string wrongTask =
+      test::errorMessage([&] { runTrainedAgent(root(), run, "val_unseen", std::nullopt, 0, io::Task::kR2R); });
+  EXPECT_NE(wrongTask.find("trained on reverie"), std::string::npos) << wrongTask;
 }
 
 }  // namespace
