@@ -18,7 +18,7 @@
 #include <tuple>
 
 #include "../TestUtil.h"
-#include "WorldVocabulary.h"
+#include "TrainTestWorld.h"
 #include "winnav/agents/RuleAgents.h"
 #include "winnav/core/Error.h"
 #include "winnav/eval/Evaluator.h"
@@ -51,10 +51,7 @@ class AgentTrainerFiles : public ::testing::Test {
     world::WorldConfig c = world::WorldConfig::forHouses(4, 23);
     c.r2rPathsPerHouse = 16;
     c.reveriePerHouse = 1;
-    world::generateWorld(root(), c);
-    const auto store = features::buildSemanticFeatures(root(), features::SemanticConfig{});
-    features::writeHdf5(*store, features());
-    test::writeWorldVocabulary(root(), vocab());
+    test::makeTrainTestWorld(root(), c, features(), vocab());
     LocalityTrainConfig lc;
     lc.epochs = 2;
     lc.mapChannels = 8;

@@ -13,7 +13,7 @@
 #include <set>
 
 #include "../TestUtil.h"
-#include "WorldVocabulary.h"
+#include "TrainTestWorld.h"
 #include "AgentContext.h"
 #include "StepInput.h"
 #include "winnav/agents/RuleAgents.h"
@@ -44,10 +44,7 @@ class ReverieAgentFiles : public ::testing::Test {
     world::WorldConfig c = world::WorldConfig::forHouses(4, 31);
     c.r2rPathsPerHouse = 8;
     c.reveriePerHouse = 40;
-    world::generateWorld(root(), c);
-    const auto store = features::buildSemanticFeatures(root(), features::SemanticConfig{});
-    features::writeHdf5(*store, features());
-    test::writeWorldVocabulary(root(), vocab(), true);
+    test::makeTrainTestWorld(root(), c, features(), vocab(), true);
   }
   static void TearDownTestSuite() {
     delete dir_;

@@ -1,16 +1,19 @@
 #pragma once
-// Tests of the trainers: a WordPiece vocabulary of a generated world's own words, so that the
-// tests need no shared data.
+// Tests of the trainers: a small generated world with semantic features and a WordPiece
+// vocabulary of its own words, so that the tests need no shared data.
 #include <algorithm>
 #include <filesystem>
 #include <fstream>
 #include <set>
 #include <string>
 
+#include "winnav/features/FeatureStore.h"
+#include "winnav/features/SemanticSensor.h"
 #include "winnav/io/DatasetPaths.h"
 #include "winnav/io/Episodes.h"
 #include "winnav/io/ReverieObjects.h"
 #include "winnav/text/Tokenizer.h"
+#include "winnav/world/WorldDataset.h"
 
 namespace winnav::test {
 
@@ -40,6 +43,16 @@ inline void writeWorldVocabulary(const std::filesystem::path& root, const std::f
   std::ofstream out(vocab);
   out << "[PAD]\n[UNK]\n[CLS]\n[SEP]\n";
   for (const std::string& w : words) out << w << "\n";
+}
+
+/// The world of `config` in `root`, its semantic features (default noise) in `features` and
+/// writeWorldVocabulary's vocabulary in `vocab`.
+inline void makeTrainTestWorld(const std::filesystem::path& root, const world::WorldConfig& config,
+                               const std::filesystem::path& features, const std::filesystem::path& vocab,
+                               bool reverie = false) {
+  world::generateWorld(root, config);
+  features::writeHdf5(*features::buildSemanticFeatures(root, features::SemanticConfig{}), features);
+  writeWorldVocabulary(root, vocab, reverie);
 }
 
 }  // namespace winnav::test
