@@ -1,12 +1,13 @@
 #!/usr/bin/env bash
 # REVERIE on Matterport3D (issue 19): TD-STP and WIN + STP (the 5x5 Matterport3D predictor of
 # scripts/mp3d_procedural_init.sh) with object tokens and the grounding head, small profile,
-# semantic features at noise 0, teacher forcing, 1500 iterations with a cosine lr, seeds 0-2,
-# the two agents of a seed side by side on one core each (about 15 min a pair here). Every run
-# resumes where a kill stopped it. Then writes docs/results/reverie_mp3d.json, the curves and
-# the README table.
-# Usage: scripts/reverie_mp3d.sh [RUNS (default ../runs/reverie_mp3d)] [MP3D_RUNS (default
-# ../runs/mp3d: mp3d_sem.hdf5 and loc5)] [MP3D_ROOT]
+# semantic features at noise 0, teacher forcing with a cosine lr, from scratch, the two agents
+# of a seed side by side on one core each: ITERATIONS (default 1500; about 15 min a pair here,
+# 3000 about 30) and SEEDS (default "0 1 2") from the environment, runs in
+# RUNS/<iterations>/<agent>/seed<s>. Every run resumes where a kill stopped it. Then writes
+# docs/results/reverie_mp3d.json from every run under RUNS, the curves and the README table.
+# Usage: [ITERATIONS=N] [SEEDS="0 1 2"] scripts/reverie_mp3d.sh [RUNS (default
+# ../runs/reverie_mp3d)] [MP3D_RUNS (default ../runs/mp3d: mp3d_sem.hdf5 and loc5)] [MP3D_ROOT]
 set -euo pipefail
 cd "$(dirname "$0")/.."
 W=./build/release/winnav
@@ -17,7 +18,8 @@ F="$mp3d/mp3d_sem.hdf5"
 mkdir -p "$runs" "$mp3d"
 [ -s "$F" ] || $W features build --data "$D" --kind semantic --out "$F"
 [ -f "$mp3d/loc5/best.pt" ] || $W locality train --data "$D" --features "$F" --grid 5 --epochs 2 --threads 1 --out "$mp3d/loc5"
-recipe="--data $D --features $F --task reverie --iterations 1500 --validate-every 500 --lr-schedule cosine --threads 1"
+iterations="${ITERATIONS:-1500}"
+recipe="--data $D --features $F --task reverie --iterations $iterations --validate-every 500 --lr-schedule cosine --threads 1"
 train() {  # train RUN ARGS...: a fresh run, or the rest of an interrupted one
   local run="$1"; shift
   if [ -f "$run/report.json" ]; then return; fi
@@ -26,17 +28,23 @@ train() {  # train RUN ARGS...: a fresh run, or the rest of an interrupted one
 }
 seeds="${SEEDS:-0 1 2}"
 for s in $seeds; do
-  train "$runs/tdstp/seed$s" --agent tdstp --seed "$s" > "$runs/tdstp_seed$s.log" 2>&1 &
-  train "$runs/win-stp/seed$s" --agent win-stp --locality "$mp3d/loc5" --seed "$s" > "$runs/win-stp_seed$s.log" 2>&1 &
+  r="$runs/$iterations"
+  mkdir -p "$r"
+  train "$r/tdstp/seed$s" --agent tdstp --seed "$s" > "$r/tdstp_seed$s.log" 2>&1 &
+  train "$r/win-stp/seed$s" --agent win-stp --locality "$mp3d/loc5" --seed "$s" > "$r/win-stp_seed$s.log" 2>&1 &
   wait
 done
 args=()
-for s in $seeds; do
-  args+=(--run "TD-STP=$runs/tdstp/seed$s" --run "WIN + STP (5x5 predicted map)=$runs/win-stp/seed$s")
+for r in "$runs"/*/; do
+  n=$(basename "$r")
+  for run in "$r"tdstp/seed*; do if [ -f "$run/report.json" ]; then args+=(--run "TD-STP, $n iterations=$run"); fi; done
+  for run in "$r"win-stp/seed*; do
+    if [ -f "$run/report.json" ]; then args+=(--run "WIN + STP (5x5 predicted map), $n iterations=$run"); fi
+  done
 done
 $W results collect --out docs/results/reverie_mp3d.json \
-  --caption "REVERIE on Matterport3D: small profile, semantic features at noise 0, teacher forcing, 1500 iterations of 8 instructions with a cosine lr, from scratch, best.pt by val_unseen SPL (scripts/reverie_mp3d.sh); RGS and RGSPL from the grounding head, \"biggest box\" the same trajectories with the stop viewpoint's largest box" \
+  --caption "REVERIE on Matterport3D: small profile, semantic features at noise 0, teacher forcing with a cosine lr, 8 instructions per iteration, from scratch, best.pt by val_unseen SPL, one core per run (scripts/reverie_mp3d.sh); RGS and RGSPL from the grounding head; RGS, biggest box: the same trajectories with the stop viewpoint's largest box" \
   "${args[@]}"
-$W results curves --run "$runs/tdstp/seed0" --out docs/results/reverie_mp3d_tdstp.png
-$W results curves --run "$runs/win-stp/seed0" --out docs/results/reverie_mp3d_winstp.png
+$W results curves --run "$runs/$iterations/tdstp/seed0" --out "docs/results/reverie_mp3d_tdstp_$iterations.png"
+$W results curves --run "$runs/$iterations/win-stp/seed0" --out "docs/results/reverie_mp3d_winstp_$iterations.png"
 $W results readme
