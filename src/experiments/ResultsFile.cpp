@@ -173,8 +173,8 @@ Json resultsJson(const std::string& experiment, const std::string& caption, cons
         std::vector<double> v;
         for (const RunRecord* r : group) {
           const train::AgentScores& s = split == "val_seen" ? r->valSeen : r->valUnseen;
-          for (const auto& [key, value] : s.summary) {
-            if (key == m) v.push_back(value);
+          for (const auto& [name, value] : s.summary) {
+            if (name == m) v.push_back(value);
           }
         }
         if (task == io::Task::kReverie && v.size() == group.size()) row[m] = statistics(v);
