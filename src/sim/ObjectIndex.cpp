@@ -22,10 +22,13 @@ ObjectIndex::ObjectIndex(const graph::GraphSet& graphs,
       if (obj.visibleViews.empty()) continue;
       goals_[*scan][obj.objId].push_back(*node);
       objects_[*scan][*node].push_back(obj.objId);
-      SeenObject seen{obj.objId, obj.name, obj.visibleViews[0], obj.boxesPx[0],
+      // The loader gives a box per visible view; records built without boxes keep a zero box.
+      const std::array<float, 4> none{};
+      auto boxOf = [&](size_t k) { return k < obj.boxesPx.size() ? obj.boxesPx[k] : none; };
+      SeenObject seen{obj.objId, obj.name, obj.visibleViews[0], boxOf(0),
                       static_cast<int32_t>(obj.visibleViews.size())};
       for (size_t k = 1; k < obj.visibleViews.size(); ++k) {
-        const auto& b = obj.boxesPx[k];
+        const std::array<float, 4> b = boxOf(k);
         if (static_cast<double>(b[2]) * b[3] > static_cast<double>(seen.boxPx[2]) * seen.boxPx[3]) {
           seen.view = obj.visibleViews[k];
           seen.boxPx = b;

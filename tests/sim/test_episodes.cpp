@@ -148,5 +148,27 @@ TEST(ObjectIndex, GoalNodesAndVisibleObjects) {
   EXPECT_TRUE(index.visibleObjects(0, 1).empty());
 }
 
+TEST(ObjectIndex, EachSeenObjectKeepsItsLargestBoxAndTheBiggestIsFound) {
+  const auto graphs = tinyGraphs();
+  std::vector<io::ViewpointObjects> recs(1);
+  recs[0].scan = "tiny";
+  recs[0].viewpoint = "ccc";
+  recs[0].objects = {{5, "chair", {0, 13}, {{{0, 0, 10, 10}}, {{5, 5, 40, 30}}}},
+                     {3, "lamp", {35}, {{{1, 2, 30, 30}}}}};
+  const ObjectIndex index(graphs, recs);
+  const graph::NodeId c = *graphs.graph(0).find("ccc");
+  const auto& seen = index.seenObjects(0, c);
+  ASSERT_EQ(seen.size(), 2u);
+  EXPECT_EQ(seen[0].objId, 5);
+  EXPECT_EQ(seen[0].view, 13);  // its larger box
+  EXPECT_FLOAT_EQ(seen[0].boxPx[2], 40);
+  EXPECT_EQ(seen[0].views, 2);
+  EXPECT_DOUBLE_EQ(seen[0].area(), 40.0 * 30 / (640.0 * 480));
+  EXPECT_EQ(index.biggestObject(0, c), 5);  // 1200 px against the lamp's 900
+  const graph::NodeId a = *graphs.graph(0).find("aaa");
+  EXPECT_EQ(index.biggestObject(0, a), -1);  // sees nothing
+  EXPECT_TRUE(index.seenObjects(7, a).empty());
+}
+
 }  // namespace
 }  // namespace winnav::sim
