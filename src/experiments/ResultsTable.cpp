@@ -50,8 +50,8 @@ Table resultsTable(const std::vector<ResultRow>& rows, const std::vector<std::st
   for (const ResultRow& r : rows) {
     std::vector<std::string> line{r.label};
     for (const std::string& sp : splits) {
+      const auto it = r.values.find(sp);
       for (const std::string& m : metrics) {
-        const auto it = r.values.find(sp);
         if (it == r.values.end() || it->second.count(m) == 0) {
           line.push_back("-");
         } else {

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <numeric>
 #include <tuple>
+#include <unordered_set>
 
 #include "RunFolder.h"
 #include "winnav/core/Error.h"
@@ -201,7 +202,7 @@ void loadInitialModel(models::NavAgent& net, const fs::path& file) {
   for (auto& p : net->named_parameters()) mine.emplace(p.key(), p.value());
   for (auto& b : net->named_buffers()) mine.emplace(b.key(), b.value());
   torch::NoGradGuard noGrad;
-  std::unordered_map<std::string, bool> copied;
+  std::unordered_set<std::string> copied;
   for (const auto& [name, tensor] : from) {
     const auto it = mine.find(name);
     WINNAV_CHECK(it != mine.end(), file.string(), ": tensor '", name,
@@ -209,7 +210,7 @@ void loadInitialModel(models::NavAgent& net, const fs::path& file) {
     WINNAV_CHECK(it->second.sizes() == tensor.sizes(), file.string(), ": tensor '", name, "' has shape ",
                  tensor.sizes(), ", this agent's has ", it->second.sizes(), " (same features, vocabulary and profile?)");
     it->second.copy_(tensor);
-    copied[name] = true;
+    copied.insert(name);
   }
   for (const auto& [name, tensor] : mine) {
     const bool objectPart = name.rfind("obj_", 0) == 0 || name.rfind("ground_head.", 0) == 0;
