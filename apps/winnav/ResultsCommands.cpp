@@ -17,6 +17,7 @@ struct CollectOptions {
   std::filesystem::path out;
   std::string experiment, caption;
   std::vector<std::string> runs;  ///< LABEL=RUN_DIR
+  bool keep = false;
 };
 
 void collect(const CollectOptions& o) {
@@ -28,7 +29,10 @@ void collect(const CollectOptions& o) {
     records.push_back(experiments::readRunRecord(spec.substr(eq + 1), spec.substr(0, eq)));
   }
   const std::string experiment = o.experiment.empty() ? o.out.stem().string() : o.experiment;
-  const io::Json results = experiments::resultsJson(experiment, o.caption, records);
+  io::Json results = experiments::resultsJson(experiment, o.caption, records);
+  if (o.keep && std::filesystem::exists(o.out)) {
+    results = experiments::keepPreviousRows(io::readJsonFile(o.out), o.out.string(), std::move(results));
+  }
   writeFileAtomically(o.out, results.dump(1) + "\n");
   std::cout << experiments::resultsMarkdown(results, o.out.string());
   std::cout << "written to " << o.out.string() << " (" << results["rows"].size() << " rows)\n";
@@ -64,6 +68,8 @@ void registerResultsCommands(CLI::App& app) {
       ->required();
   collectCmd->add_option("--experiment", c->experiment, "experiment name (default: the file's stem)");
   collectCmd->add_option("--caption", c->caption, "one line above the table");
+  collectCmd->add_flag("--keep", c->keep,
+                       "keep the rows of the existing --out whose label no --run has (runs whose folders are gone)");
   collectCmd->callback([c] { collect(*c); });
 
   auto table = std::make_shared<std::filesystem::path>();

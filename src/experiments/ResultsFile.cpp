@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <fstream>
 #include <map>
+#include <set>
 #include <sstream>
 #include <tuple>
 
@@ -134,6 +135,32 @@ RunRecord readRunRecord(const fs::path& run, const std::string& label) {
                   {"init", c.init.empty() ? "" : c.init.string()},
                   {"profile", enumName(c.profile)}};
   return r;
+}
+
+Json keepPreviousRows(const Json& previous, const std::string& previousFile, Json fresh) {
+  const Json* rows = previous.is_object() && previous.contains("rows") ? &previous.at("rows") : nullptr;
+  WINNAV_CHECK(rows && rows->is_array(), previousFile, ": field 'rows' is missing or not an array");
+  WINNAV_CHECK(previous.value("experiment", std::string()) == fresh.value("experiment", std::string()), previousFile,
+               ": field 'experiment' is '", previous.value("experiment", std::string()), "', not '",
+               fresh.value("experiment", std::string()), "'");
+  std::set<std::string> labels, tasks;
+  for (const Json& row : fresh.at("rows")) {
+    labels.insert(row.at("label").get<std::string>());
+    tasks.insert(row.at("task").get<std::string>());
+  }
+  Json kept = Json::array();
+  for (size_t i = 0; i < rows->size(); ++i) {
+    const Json& row = (*rows)[i];
+    WINNAV_CHECK(row.is_object() && row.contains("label") && row.at("label").is_string(), previousFile, ": rows[", i,
+                 "] has no string 'label'");
+    const std::string task = row.value("task", std::string("r2r"));
+    WINNAV_CHECK(tasks.empty() || tasks.count(task), previousFile, ": rows[", i, "] field 'task' is '", task,
+                 "', not the task of the runs collected now");
+    if (!labels.count(row.at("label").get<std::string>())) kept.push_back(row);
+  }
+  for (const Json& row : fresh.at("rows")) kept.push_back(row);
+  fresh["rows"] = kept;
+  return fresh;
 }
 
 Json resultsJson(const std::string& experiment, const std::string& caption, const std::vector<RunRecord>& runs) {

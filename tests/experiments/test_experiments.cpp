@@ -137,6 +137,28 @@ TEST(ResultsFile, SeedsShareARowAndTheReadmeBlockIsGeneratedFromTheFile) {
             std::string::npos)
       << md;
 
+  // --keep: an earlier file's rows stay unless their label is collected again.
+  const io::Json seedsOnly = resultsJson("main", "caption line", {runs[0], runs[1]});
+  const io::Json merged = keepPreviousRows(j, "main.json", seedsOnly);
+  ASSERT_EQ(merged.at("rows").size(), 4u);
+  EXPECT_EQ(merged.at("rows")[0].at("label"), "TD-STP + RL");  // kept, first
+  EXPECT_EQ(merged.at("rows")[2].at("label"), "TD-STP");       // collected now
+  EXPECT_EQ(merged.at("rows")[2].at("seeds"), io::Json::array({0, 1}));
+  const io::Json oneSeed = resultsJson("main", "caption line", {runs[0]});
+  const io::Json replaced = keepPreviousRows(j, "main.json", oneSeed);
+  ASSERT_EQ(replaced.at("rows").size(), 4u);  // TD-STP's two-seed rows gave way to the one-seed ones
+  EXPECT_EQ(replaced.at("rows")[3].at("seeds"), io::Json::array({0}));
+  io::Json otherExperiment = j;
+  otherExperiment["experiment"] = "ablation";
+  EXPECT_THAT(test::errorMessage([&] { keepPreviousRows(otherExperiment, "old.json", seedsOnly); }),
+              test::HasSubstr("old.json: field 'experiment' is 'ablation', not 'main'"));
+  io::Json otherTask = j;
+  otherTask["rows"][0]["task"] = "reverie";
+  EXPECT_THAT(test::errorMessage([&] { keepPreviousRows(otherTask, "old.json", seedsOnly); }),
+              test::HasSubstr("old.json: rows[0] field 'task' is 'reverie'"));
+  EXPECT_THAT(test::errorMessage([&] { keepPreviousRows(io::Json::object(), "old.json", seedsOnly); }),
+              test::HasSubstr("old.json: field 'rows' is missing"));
+
   // The README block: rewritten from the file, then in step with it.
   fs::create_directories(dir.path() / "results");
   std::ofstream(dir.path() / "results" / "main.json") << j.dump();

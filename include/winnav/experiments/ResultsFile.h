@@ -57,6 +57,13 @@ RunRecord readRunRecord(const std::filesystem::path& run, const std::string& lab
 /// The results file of `runs` (rows in first-appearance order, val_seen before val_unseen).
 io::Json resultsJson(const std::string& experiment, const std::string& caption, const std::vector<RunRecord>& runs);
 
+/// `fresh` with the rows of `previous` (an earlier version of the same results file) whose label
+/// no row of `fresh` has put first, in their order: runs whose folders are gone keep their rows
+/// while new ones are added; a label collected again replaces all its old rows. Throws Error
+/// naming `previousFile` when its rows are not an array of objects with a label, or when it
+/// belongs to another experiment or task.
+io::Json keepPreviousRows(const io::Json& previous, const std::string& previousFile, io::Json fresh);
+
 /// The Markdown table of a results file: label, split, iterations, seeds, SR, SPL, NE, nDTW
 /// (REVERIE files: SR, OSR, SPL, RGS, RGSPL and the biggest box's RGS), minutes and cores ("-" where the runs recorded no sessions), mean ± std where there are
 /// several seeds, preceded by its caption.
