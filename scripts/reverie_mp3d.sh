@@ -3,9 +3,14 @@
 # scripts/mp3d_procedural_init.sh) with object tokens and the grounding head, small profile,
 # semantic features at noise 0, a cosine lr, from scratch, the two agents of a seed side by side
 # on one core each: ITERATIONS (default 1500; about 15 min a pair here, 3000 about 30), SEEDS
-# (default "0 1 2") and VARIANT from the environment: "tf" (default) teacher forcing, runs in
-# RUNS/<iterations>/<agent>/seed<s>; "sf" student forcing (the sampled pass with the history
-# teacher at weight 1, no teacher-forcing pass), runs in RUNS/<iterations>-sf/<agent>/seed<s>.
+# (default "0 1 2") and VARIANT from the environment: "tf" (default) teacher forcing from
+# scratch, runs in RUNS/<iterations>/<agent>/seed<s>; "r2r" the same from an R2R model of the
+# same agent (teacher forcing on R2R train, R2R_ITERATIONS, default 2000, seed 0, one
+# validation at its end; its last.pt, not a val-selected one, starts every seed), runs in
+# RUNS/r2r/<agent> and RUNS/<iterations>-r2r/<agent>/seed<s>. RL_ITERATIONS=N (default 0:
+# none) then continues each seed's best.pt for N iterations at lr 1e-4 (cosine) twice: with
+# TD-STP's sampled A2C pass and history teacher (--rl-weight 1), in RUNS/<folder>+rl<N>, and
+# without it, the control, in RUNS/<folder>+tf<N>.
 # Every run resumes where a kill stopped it. Then adds every finished run under RUNS to
 # docs/results/reverie_mp3d.json (rows of labels not collected again are kept), draws the
 # curves and regenerates the README table.
@@ -23,11 +28,11 @@ mkdir -p "$runs" "$mp3d"
 [ -f "$mp3d/loc5/best.pt" ] || $W locality train --data "$D" --features "$F" --grid 5 --epochs 2 --threads 1 --out "$mp3d/loc5"
 iterations="${ITERATIONS:-1500}"
 variant="${VARIANT:-tf}"
-recipe="--data $D --features $F --task reverie --iterations $iterations --validate-every 500 --lr-schedule cosine --threads 1"
+recipe="--data $D --features $F --task reverie --validate-every 500 --lr-schedule cosine --threads 1"
 case "$variant" in
   tf) folder="$iterations" ;;
-  sf) folder="$iterations-sf"; recipe="$recipe --il-weight 0 --teacher-weight 1" ;;
-  *) echo "reverie_mp3d.sh: VARIANT '$variant' is neither tf nor sf" >&2; exit 2 ;;
+  r2r) folder="$iterations-r2r" ;;
+  *) echo "reverie_mp3d.sh: VARIANT '$variant' is neither tf nor r2r" >&2; exit 2 ;;
 esac
 train() {  # train RUN ARGS...: a fresh run, or the rest of an interrupted one
   local run="$1"; shift
@@ -35,26 +40,70 @@ train() {  # train RUN ARGS...: a fresh run, or the rest of an interrupted one
   # shellcheck disable=SC2086
   if [ -f "$run/last.json" ]; then $W train $recipe --out "$run" --resume; else $W train $recipe "$@" --out "$run"; fi
 }
+init_tdstp=() init_winstp=()
+if [ "$variant" = r2r ]; then
+  pre="$runs/r2r"
+  n2="${R2R_ITERATIONS:-2000}"
+  pretrain() {  # pretrain AGENT ARGS...: R2R teacher forcing, or the rest of it
+    local run="$pre/$1"; shift
+    if [ -f "$run/report.json" ]; then return; fi
+    if [ -f "$run/last.json" ]; then $W train --data "$D" --features "$F" --out "$run" --resume; return; fi
+    $W train --data "$D" --features "$F" --task r2r --iterations "$n2" --validate-every "$n2" --lr-schedule cosine \
+      --threads 1 --seed 0 "$@" --out "$run"
+  }
+  mkdir -p "$pre"
+  pretrain tdstp --agent tdstp > "$pre/tdstp.log" 2>&1 &
+  pretrain win-stp --agent win-stp --locality "$mp3d/loc5" > "$pre/win-stp.log" 2>&1 &
+  wait
+  init_tdstp=(--init "$pre/tdstp/last.pt")
+  init_winstp=(--init "$pre/win-stp/last.pt")
+fi
 seeds="${SEEDS:-0 1 2}"
 for s in $seeds; do
   r="$runs/$folder"
   mkdir -p "$r"
-  train "$r/tdstp/seed$s" --agent tdstp --seed "$s" > "$r/tdstp_seed$s.log" 2>&1 &
-  train "$r/win-stp/seed$s" --agent win-stp --locality "$mp3d/loc5" --seed "$s" > "$r/win-stp_seed$s.log" 2>&1 &
+  train "$r/tdstp/seed$s" --agent tdstp --iterations "$iterations" --seed "$s" "${init_tdstp[@]}" > "$r/tdstp_seed$s.log" 2>&1 &
+  train "$r/win-stp/seed$s" --agent win-stp --iterations "$iterations" --locality "$mp3d/loc5" --seed "$s" \
+    "${init_winstp[@]}" \
+    > "$r/win-stp_seed$s.log" 2>&1 &
   wait
 done
+more="${RL_ITERATIONS:-0}"
+if [ "$more" -gt 0 ]; then
+  for s in $seeds; do
+    for pass in rl tf; do
+      r="$runs/$folder+$pass$more"
+      extra=(--iterations "$more" --lr 1e-4)
+      [ "$pass" = rl ] && extra+=(--rl-weight 1)
+      mkdir -p "$r"
+      train "$r/tdstp/seed$s" --agent tdstp --seed "$s" --init "$runs/$folder/tdstp/seed$s/best.pt" "${extra[@]}" \
+        > "$r/tdstp_seed$s.log" 2>&1 &
+      train "$r/win-stp/seed$s" --agent win-stp --locality "$mp3d/loc5" --seed "$s" \
+        --init "$runs/$folder/win-stp/seed$s/best.pt" "${extra[@]}" > "$r/win-stp_seed$s.log" 2>&1 &
+      wait
+    done
+  done
+fi
 args=()
 for r in "$runs"/*/; do
   n=$(basename "$r")
-  how="$n iterations"
-  case "$n" in *-sf) how="student forcing, ${n%-sf} iterations" ;; esac
+  base="${n%%+*}"
+  how="$base iterations"
+  case "$base" in
+    r2r) continue ;;
+    *-r2r) how="from R2R, ${base%-r2r} iterations" ;;
+  esac
+  case "$n" in
+    *+rl*) how="$how + ${n##*+rl} with RL" ;;
+    *+tf*) how="$how + ${n##*+tf} without RL" ;;
+  esac
   for run in "$r"tdstp/seed*; do if [ -f "$run/report.json" ]; then args+=(--run "TD-STP, $how=$run"); fi; done
   for run in "$r"win-stp/seed*; do
     if [ -f "$run/report.json" ]; then args+=(--run "WIN + STP (5x5 predicted map), $how=$run"); fi
   done
 done
 $W results collect --keep --out docs/results/reverie_mp3d.json \
-  --caption "REVERIE on Matterport3D: small profile, semantic features at noise 0, teacher forcing (student forcing where the row says so) with a cosine lr, 8 instructions per iteration, from scratch, best.pt by val_unseen SPL, one core per run (scripts/reverie_mp3d.sh); RGS and RGSPL from the grounding head; RGS, biggest box: the same trajectories with the stop viewpoint's largest box" \
+  --caption "REVERIE on Matterport3D: small profile, semantic features at noise 0, teacher forcing with a cosine lr, 8 instructions per iteration, from scratch or (from R2R) from 2000 R2R iterations of the same agent, best.pt by val_unseen SPL, one core per run (scripts/reverie_mp3d.sh); RGS and RGSPL from the grounding head; RGS, biggest box: the same trajectories with the stop viewpoint's largest box" \
   "${args[@]}"
 $W results curves --run "$runs/$folder/tdstp/seed0" --out "docs/results/reverie_mp3d_tdstp_$folder.png"
 $W results curves --run "$runs/$folder/win-stp/seed0" --out "docs/results/reverie_mp3d_winstp_$folder.png"
