@@ -40,7 +40,21 @@ train() {  # train RUN ARGS...: a fresh run, or the rest of an interrupted one
   # shellcheck disable=SC2086
   if [ -f "$run/last.json" ]; then $W train $recipe --out "$run" --resume; else $W train $recipe "$@" --out "$run"; fi
 }
-init_tdstp=() init_winstp=()
+pair() {  # pair DIR SEED INIT ARGS...: TD-STP and WIN + STP side by side, one core each, in
+  # DIR/<agent>/seed<SEED>; INIT (empty: none) names the start model with {agent} for the agent
+  local dir="$1" s="$2" init="$3"; shift 3
+  mkdir -p "$dir"
+  local agent
+  for agent in tdstp win-stp; do
+    local a=(--agent "$agent" --seed "$s")
+    if [ "$agent" = win-stp ]; then a+=(--locality "$mp3d/loc5"); fi
+    if [ -n "$init" ]; then a+=(--init "${init//\{agent\}/$agent}"); fi
+    train "$dir/$agent/seed$s" "${a[@]}" "$@" > "$dir/${agent}_seed$s.log" 2>&1 &
+  done
+  wait
+}
+seeds="${SEEDS:-0 1 2}"
+init=""
 if [ "$variant" = r2r ]; then
   pre="$runs/r2r"
   n2="${R2R_ITERATIONS:-2000}"
@@ -55,33 +69,14 @@ if [ "$variant" = r2r ]; then
   pretrain tdstp --agent tdstp > "$pre/tdstp.log" 2>&1 &
   pretrain win-stp --agent win-stp --locality "$mp3d/loc5" > "$pre/win-stp.log" 2>&1 &
   wait
-  init_tdstp=(--init "$pre/tdstp/last.pt")
-  init_winstp=(--init "$pre/win-stp/last.pt")
+  init="$pre/{agent}/last.pt"
 fi
-seeds="${SEEDS:-0 1 2}"
-for s in $seeds; do
-  r="$runs/$folder"
-  mkdir -p "$r"
-  train "$r/tdstp/seed$s" --agent tdstp --iterations "$iterations" --seed "$s" "${init_tdstp[@]}" > "$r/tdstp_seed$s.log" 2>&1 &
-  train "$r/win-stp/seed$s" --agent win-stp --iterations "$iterations" --locality "$mp3d/loc5" --seed "$s" \
-    "${init_winstp[@]}" \
-    > "$r/win-stp_seed$s.log" 2>&1 &
-  wait
-done
+for s in $seeds; do pair "$runs/$folder" "$s" "$init" --iterations "$iterations"; done
 more="${RL_ITERATIONS:-0}"
 if [ "$more" -gt 0 ]; then
   for s in $seeds; do
-    for pass in rl tf; do
-      r="$runs/$folder+$pass$more"
-      extra=(--iterations "$more" --lr 1e-4)
-      [ "$pass" = rl ] && extra+=(--rl-weight 1)
-      mkdir -p "$r"
-      train "$r/tdstp/seed$s" --agent tdstp --seed "$s" --init "$runs/$folder/tdstp/seed$s/best.pt" "${extra[@]}" \
-        > "$r/tdstp_seed$s.log" 2>&1 &
-      train "$r/win-stp/seed$s" --agent win-stp --locality "$mp3d/loc5" --seed "$s" \
-        --init "$runs/$folder/win-stp/seed$s/best.pt" "${extra[@]}" > "$r/win-stp_seed$s.log" 2>&1 &
-      wait
-    done
+    pair "$runs/$folder+rl$more" "$s" "$runs/$folder/{agent}/seed$s/best.pt" --iterations "$more" --lr 1e-4 --rl-weight 1
+    pair "$runs/$folder+tf$more" "$s" "$runs/$folder/{agent}/seed$s/best.pt" --iterations "$more" --lr 1e-4
   done
 fi
 args=()
