@@ -10,7 +10,9 @@
 # RUNS/r2r/<agent> and RUNS/<iterations>-r2r/<agent>/seed<s>. RL_ITERATIONS=N (default 0:
 # none) then continues each seed's best.pt for N iterations at lr 1e-4 (cosine) twice: with
 # TD-STP's sampled A2C pass and history teacher (--rl-weight 1), in RUNS/<folder>+rl<N>, and
-# without it, the control, in RUNS/<folder>+tf<N>.
+# without it, the control, in RUNS/<folder>+tf<N>. IL_RL=1 trains the main runs with that
+# sampled pass from the first iteration (IL + RL, about 2.2 times the time), in
+# RUNS/<folder>-rl.
 # Every run resumes where a kill stopped it. Then adds every finished run under RUNS to
 # docs/results/reverie_mp3d.json (rows of labels not collected again are kept), draws the
 # curves and regenerates the README table.
@@ -34,6 +36,8 @@ case "$variant" in
   r2r) folder="$iterations-r2r" ;;
   *) echo "reverie_mp3d.sh: VARIANT '$variant' is neither tf nor r2r" >&2; exit 2 ;;
 esac
+main=(--iterations "$iterations")
+if [ "${IL_RL:-0}" = 1 ]; then folder="$folder-rl"; main+=(--rl-weight 1); fi
 train() {  # train RUN ARGS...: a fresh run, or the rest of an interrupted one
   local run="$1"; shift
   if [ -f "$run/report.json" ]; then return; fi
@@ -71,7 +75,7 @@ if [ "$variant" = r2r ]; then
   wait
   init="$pre/{agent}/last.pt"
 fi
-for s in $seeds; do pair "$runs/$folder" "$s" "$init" --iterations "$iterations"; done
+for s in $seeds; do pair "$runs/$folder" "$s" "$init" "${main[@]}"; done
 more="${RL_ITERATIONS:-0}"
 if [ "$more" -gt 0 ]; then
   for s in $seeds; do
@@ -87,6 +91,8 @@ for r in "$runs"/*/; do
   case "$base" in
     r2r) continue ;;
     *-r2r) how="from R2R, ${base%-r2r} iterations" ;;
+    *-r2r-rl) how="from R2R, ${base%-r2r-rl} iterations of IL + RL" ;;
+    *-rl) how="${base%-rl} iterations of IL + RL" ;;
   esac
   case "$n" in
     *+rl*) how="$how + ${n##*+rl} with RL" ;;
