@@ -10,9 +10,10 @@
 # RUNS/r2r/<agent> and RUNS/<iterations>-r2r/<agent>/seed<s>. RL_ITERATIONS=N (default 0:
 # none) then continues each seed's best.pt for N iterations at lr 1e-4 (cosine) twice: with
 # TD-STP's sampled A2C pass and history teacher (--rl-weight 1), in RUNS/<folder>+rl<N>, and
-# without it, the control, in RUNS/<folder>+tf<N>. IL_RL=1 trains the main runs with that
-# sampled pass from the first iteration (IL + RL, about 2.2 times the time), in
-# RUNS/<folder>-rl.
+# without it, the control, in RUNS/<folder>+tf<N> (not with RL_CONTROL=0). IL_RL=1 trains the
+# main runs with that sampled pass from the first iteration (IL + RL, about 2.5 times the
+# time), in RUNS/<folder>-rl. FEATURE_DROPOUT=P sets the main runs' dropout on the view
+# features (the trainer's default is 0.3), in RUNS/<folder>-fd<P>.
 # Every run resumes where a kill stopped it. Then adds every finished run under RUNS to
 # docs/results/reverie_mp3d.json (rows of labels not collected again are kept), draws the
 # curves and regenerates the README table.
@@ -38,6 +39,7 @@ case "$variant" in
 esac
 main=(--iterations "$iterations")
 if [ "${IL_RL:-0}" = 1 ]; then folder="$folder-rl"; main+=(--rl-weight 1); fi
+if [ -n "${FEATURE_DROPOUT:-}" ]; then folder="$folder-fd$FEATURE_DROPOUT"; main+=(--feature-dropout "$FEATURE_DROPOUT"); fi
 train() {  # train RUN ARGS...: a fresh run, or the rest of an interrupted one
   local run="$1"; shift
   if [ -f "$run/report.json" ]; then return; fi
@@ -80,20 +82,29 @@ more="${RL_ITERATIONS:-0}"
 if [ "$more" -gt 0 ]; then
   for s in $seeds; do
     pair "$runs/$folder+rl$more" "$s" "$runs/$folder/{agent}/seed$s/best.pt" --iterations "$more" --lr 1e-4 --rl-weight 1
-    pair "$runs/$folder+tf$more" "$s" "$runs/$folder/{agent}/seed$s/best.pt" --iterations "$more" --lr 1e-4
+    if [ "${RL_CONTROL:-1}" = 1 ]; then
+      pair "$runs/$folder+tf$more" "$s" "$runs/$folder/{agent}/seed$s/best.pt" --iterations "$more" --lr 1e-4
+    fi
   done
 fi
 args=()
-for r in "$runs"/*/; do
-  n=$(basename "$r")
+# Folders in byte order without the trailing slash, so that a run comes before its continuations.
+for n in $(cd "$runs" && for d in */; do echo "${d%/}"; done | LC_ALL=C sort); do
+  r="$runs/$n/"
   base="${n%%+*}"
-  how="$base iterations"
-  case "$base" in
-    r2r) continue ;;
-    *-r2r) how="from R2R, ${base%-r2r} iterations" ;;
-    *-r2r-rl) how="from R2R, ${base%-r2r-rl} iterations of IL + RL" ;;
-    *-rl) how="${base%-rl} iterations of IL + RL" ;;
-  esac
+  [ "$base" = r2r ] && continue
+  how="${base%%-*} iterations"
+  parts="${base#"${base%%-*}"}"
+  while [ -n "$parts" ]; do  # the folder's -r2r, -rl, -fd<P> suffixes, in that order
+    parts="${parts#-}"
+    part="${parts%%-*}"
+    parts="${parts#"$part"}"
+    case "$part" in
+      r2r) how="from R2R, $how" ;;
+      rl) how="$how of IL + RL" ;;
+      fd*) how="$how, feature dropout ${part#fd}" ;;
+    esac
+  done
   case "$n" in
     *+rl*) how="$how + ${n##*+rl} with RL" ;;
     *+tf*) how="$how + ${n##*+tf} without RL" ;;
@@ -104,7 +115,7 @@ for r in "$runs"/*/; do
   done
 done
 $W results collect --keep --out docs/results/reverie_mp3d.json \
-  --caption "REVERIE on Matterport3D: small profile, semantic features at noise 0, teacher forcing with a cosine lr, 8 instructions per iteration, from scratch or (from R2R) from 2000 R2R iterations of the same agent, best.pt by val_unseen SPL, one core per run (scripts/reverie_mp3d.sh); RGS and RGSPL from the grounding head; RGS, biggest box: the same trajectories with the stop viewpoint's largest box" \
+  --caption "REVERIE on Matterport3D: small profile, semantic features at noise 0, teacher forcing (IL + RL where the label says so) with a cosine lr, feature dropout 0.3 unless the label says otherwise, 8 instructions per iteration, from scratch or (from R2R) from 2000 R2R iterations of the same agent, best.pt by val_unseen SPL, one core per run (scripts/reverie_mp3d.sh); RGS and RGSPL from the grounding head; RGS, biggest box: the same trajectories with the stop viewpoint's largest box" \
   "${args[@]}"
 $W results curves --run "$runs/$folder/tdstp/seed0" --out "docs/results/reverie_mp3d_tdstp_$folder.png"
 $W results curves --run "$runs/$folder/win-stp/seed0" --out "docs/results/reverie_mp3d_winstp_$folder.png"
