@@ -12,8 +12,8 @@
 # TD-STP's sampled A2C pass and history teacher (--rl-weight 1), in RUNS/<folder>+rl<N>, and
 # without it, the control, in RUNS/<folder>+tf<N> (not with RL_CONTROL=0). IL_RL=1 trains the
 # main runs with that sampled pass from the first iteration (IL + RL, about 2.5 times the
-# time), in RUNS/<folder>-rl. FEATURE_DROPOUT=P sets the main runs' dropout on the view
-# features (the trainer's default is 0.3), in RUNS/<folder>-fd<P>.
+# time), in RUNS/<folder>-rl. FEATURE_DROPOUT=P sets the dropout on the view features (the
+# trainer's default is 0.3) of the main runs and their continuations, in RUNS/<folder>-fd<P>.
 # Every run resumes where a kill stopped it. Then adds every finished run under RUNS to
 # docs/results/reverie_mp3d.json (rows of labels not collected again are kept), draws the
 # curves and regenerates the README table.
@@ -39,7 +39,12 @@ case "$variant" in
 esac
 main=(--iterations "$iterations")
 if [ "${IL_RL:-0}" = 1 ]; then folder="$folder-rl"; main+=(--rl-weight 1); fi
-if [ -n "${FEATURE_DROPOUT:-}" ]; then folder="$folder-fd$FEATURE_DROPOUT"; main+=(--feature-dropout "$FEATURE_DROPOUT"); fi
+cont=(--lr 1e-4)  # the continuations: a lower lr, the main runs' feature dropout
+if [ -n "${FEATURE_DROPOUT:-}" ]; then
+  folder="$folder-fd$FEATURE_DROPOUT"
+  main+=(--feature-dropout "$FEATURE_DROPOUT")
+  cont+=(--feature-dropout "$FEATURE_DROPOUT")
+fi
 train() {  # train RUN ARGS...: a fresh run, or the rest of an interrupted one
   local run="$1"; shift
   if [ -f "$run/report.json" ]; then return; fi
@@ -81,9 +86,9 @@ for s in $seeds; do pair "$runs/$folder" "$s" "$init" "${main[@]}"; done
 more="${RL_ITERATIONS:-0}"
 if [ "$more" -gt 0 ]; then
   for s in $seeds; do
-    pair "$runs/$folder+rl$more" "$s" "$runs/$folder/{agent}/seed$s/best.pt" --iterations "$more" --lr 1e-4 --rl-weight 1
+    pair "$runs/$folder+rl$more" "$s" "$runs/$folder/{agent}/seed$s/best.pt" --iterations "$more" "${cont[@]}" --rl-weight 1
     if [ "${RL_CONTROL:-1}" = 1 ]; then
-      pair "$runs/$folder+tf$more" "$s" "$runs/$folder/{agent}/seed$s/best.pt" --iterations "$more" --lr 1e-4
+      pair "$runs/$folder+tf$more" "$s" "$runs/$folder/{agent}/seed$s/best.pt" --iterations "$more" "${cont[@]}"
     fi
   done
 fi
