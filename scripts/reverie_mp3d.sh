@@ -45,11 +45,11 @@ if [ -n "${FEATURE_DROPOUT:-}" ]; then
   main+=(--feature-dropout "$FEATURE_DROPOUT")
   cont+=(--feature-dropout "$FEATURE_DROPOUT")
 fi
-train() {  # train RUN ARGS...: a fresh run, or the rest of an interrupted one
+train() {  # train RUN ARGS...: a fresh `winnav train ARGS` run, or the rest of an interrupted one
+  # (a resume reads the run's own config.json)
   local run="$1"; shift
   if [ -f "$run/report.json" ]; then return; fi
-  # shellcheck disable=SC2086
-  if [ -f "$run/last.json" ]; then $W train $recipe --out "$run" --resume; else $W train $recipe "$@" --out "$run"; fi
+  if [ -f "$run/last.json" ]; then $W train --data "$D" --out "$run" --resume; else $W train "$@" --out "$run"; fi
 }
 pair() {  # pair DIR SEED INIT ARGS...: TD-STP and WIN + STP side by side, one core each, in
   # DIR/<agent>/seed<SEED>; INIT (empty: none) names the start model with {agent} for the agent
@@ -60,7 +60,8 @@ pair() {  # pair DIR SEED INIT ARGS...: TD-STP and WIN + STP side by side, one c
     local a=(--agent "$agent" --seed "$s")
     if [ "$agent" = win-stp ]; then a+=(--locality "$mp3d/loc5"); fi
     if [ -n "$init" ]; then a+=(--init "${init//\{agent\}/$agent}"); fi
-    train "$dir/$agent/seed$s" "${a[@]}" "$@" > "$dir/${agent}_seed$s.log" 2>&1 &
+    # shellcheck disable=SC2086
+    train "$dir/$agent/seed$s" $recipe "${a[@]}" "$@" > "$dir/${agent}_seed$s.log" 2>&1 &
   done
   wait
 }
@@ -69,16 +70,11 @@ init=""
 if [ "$variant" = r2r ]; then
   pre="$runs/r2r"
   n2="${R2R_ITERATIONS:-2000}"
-  pretrain() {  # pretrain AGENT ARGS...: R2R teacher forcing, or the rest of it
-    local run="$pre/$1"; shift
-    if [ -f "$run/report.json" ]; then return; fi
-    if [ -f "$run/last.json" ]; then $W train --data "$D" --features "$F" --out "$run" --resume; return; fi
-    $W train --data "$D" --features "$F" --task r2r --iterations "$n2" --validate-every "$n2" --lr-schedule cosine \
-      --threads 1 --seed 0 "$@" --out "$run"
-  }
+  r2r=(--data "$D" --features "$F" --task r2r --iterations "$n2" --validate-every "$n2" --lr-schedule cosine
+    --threads 1 --seed 0)
   mkdir -p "$pre"
-  pretrain tdstp --agent tdstp > "$pre/tdstp.log" 2>&1 &
-  pretrain win-stp --agent win-stp --locality "$mp3d/loc5" > "$pre/win-stp.log" 2>&1 &
+  train "$pre/tdstp" "${r2r[@]}" --agent tdstp > "$pre/tdstp.log" 2>&1 &
+  train "$pre/win-stp" "${r2r[@]}" --agent win-stp --locality "$mp3d/loc5" > "$pre/win-stp.log" 2>&1 &
   wait
   init="$pre/{agent}/last.pt"
 fi
@@ -98,18 +94,10 @@ for n in $(cd "$runs" && for d in */; do echo "${d%/}"; done | LC_ALL=C sort); d
   r="$runs/$n/"
   base="${n%%+*}"
   [ "$base" = r2r ] && continue
-  how="${base%%-*} iterations"
-  parts="${base#"${base%%-*}"}"
-  while [ -n "$parts" ]; do  # the folder's -r2r, -rl, -fd<P> suffixes, in that order
-    parts="${parts#-}"
-    part="${parts%%-*}"
-    parts="${parts#"$part"}"
-    case "$part" in
-      r2r) how="from R2R, $how" ;;
-      rl) how="$how of IL + RL" ;;
-      fd*) how="$how, feature dropout ${part#fd}" ;;
-    esac
-  done
+  how="${base%%-*} iterations"  # then the folder's -r2r, -rl and -fd<P> suffixes
+  if [[ "$base" == *-r2r* ]]; then how="from R2R, $how"; fi
+  if [[ "$base" == *-rl* ]]; then how="$how of IL + RL"; fi
+  if [[ "$base" == *-fd* ]]; then how="$how, feature dropout ${base##*-fd}"; fi
   case "$n" in
     *+rl*) how="$how + ${n##*+rl} with RL" ;;
     *+tf*) how="$how + ${n##*+tf} without RL" ;;
