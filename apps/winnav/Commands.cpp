@@ -92,6 +92,7 @@ struct InspectOptions {
 struct AgentRunOptions {
   std::string agent = "shortest", data, task = "r2r", split = "val_unseen", out;
   std::string run, map;  ///< a trained agent's run folder (then --agent is ignored); map override
+  std::string instructions = "as-given";  ///< what a trained agent reads
   uint64_t seed = 0;
 };
 
@@ -160,8 +161,10 @@ void agentRun(const AgentRunOptions& o) {
   const eval::TaskData data = eval::TaskData::load(root, task, o.split);
   std::vector<eval::Prediction> predictions;
   if (!o.run.empty()) {
-    predictions = trainedAgentPredictions(root, o.run, o.split, o.map, task);
+    predictions = trainedAgentPredictions(root, o.run, o.split, o.map, task, o.instructions);
   } else {
+    WINNAV_CHECK(o.instructions == "as-given", "agent run: --instructions ", o.instructions,
+                 " needs a trained agent (--run); the rule-based agents read no instructions");
     predictions = agents::runRuleAgent(agents::parseRuleAgent(o.agent), data, o.seed);
   }
   eval::writeSubmission(o.out, predictions, data.episodes, data.graphs);
@@ -282,6 +285,10 @@ void registerSimCommands(CLI::App& app) {
       ->check(CLI::IsMember({"predicted", "gt", "random", "random-dir"}));
   runCmd->add_option("--agent", run->agent, "shortest | random | stop")
       ->check(CLI::IsMember({"shortest", "random", "stop"}));
+  runCmd->add_option("--instructions", run->instructions,
+                     "what a trained agent reads: as-given | none ([CLS] [SEP]) | mismatched (another path's); "
+                     "scored against the real paths, the language ablation")
+      ->check(CLI::IsMember({"as-given", "none", "mismatched"}));
   runCmd->add_option("--data", run->data, "dataset root (default ../shared/data/mp3d)");
   runCmd->add_option("--task", run->task, "r2r | reverie")->check(CLI::IsMember({"r2r", "reverie"}));
   runCmd->add_option("--split", run->split, "split name");

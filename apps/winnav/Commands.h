@@ -84,10 +84,11 @@ struct RoomClassifierFns {
   knowledge::PanoramaBatchClassifier classifyBatch;
 };
 RoomClassifierFns loadRoomClassifier(const std::filesystem::path& model);
-/// best.pt of `run` greedily on `split` of `root` (`map`: a map source name, empty: the run's).
+/// best.pt of `run` greedily on `split` of `root` (`map`: a map source name, empty: the run's;
+/// `instructions`: an instruction source name, train::InstructionSource).
 std::vector<eval::Prediction> trainedAgentPredictions(const std::string& root, const std::string& run,
                                                       const std::string& split, const std::string& map,
-                                                      io::Task task);
+                                                      io::Task task, const std::string& instructions);
 
 /// A left-aligned first column, right-aligned others, and a rule under the header (stdout).
 void printTable(const std::vector<std::string>& header, const std::vector<std::vector<std::string>>& rows);

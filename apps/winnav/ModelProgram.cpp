@@ -31,9 +31,10 @@ RoomClassifierFns loadRoomClassifier(const std::filesystem::path& model) {
 
 std::vector<eval::Prediction> trainedAgentPredictions(const std::string& root, const std::string& run,
                                                       const std::string& split, const std::string& map,
-                                                      io::Task task) {
+                                                      io::Task task, const std::string& instructions) {
   return train::runTrainedAgent(root, run, split,
-                                map.empty() ? std::nullopt : std::optional(train::parseMapSource(map)), 0, task);
+                                map.empty() ? std::nullopt : std::optional(train::parseMapSource(map)), 0, task,
+                                train::parseInstructionSource(instructions));
 }
 
 }  // namespace winnav::cli

@@ -1,6 +1,7 @@
 #include "AgentContext.h"
 
 #include <algorithm>
+#include <map>
 #include <numeric>
 #include <tuple>
 #include <unordered_set>
@@ -151,6 +152,46 @@ AgentSplit loadTrainSplit(const AgentContext& c) {
   tokenize(c, d, first);
   d.firstAugmented = first;
   return d;
+}
+
+void replaceInstructions(const AgentContext& c, AgentSplit& d, InstructionSource source) {
+  const sim::EpisodeSet& episodes = d.task.episodes;
+  if (source == InstructionSource::kAsGiven || episodes.size() == 0) return;
+  if (source == InstructionSource::kNone) {
+    const int32_t none = knowledge::instructedRoomType("");
+    for (size_t i = 0; i < d.ids.size(); ++i) {
+      d.ids[i] = {c.tokenizer->clsId(), c.tokenizer->sepId()};
+      d.roomType[i] = none;
+    }
+    return;
+  }
+  // Paths (records) in split order, per scan; each record's episodes by instruction number.
+  std::map<int32_t, std::vector<int32_t>> recordsOfScan;
+  std::map<int32_t, std::vector<size_t>> episodesOfRecord;
+  for (size_t i = 0; i < episodes.size(); ++i) {
+    const sim::Episode& ep = episodes[i];
+    auto& mine = episodesOfRecord[ep.record];
+    if (mine.empty()) recordsOfScan[ep.scanIndex].push_back(ep.record);
+    mine.push_back(i);
+  }
+  WINNAV_CHECK(episodesOfRecord.size() > 1, d.task.episodesFile.string(),
+               ": --instructions mismatched needs at least two paths, the split has one");
+  const std::vector<std::vector<int64_t>> ids = d.ids;
+  const std::vector<int32_t> rooms = d.roomType;
+  for (auto scan = recordsOfScan.begin(); scan != recordsOfScan.end(); ++scan) {
+    const std::vector<int32_t>& records = scan->second;
+    auto nextScan = std::next(scan) == recordsOfScan.end() ? recordsOfScan.begin() : std::next(scan);
+    for (size_t r = 0; r < records.size(); ++r) {
+      const int32_t other = records.size() > 1 ? records[(r + 1) % records.size()] : nextScan->second.front();
+      const std::vector<size_t>& from = episodesOfRecord[other];
+      const std::vector<size_t>& to = episodesOfRecord[records[r]];
+      for (size_t k = 0; k < to.size(); ++k) {
+        const size_t j = from[std::min(k, from.size() - 1)];
+        d.ids[to[k]] = ids[j];
+        d.roomType[to[k]] = rooms[j];
+      }
+    }
+  }
 }
 
 AgentContext loadAgentContext(const fs::path& root, const AgentTrainConfig& config, const AgentProgressFn& progress) {

@@ -62,6 +62,10 @@ AgentContext loadAgentContext(const std::filesystem::path& root, const AgentTrai
 /// The split `split` of the context's task and root, tokenized (REVERIE: objectWords too); maxEpisodes > 0 keeps whole paths
 /// up to that many instructions.
 AgentSplit loadAgentSplit(const AgentContext& c, const std::string& split, int32_t maxEpisodes);
+/// Replaces the instructions of `d` as `source` says (InstructionSource): their token ids and
+/// instructed room types (REVERIE's object tokens read the ids, so they follow). Throws Error
+/// for kMismatched on a split of one path.
+void replaceInstructions(const AgentContext& c, AgentSplit& d, InstructionSource source);
 /// The train split as above, followed by the instructions of config.aug when it names a file.
 /// Throws Error naming the augmented file, entry and scan when an entry is not on a train scan.
 AgentSplit loadTrainSplit(const AgentContext& c);

@@ -80,7 +80,8 @@ struct LoadedRun {
 };
 
 LoadedRun loadRun(const fs::path& root, const fs::path& runDir, const std::string& split,
-                  std::optional<MapSource> map, int32_t maxEpisodes = 0, std::optional<io::Task> task = {}) {
+                  std::optional<MapSource> map, int32_t maxEpisodes = 0, std::optional<io::Task> task = {},
+                  InstructionSource instructions = InstructionSource::kAsGiven) {
   detail::AgentRunConfig run = detail::readAgentRunConfig(runDir);
   WINNAV_CHECK(!task || *task == run.config.task, (runDir / "config.json").string(), ": the run was trained on ",
                io::taskName(run.config.task), "; --task ", io::taskName(*task), " needs a run of winnav train --task ",
@@ -89,6 +90,7 @@ LoadedRun loadRun(const fs::path& root, const fs::path& runDir, const std::strin
   setTorchThreads(run.config.threads);
   LoadedRun r{detail::loadAgentContext(root, run.config, {}), {}, nullptr};
   r.data = detail::loadAgentSplit(r.context, split, maxEpisodes);
+  detail::replaceInstructions(r.context, r.data, instructions);
   r.net = detail::loadAgentModel(r.context, runDir / "best.pt");
   return r;
 }
@@ -97,8 +99,8 @@ LoadedRun loadRun(const fs::path& root, const fs::path& runDir, const std::strin
 
 std::vector<eval::Prediction> runTrainedAgent(const fs::path& root, const fs::path& runDir, const std::string& split,
                                               std::optional<MapSource> map, int32_t maxEpisodes,
-                                              std::optional<io::Task> task) {
-  LoadedRun r = loadRun(root, runDir, split, map, maxEpisodes, task);
+                                              std::optional<io::Task> task, InstructionSource instructions) {
+  LoadedRun r = loadRun(root, runDir, split, map, maxEpisodes, task, instructions);
   return detail::runGreedy(r.context, r.net, r.data);
 }
 

@@ -68,6 +68,7 @@ check "per-episode jsonl" bash -c "'$W' eval --data '$D' --task r2r --split val_
 split_sum=$(md5sum < "$D/R2R/R2R_val_seen.json")
 check "agent run refuses to overwrite its split" one_error_line "an input of this command" "$W" agent run --agent shortest --data "$D" --split val_seen --out "$D/R2R/R2R_val_seen.json"
 check "eval --per-episode refuses the predictions" one_error_line "an input of this command" "$W" eval --data "$D" --split val_seen --preds "$T/r2r.json" --per-episode "$T/r2r.json"
+check "a rule agent refuses --instructions" one_error_line "needs a trained agent" "$W" agent run --agent shortest --data "$D" --split val_seen --instructions none --out "$T/none.json"
 check "outputs never land in the input folders" one_error_line "a folder of the dataset's inputs" "$W" agent run --agent shortest --data "$D" --split val_seen --out "$D/connectivity/p.json"
 check "inputs unchanged" bash -c "[ \"\$(md5sum < '$D/R2R/R2R_val_seen.json')\" = '$split_sum' ] && python3 -c \"import json; json.load(open('$T/r2r.json'))\""
 check "agent run random reverie" "$W" agent run --agent random --seed 3 --data "$D" --task reverie --split val_seen --out "$T/rev.json" 2>/dev/null

@@ -79,6 +79,13 @@ class AgentTrainerFiles : public ::testing::Test {
     c.seed = 5;
     return c;
   }
+  // A TD-STP run of `iterations` that validates once, at its end.
+  static AgentTrainConfig tinyRun(int32_t iterations) {
+    AgentTrainConfig c = tiny("tdstp");
+    c.iterations = iterations;
+    c.validateEvery = iterations;
+    return c;
+  }
   // The validation lines of log.jsonl (with iterationLines, every line is one or the other).
   static std::vector<io::Json> logLines(const fs::path& run) { return linesWith(run, "val_unseen"); }
   static std::vector<io::Json> iterationLines(const fs::path& run) { return linesWith(run, "train"); }
@@ -286,9 +293,7 @@ TEST_F(AgentTrainerFiles, AFullDiskWhileCheckpointingKeepsThePreviousCheckpoint)
 
 // A damaged or absurd checkpoint is refused by name, never trained on.
 TEST_F(AgentTrainerFiles, DamagedOrImpossibleCheckpointsAreRefused) {
-  AgentTrainConfig c = tiny("tdstp");
-  c.iterations = 2;
-  c.validateEvery = 2;
+  AgentTrainConfig c = tinyRun(2);
   const fs::path run = dir_->path() / "damaged";
   trainAgent(root(), run, c, false);
   AgentTrainConfig more = c;
@@ -464,9 +469,7 @@ void runTwoRanks(const std::function<void(const RankSpec&)>& rankRun) {
 }
 
 TEST_F(AgentTrainerFiles, TwoRanksTrainAsOneProcessOnTheUnionOfTheirBatches) {
-  AgentTrainConfig c = tiny("tdstp");
-  c.iterations = 4;
-  c.validateEvery = 4;
+  AgentTrainConfig c = tinyRun(4);
   c.dropout = 0;  // dropout is drawn per rank; without it the two runs are the same maths
   c.featureDropout = 0;
   c.batchSize = 4;
@@ -539,9 +542,7 @@ TEST_F(AgentTrainerFiles, ResumedTwoRankRunRepeatsAnUninterruptedOne) {
 }
 
 TEST_F(AgentTrainerFiles, MaxMinutesStopsAtACheckpointThatResumesExactly) {
-  AgentTrainConfig c = tiny("tdstp");
-  c.iterations = 5;
-  c.validateEvery = 5;
+  AgentTrainConfig c = tinyRun(5);
   c.rlWeight = 1.0;
   const fs::path whole = dir_->path() / "timed_whole", parts = dir_->path() / "timed_parts";
   trainAgent(root(), whole, c, false);
@@ -681,9 +682,7 @@ TEST(LearningRate, WarmUpThenTheSchedule) {
 }
 
 TEST_F(AgentTrainerFiles, InitStartsFromAnotherRunsModel) {
-  AgentTrainConfig c = tiny("tdstp");
-  c.iterations = 3;
-  c.validateEvery = 3;
+  AgentTrainConfig c = tinyRun(3);
   const fs::path base = dir_->path() / "init_base", tuned = dir_->path() / "init_tuned";
   trainAgent(root(), base, c, false);
   AgentTrainConfig f = c;
@@ -707,9 +706,7 @@ TEST_F(AgentTrainerFiles, InitStartsFromAnotherRunsModel) {
 }
 
 TEST_F(AgentTrainerFiles, RunFoldersWrittenBeforeNewerFieldsStillResume) {
-  AgentTrainConfig c = tiny("tdstp");
-  c.iterations = 3;
-  c.validateEvery = 3;
+  AgentTrainConfig c = tinyRun(3);
   const fs::path run = dir_->path() / "older";
   trainAgent(root(), run, c, false);
   io::Json cfg = io::readJsonFile(run / "config.json");
@@ -734,6 +731,52 @@ TEST_F(AgentTrainerFiles, RunFoldersWrittenBeforeNewerFieldsStillResume) {
   EXPECT_EQ(sessions[1].at("last_iteration"), 4);
   EXPECT_EQ(sessions[1].at("processes"), 1);
   EXPECT_GT(sessions[1].at("seconds").get<double>(), 0);
+}
+
+TEST_F(AgentTrainerFiles, InstructionAblationsReplaceWhatTheAgentReads) {
+  AgentTrainConfig c = tinyRun(3);
+  const fs::path run = dir_->path() / "ablation";
+  trainAgent(root(), run, c, false);
+  const detail::AgentContext ctx = detail::loadAgentContext(root(), c, {});
+  auto split = [&](InstructionSource source) {
+    detail::AgentSplit d = detail::loadAgentSplit(ctx, "val_unseen", 0);
+    detail::replaceInstructions(ctx, d, source);
+    return d;
+  };
+  const detail::AgentSplit given = split(InstructionSource::kAsGiven), none = split(InstructionSource::kNone),
+                           mismatched = split(InstructionSource::kMismatched);
+  const sim::EpisodeSet& eps = given.task.episodes;
+  ASSERT_GT(eps.size(), 6u);
+  std::set<int32_t> records;
+  for (size_t i = 0; i < eps.size(); ++i) {
+    records.insert(eps[i].record);
+    EXPECT_EQ(none.ids[i], (std::vector<int64_t>{ctx.tokenizer->clsId(), ctx.tokenizer->sepId()}));
+    EXPECT_EQ(none.roomType[i], knowledge::instructedRoomType(""));
+    // Another path's instruction, from the same scan where it has another path.
+    size_t from = eps.size();
+    for (size_t j = 0; j < eps.size(); ++j) {
+      if (given.ids[j] == mismatched.ids[i] && eps[j].record != eps[i].record) from = j;
+    }
+    ASSERT_LT(from, eps.size()) << eps[i].instrId << " kept its own instruction";
+    EXPECT_EQ(mismatched.roomType[i], given.roomType[from]);
+  }
+  ASSERT_GT(records.size(), 1u);
+  // Run through the public entry point: the same instruction ids in the same order, and
+  // without instructions the episodes of one path (same start and heading) walk alike.
+  const auto asGiven = runTrainedAgent(root(), run, "val_unseen");
+  const auto blind = runTrainedAgent(root(), run, "val_unseen", {}, 0, {}, InstructionSource::kNone);
+  ASSERT_EQ(blind.size(), asGiven.size());
+  std::map<int32_t, std::vector<std::string>> walks;
+  for (size_t i = 0; i < blind.size(); ++i) {
+    EXPECT_EQ(blind[i].instrId, asGiven[i].instrId);
+    std::string walk;
+    for (const auto& p : blind[i].trajectory) walk += p.viewpoint + " ";
+    walks[eps[i].record].push_back(walk);
+  }
+  for (const auto& [record, w] : walks) {
+    for (const std::string& other : w) EXPECT_EQ(other, w.front()) << "path " << record;
+  }
+  EXPECT_THAT(test::errorMessage([] { parseInstructionSource("blank"); }), ::testing::HasSubstr("blank"));
 }
 
 TEST(RankEnvironment, TorchrunVariablesAreReadAndChecked) {

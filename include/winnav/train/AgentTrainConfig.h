@@ -27,6 +27,24 @@ inline const NameTable<MapSource, 4>& names(MapSource) {
 /// Throws Error "agent: unknown map source '<name>' (expected predicted, gt, random or random-dir)".
 inline MapSource parseMapSource(const std::string& name) { return parseEnum<MapSource>(name, "agent", "map source"); }
 
+/// What a trained agent reads when it is run (`winnav agent run --instructions`): the
+/// instructions as given, none (every instruction is just [CLS] [SEP]), or another path's
+/// (each instruction swapped for the one of the same number of the next path in the same scan;
+/// of the next scan's first path where a scan has one path). The scores against the real paths
+/// then show how much of them comes from reading the instruction (the single-modality
+/// ablations of Thomason et al., 2019).
+enum class InstructionSource { kAsGiven, kNone, kMismatched };
+inline const NameTable<InstructionSource, 3>& names(InstructionSource) {
+  static constexpr NameTable<InstructionSource, 3> kNames{{{InstructionSource::kAsGiven, "as-given"},
+                                                           {InstructionSource::kNone, "none"},
+                                                           {InstructionSource::kMismatched, "mismatched"}}};
+  return kNames;
+}
+/// Throws Error "agent: unknown instruction source '<name>' (expected as-given, none or mismatched)".
+inline InstructionSource parseInstructionSource(const std::string& name) {
+  return parseEnum<InstructionSource>(name, "agent", "instruction source");
+}
+
 /// Model size: the small profile trains on 2 CPU cores; paper is the paper's BERT-base shape.
 enum class Profile { kSmall, kPaper };
 inline const NameTable<Profile, 2>& names(Profile) {

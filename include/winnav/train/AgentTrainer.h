@@ -119,10 +119,12 @@ inline AgentTrainReport trainAgent(const std::filesystem::path& root, const std:
 /// the run's map source; `maxEpisodes` > 0 runs only the split's first paths, whole, up to that
 /// many instructions. The split is of the task the run was trained on (REVERIE predictions
 /// carry predObjId); `task`, when given, must be that task (Error naming the run's config.json
-/// otherwise).
+/// otherwise). `instructions` replaces what the agent reads (InstructionSource); the
+/// predictions keep the instructions' ids, so they are scored against the real paths.
 std::vector<eval::Prediction> runTrainedAgent(const std::filesystem::path& root, const std::filesystem::path& runDir,
                                               const std::string& split, std::optional<MapSource> map = {},
-                                              int32_t maxEpisodes = 0, std::optional<io::Task> task = {});
+                                              int32_t maxEpisodes = 0, std::optional<io::Task> task = {},
+                                              InstructionSource instructions = InstructionSource::kAsGiven);
 
 /// runTrainedAgent followed by the official metrics.
 AgentScores scoreTrainedAgent(const std::filesystem::path& root, const std::filesystem::path& runDir,
