@@ -1,0 +1,52 @@
+#!/usr/bin/env bash
+# Reproduces docs/results/r2r_mp3d_cosine.json and its README table: TD-STP and WIN + STP
+# (5x5 predicted map) from scratch on Matterport3D R2R, semantic features at noise 0, small
+# profile, seed 0: 14000 teacher-forced iterations of 8 instructions with a cosine decay to
+# 0.1 x lr, validated every 2000, one core each, side by side (about 110 min here). Then the
+# language ablation of each best.pt (agent run --instructions none | mismatched) on both
+# validation splits, scored into RUNS/ablation_<agent>_<split>_<instructions>.json.
+# Every run resumes: rerunning the script continues one that MAX_MINUTES (minutes per call,
+# default none) or a kill stopped. Usage: scripts/mp3d_cosine_runs.sh [RUNS (default
+# ../runs/long)] [FEATURES_DIR (default ../runs/mp3d)] [MP3D_ROOT]
+set -euo pipefail
+cd "$(dirname "$0")/.."
+W=./build/release/winnav
+runs="${1:-../runs/long}"
+mp3d="${2:-../runs/mp3d}"
+D="${3:-../shared/data/mp3d}"
+F="$mp3d/mp3d_sem.hdf5"
+mkdir -p "$runs" "$mp3d"
+[ -s "$F" ] || $W features build --data "$D" --kind semantic --out "$F"
+[ -f "$mp3d/loc5/best.pt" ] || $W locality train --data "$D" --features "$F" --grid 5 --epochs 2 --threads 1 --out "$mp3d/loc5"
+limit=()
+if [ -n "${MAX_MINUTES:-}" ]; then limit=(--max-minutes "$MAX_MINUTES"); fi
+train() {  # train RUN ARGS...: a fresh run, or the rest of an interrupted one (from its config.json)
+  local run="$1"; shift
+  if [ -f "$run/report.json" ]; then return; fi
+  if [ -f "$run/last.json" ]; then
+    $W train --data "$D" --out "$run" --resume "${limit[@]}"
+  else
+    $W train "$@" "${limit[@]}" --out "$run"
+  fi
+}
+common=(--data "$D" --features "$F" --task r2r --iterations 14000 --validate-every 2000 --lr-schedule cosine
+  --threads 1 --seed 0)
+train "$runs/tdstp" "${common[@]}" --agent tdstp > "$runs/tdstp.log" 2>&1 &
+train "$runs/win-stp" "${common[@]}" --agent win-stp --locality "$mp3d/loc5" > "$runs/win-stp.log" 2>&1 &
+wait
+for a in tdstp win-stp; do [ -f "$runs/$a/report.json" ] || { echo "mp3d_cosine_runs.sh: $runs/$a has not finished; run the script again to continue it" >&2; exit 1; }; done
+$W results collect --out docs/results/r2r_mp3d_cosine.json \
+  --caption "R2R on Matterport3D from scratch: semantic features (noise 0), small profile, seed 0, 14000 teacher-forced iterations with a cosine lr, one core each (scripts/mp3d_cosine_runs.sh)" \
+  --run "TD-STP=$runs/tdstp" \
+  --run "WIN + STP (5x5 predicted map)=$runs/win-stp"
+for a in tdstp win-stp; do
+  $W results curves --run "$runs/$a" --out "docs/results/r2r_mp3d_cosine_$a.png"
+  for split in val_seen val_unseen; do
+    for i in as-given none mismatched; do
+      out="$runs/ablation_${a}_${split}_$i"
+      $W agent run --run "$runs/$a" --data "$D" --split "$split" --instructions "$i" --out "$out.preds.json"
+      $W eval --data "$D" --split "$split" --preds "$out.preds.json" --json > "$out.json"
+    done
+  done
+done
+$W results readme
