@@ -10,25 +10,10 @@
 # ../runs/long)] [FEATURES_DIR (default ../runs/mp3d)] [MP3D_ROOT]
 set -euo pipefail
 cd "$(dirname "$0")/.."
-W=./build/release/winnav
 runs="${1:-../runs/long}"
-mp3d="${2:-../runs/mp3d}"
-D="${3:-../shared/data/mp3d}"
-F="$mp3d/mp3d_sem.hdf5"
-mkdir -p "$runs" "$mp3d"
-[ -s "$F" ] || $W features build --data "$D" --kind semantic --out "$F"
-[ -f "$mp3d/loc5/best.pt" ] || $W locality train --data "$D" --features "$F" --grid 5 --epochs 2 --threads 1 --out "$mp3d/loc5"
-limit=()
+# shellcheck source=scripts/mp3d_runs_lib.sh
+source scripts/mp3d_runs_lib.sh
 if [ -n "${MAX_MINUTES:-}" ]; then limit=(--max-minutes "$MAX_MINUTES"); fi
-train() {  # train RUN ARGS...: a fresh run, or the rest of an interrupted one (from its config.json)
-  local run="$1"; shift
-  if [ -f "$run/report.json" ]; then return; fi
-  if [ -f "$run/last.json" ]; then
-    $W train --data "$D" --out "$run" --resume "${limit[@]}"
-  else
-    $W train "$@" "${limit[@]}" --out "$run"
-  fi
-}
 common=(--data "$D" --features "$F" --task r2r --iterations 14000 --validate-every 2000 --lr-schedule cosine
   --threads 1 --seed 0)
 train "$runs/tdstp" "${common[@]}" --agent tdstp > "$runs/tdstp.log" 2>&1 &

@@ -21,14 +21,9 @@
 # ../runs/reverie_mp3d)] [MP3D_RUNS (default ../runs/mp3d: mp3d_sem.hdf5 and loc5)] [MP3D_ROOT]
 set -euo pipefail
 cd "$(dirname "$0")/.."
-W=./build/release/winnav
 runs="${1:-../runs/reverie_mp3d}"
-mp3d="${2:-../runs/mp3d}"
-D="${3:-../shared/data/mp3d}"
-F="$mp3d/mp3d_sem.hdf5"
-mkdir -p "$runs" "$mp3d"
-[ -s "$F" ] || $W features build --data "$D" --kind semantic --out "$F"
-[ -f "$mp3d/loc5/best.pt" ] || $W locality train --data "$D" --features "$F" --grid 5 --epochs 2 --threads 1 --out "$mp3d/loc5"
+# shellcheck source=scripts/mp3d_runs_lib.sh
+source scripts/mp3d_runs_lib.sh
 iterations="${ITERATIONS:-1500}"
 variant="${VARIANT:-tf}"
 recipe="--data $D --features $F --task reverie --validate-every 500 --lr-schedule cosine --threads 1"
@@ -45,12 +40,6 @@ if [ -n "${FEATURE_DROPOUT:-}" ]; then
   main+=(--feature-dropout "$FEATURE_DROPOUT")
   cont+=(--feature-dropout "$FEATURE_DROPOUT")
 fi
-train() {  # train RUN ARGS...: a fresh `winnav train ARGS` run, or the rest of an interrupted one
-  # (a resume reads the run's own config.json)
-  local run="$1"; shift
-  if [ -f "$run/report.json" ]; then return; fi
-  if [ -f "$run/last.json" ]; then $W train --data "$D" --out "$run" --resume; else $W train "$@" --out "$run"; fi
-}
 pair() {  # pair DIR SEED INIT ARGS...: TD-STP and WIN + STP side by side, one core each, in
   # DIR/<agent>/seed<SEED>; INIT (empty: none) names the start model with {agent} for the agent
   local dir="$1" s="$2" init="$3"; shift 3
