@@ -2,10 +2,11 @@
 # scripts/mp3d_cosine_runs.sh) after they set `runs` (their first argument's default): reads
 # their second and third arguments as MP3D_RUNS (default ../runs/mp3d) and MP3D_ROOT, builds
 # what is missing of MP3D_RUNS/mp3d_sem.hdf5 (semantic features) and MP3D_RUNS/loc5 (the 5x5
-# Locality Predictor, 2 epochs), and defines train().
+# Locality Predictor, 2 epochs), and defines train(). WINNAV names another winnav binary (e.g. a
+# copy that a rebuild during a long run leaves alone).
 # shellcheck shell=bash
 : "${runs:?set runs before sourcing scripts/mp3d_runs_lib.sh}"
-W=./build/release/winnav
+W="${WINNAV:-./build/release/winnav}"
 mp3d="${2:-../runs/mp3d}"
 D="${3:-../shared/data/mp3d}"
 F="$mp3d/mp3d_sem.hdf5"
@@ -14,11 +15,13 @@ mkdir -p "$runs" "$mp3d"
 [ -f "$mp3d/loc5/best.pt" ] || $W locality train --data "$D" --features "$F" --grid 5 --epochs 2 --threads 1 --out "$mp3d/loc5"
 limit=()  # a caller's --max-minutes for every train call
 train() {  # train RUN ARGS...: a fresh `winnav train ARGS` run, or the rest of an interrupted one
-  # (a resume reads the run's own config.json)
+  # (a resume reads the run's own config.json; its --data is the one in ARGS, else MP3D_ROOT)
   local run="$1"; shift
   if [ -f "$run/report.json" ]; then return; fi
   if [ -f "$run/last.json" ]; then
-    $W train --data "$D" --out "$run" --resume "${limit[@]}"
+    local data="$D" previous=""
+    for a in "$@"; do [ "$previous" = --data ] && data="$a"; previous="$a"; done
+    $W train --data "$data" --out "$run" --resume "${limit[@]}"
   else
     $W train "$@" "${limit[@]}" --out "$run"
   fi

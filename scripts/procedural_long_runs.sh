@@ -21,12 +21,9 @@ runs="${1:-../runs/procedural}"
 iterations="${ITERATIONS:-12000}"
 minutes="${MINUTES:-0}"
 D="$runs/world"
-mkdir -p "$runs"
-[ -f "$D/world.json" ] || $W world generate --out "$D" --seed 0
-[ -s "$D/features/sem.hdf5" ] || $W features build --data "$D" --kind semantic --out "$D/features/sem.hdf5"
-[ -d "$D/knowledge" ] || $W knowledge build --data "$D"
-[ -s "$runs/aug.json" ] || $W augment --data "$D" --out "$runs/aug.json" --paths 30000 --seed 1
-[ -f "$runs/loc5/best.pt" ] || $W locality train --data "$D" --features sem --grid 5 --epochs 4 --out "$runs/loc5"
+# shellcheck source=scripts/procedural_world_lib.sh
+source scripts/procedural_world_lib.sh
+procedural_world "$runs"
 limit=()
 [ "$minutes" -gt 0 ] && limit=(--max-minutes "$minutes")
 train() {  # train RUN ARGS...: a fresh run, or the rest of an interrupted one

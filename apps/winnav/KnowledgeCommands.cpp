@@ -22,6 +22,7 @@
 #include "winnav/knowledge/ImageKnowledge.h"
 #include "winnav/knowledge/LabelKnowledge.h"
 #include "winnav/knowledge/LocalityMapTable.h"
+#include "winnav/knowledge/RoomExtents.h"
 #include "winnav/viz/AdjacencyDrawing.h"
 #include "winnav/viz/LocalityMapDrawing.h"
 #include "winnav/viz/PlanDrawing.h"
@@ -145,6 +146,9 @@ void knowledgeBuild(const KnowledgeBuildOptions& o) {
   std::cout << "locality maps " << cfg.grid << "x" << cfg.grid << " at " << cfg.cellM << " m for " << maps.size()
             << " viewpoints x 12 headings -> " << (out / "locality_maps.bin").string() << " (" << timer.seconds()
             << " s in all)\n";
+  std::cout << "known cells by ring from the agent (labelled graphs: " << enumName(cfg.labels) << "):";
+  for (const double k : maps.knownByRing()) std::printf(" %.1f %%", 100 * k);
+  std::cout << '\n';
 }
 
 namespace {
@@ -188,14 +192,9 @@ void knowledgeMap(const KnowledgeMapOptions& o) {
     viz::drawPlan(house, overlay, planPng, 30);
   } else {
     const io::RoomLabels labels = io::loadRoomLabels(paths.roomLabels());
-    std::vector<knowledge::LabelledPoint> points;
-    for (const auto& v : conn.viewpoints) {
-      if (!v.included) continue;
-      const io::RoomLabel* l = labels.find(o.scan, v.id);
-      points.push_back({v.pose[3], v.pose[7], v.pose[11],
-                        l != nullptr && l->regionIndex >= 0 ? knowledge::cellOfRoomCode(l->code) : knowledge::kCellUnknown});
-    }
-    cells = knowledge::localityMapFromLabels(points, vp.pose[3], vp.pose[7], vp.pose[11], o.headingRad, cfg);
+    const knowledge::ScanObjects objects =
+        cfg.labels == knowledge::LabelRule::kExtent ? knowledge::loadScanObjects(paths, {o.scan}) : knowledge::ScanObjects{};
+    cells = knowledge::LabelledScan(conn, labels, objects, cfg).map(vp.pose[3], vp.pose[7], vp.pose[11], o.headingRad);
   }
   viz::drawLocalityMap(cells, cfg, o.scan + " / " + o.viewpoint.substr(0, 8) + "  " + viz::headingCaption(o.headingRad),
                        o.out, planPng);

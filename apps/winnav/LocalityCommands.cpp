@@ -3,6 +3,7 @@
 #include <CLI/CLI.hpp>
 #include <cstdio>
 #include <iostream>
+#include <optional>
 #include <sstream>
 
 #include <nlohmann/json.hpp>
@@ -29,7 +30,7 @@ struct LocalityTrainOptions {
 };
 
 struct LocalityEvalOptions {
-  std::string data, run, split = "val_unseen", features;
+  std::string data, run, split = "val_unseen", features, labels;
   bool json = false;
 };
 
@@ -92,7 +93,10 @@ void localityTrain(const LocalityTrainOptions& o) {
 }
 
 void localityEval(const LocalityEvalOptions& o) {
-  const auto r = train::evaluateLocalityPredictor(o.data, o.run, o.split, resolveFeatures(o.data, o.features));
+  std::optional<knowledge::LabelRule> labels;
+  if (!o.labels.empty()) labels = parseEnum<knowledge::LabelRule>(o.labels, "locality eval", "--labels");
+  const auto r =
+      train::evaluateLocalityPredictor(o.data, o.run, o.split, resolveFeatures(o.data, o.features), labels);
   if (o.json) {
     using Ordered = nlohmann::ordered_json;  // keys in the documented order
     auto metrics = [](const train::LocalityMetrics& m) {
@@ -155,6 +159,8 @@ void registerLocalityCommands(CLI::App& app) {
   leCmd->add_option("--run", le->run, "run folder of locality train")->required();
   leCmd->add_option("--split", le->split, "split")->check(CLI::IsMember({"train", "val_seen", "val_unseen"}));
   leCmd->add_option("--features", le->features, "feature file (default: the run's)");
+  leCmd->add_option("--labels", le->labels, "Matterport3D ground truth: nearest or extent (default: the run's)")
+      ->check(CLI::IsMember(enumNames<knowledge::LabelRule>()));
   leCmd->add_flag("--json", le->json, "one JSON object");
   leCmd->callback([le] { localityEval(*le); });
   auto ls = std::make_shared<LocalityShowOptions>();

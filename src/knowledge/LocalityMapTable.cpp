@@ -1,5 +1,6 @@
 #include "winnav/knowledge/LocalityMapTable.h"
 
+#include <algorithm>
 #include <cmath>
 #include <cstring>
 #include <fstream>
@@ -12,14 +13,17 @@
 #include "winnav/core/Parallel.h"
 #include "winnav/io/Connectivity.h"
 #include "winnav/io/DatasetPaths.h"
+#include "winnav/io/ReverieObjects.h"
 #include "winnav/io/RoomLabels.h"
+#include "winnav/knowledge/RoomExtents.h"
+#include "winnav/world/Augment.h"
 #include "winnav/world/House.h"
 
 namespace winnav::knowledge {
 namespace {
 
 constexpr char kMagic[4] = {'W', 'N', 'L', 'M'};
-constexpr uint32_t kVersion = 1;
+constexpr uint32_t kVersion = 2;  // 2 added the label rule; version 1 files were all "nearest"
 
 template <typename T>
 void put(std::ostream& out, const T& v) {
@@ -34,6 +38,42 @@ T get(std::ifstream& in, const std::string& file, const char* what) {
 }
 
 }  // namespace
+
+ScanObjects loadScanObjects(const io::DatasetPaths& paths, const std::vector<std::string>& scans) {
+  ScanObjects out;
+  std::error_code ec;
+  if (!std::filesystem::is_directory(paths.bboxDir(), ec) || !std::filesystem::exists(paths.objectPositions(), ec)) {
+    return out;
+  }
+  for (io::ViewpointObjects& v : io::loadBBoxDir(paths.bboxDir(), scans)) out.byScan[v.scan].push_back(std::move(v));
+  out.positions = io::loadObjectPositions(paths.objectPositions());
+  return out;
+}
+
+LabelledScan::LabelledScan(const io::ScanConnectivity& conn, const io::RoomLabels& labels, const ScanObjects& objects,
+                           const LocalityMapConfig& config)
+    : config_(config) {
+  config_.validate();
+  std::vector<bool> labelled;
+  for (const auto& vp : conn.viewpoints) {
+    const io::RoomLabel* l = labels.find(conn.scan, vp.id);
+    const int8_t type = l != nullptr && l->regionIndex >= 0 ? cellOfRoomCode(l->code) : kCellUnknown;
+    labelled.push_back(vp.included && type >= 0);
+    if (vp.included) viewpoints_.push_back({vp.pose[3], vp.pose[7], vp.pose[11], type});
+  }
+  if (config_.labels == LabelRule::kExtent && std::find(labelled.begin(), labelled.end(), true) != labelled.end()) {
+    const auto seen = objects.byScan.find(conn.scan);
+    rooms_ = roomExtents(world::describeMatterportScan(
+                             conn, labels, seen != objects.byScan.end() ? seen->second : std::vector<io::ViewpointObjects>{},
+                             objects.positions, nullptr),
+                         labelled);
+  }
+}
+
+std::vector<int8_t> LabelledScan::map(double x, double y, double z, double headingRad) const {
+  return config_.labels == LabelRule::kExtent ? localityMapFromExtents(rooms_, viewpoints_, x, y, z, headingRad, config_)
+                                              : localityMapFromLabels(viewpoints_, x, y, z, headingRad, config_);
+}
 
 void LocalityMapTable::add(const std::string& key, const std::vector<int8_t>& cells12) {
   index_.emplace(key, keys_.size());
@@ -57,6 +97,8 @@ LocalityMapTable LocalityMapTable::build(const std::filesystem::path& root, cons
   bool needLabels = false;
   for (const auto& s : scans) needLabels = needLabels || !std::filesystem::exists(root / "houses" / (s + ".json"), ec);
   if (needLabels) labels = std::make_unique<io::RoomLabels>(io::loadRoomLabels(paths.roomLabels()));
+  const ScanObjects objects = needLabels && config.labels == LabelRule::kExtent ? loadScanObjects(paths, scans)
+                                                                                : ScanObjects{};
   std::mutex mutex;
   int32_t done = 0;
   parallelFor(static_cast<int64_t>(scans.size()), [&](int64_t i) {
@@ -79,18 +121,12 @@ LocalityMapTable LocalityMapTable::build(const std::filesystem::path& root, cons
         out.cells.push_back(std::move(all));
       }
     } else {
-      std::vector<LabelledPoint> points;
-      for (const auto& vp : conn.viewpoints) {
-        if (!vp.included) continue;
-        const io::RoomLabel* l = labels->find(scan, vp.id);
-        const int8_t type = l != nullptr && l->regionIndex >= 0 ? cellOfRoomCode(l->code) : kCellUnknown;
-        points.push_back({vp.pose[3], vp.pose[7], vp.pose[11], type});
-      }
+      const LabelledScan labelled(conn, *labels, objects, config);
       for (const auto& vp : conn.viewpoints) {
         if (!vp.included) continue;
         std::vector<int8_t> all;
         for (int32_t h = 0; h < kNumHeadings; ++h) {
-          const auto m = localityMapFromLabels(points, vp.pose[3], vp.pose[7], vp.pose[11], h * kPi / 6, config);
+          const auto m = labelled.map(vp.pose[3], vp.pose[7], vp.pose[11], h * kPi / 6);
           all.insert(all.end(), m.begin(), m.end());
         }
         out.keys.push_back(scan + "_" + vp.id);
@@ -109,6 +145,20 @@ LocalityMapTable LocalityMapTable::build(const std::filesystem::path& root, cons
   return table;
 }
 
+std::vector<double> LocalityMapTable::knownByRing() const {
+  const int32_t g = config_.grid, half = g / 2;
+  std::vector<int64_t> known(static_cast<size_t>(half) + 1, 0), all(static_cast<size_t>(half) + 1, 0);
+  for (size_t i = 0; i < cells_.size(); ++i) {
+    const auto cell = static_cast<int32_t>(i % (static_cast<size_t>(g) * g));
+    const auto ring = static_cast<size_t>(std::max(std::abs(cell / g - half), std::abs(cell % g - half)));
+    ++all[ring];
+    if (cells_[i] != kCellUnknown) ++known[ring];
+  }
+  std::vector<double> out(all.size(), 0.0);
+  for (size_t k = 0; k < out.size(); ++k) out[k] = all[k] > 0 ? static_cast<double>(known[k]) / static_cast<double>(all[k]) : 0.0;
+  return out;
+}
+
 const int8_t* LocalityMapTable::map(const std::string& key, int32_t headingIndex) const {
   const auto it = index_.find(key);
   WINNAV_CHECK(it != index_.end(), "locality maps: no viewpoint '", key, "'");
@@ -125,6 +175,7 @@ void LocalityMapTable::save(const std::filesystem::path& file) const {
   put(out, config_.grid);
   put(out, config_.cellM);
   put(out, config_.labelRadiusM);
+  put(out, static_cast<uint8_t>(config_.labels));
   put(out, static_cast<uint32_t>(keys_.size()));
   for (const auto& k : keys_) {
     put(out, static_cast<uint16_t>(k.size()));
@@ -142,11 +193,18 @@ LocalityMapTable LocalityMapTable::load(const std::filesystem::path& path) {
   in.read(magic, 4);
   WINNAV_CHECK(in.good() && std::memcmp(magic, kMagic, 4) == 0, file, ": not a winnav locality map file");
   const auto version = get<uint32_t>(in, file, "the version");
-  WINNAV_CHECK(version == kVersion, file, ": version ", version, " (this build reads ", kVersion, ")");
+  WINNAV_CHECK(version == 1 || version == kVersion, file, ": version ", version, " (this build reads 1 to ", kVersion,
+               ")");
   LocalityMapTable t;
   t.config_.grid = get<int32_t>(in, file, "the grid size");
   t.config_.cellM = get<double>(in, file, "the cell size");
   t.config_.labelRadiusM = get<double>(in, file, "the label radius");
+  if (version >= 2) {
+    const auto rule = get<uint8_t>(in, file, "the label rule");
+    WINNAV_CHECK(rule <= static_cast<uint8_t>(LabelRule::kExtent), file, ": label rule ", static_cast<int>(rule),
+                 " (0 nearest, 1 extent)");
+    t.config_.labels = static_cast<LabelRule>(rule);
+  }
   try {
     t.config_.validate();
   } catch (const Error& e) {

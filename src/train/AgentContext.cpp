@@ -220,6 +220,7 @@ AgentContext loadAgentContext(const fs::path& root, const AgentTrainConfig& conf
     c.predictor->net->to(c.device);
     c.mapConfig.grid = c.predictor->grid;
     c.mapConfig.cellM = c.predictor->cellM;
+    c.mapConfig.labels = c.predictor->labels;  // GT maps by the rule the predictor learnt
     if (config.map == MapSource::kGroundTruth || config.map == MapSource::kRandomDirection) {
       if (progress) progress(std::string("locality map ground truth for the map source '") + enumName(config.map) + "'...");
       c.table = knowledge::LocalityMapTable::build(root, c.mapConfig);

@@ -12,19 +12,29 @@
 namespace winnav::train::detail {
 namespace fs = std::filesystem;
 
-LocalityWorld loadLocalityWorld(const fs::path& root, const fs::path& featuresFile, int32_t grid, double cellM,
-                const LocalityProgressFn& progress) {
+knowledge::LocalityMapConfig mapConfigOf(const LocalityTrainConfig& config) {
+  knowledge::LocalityMapConfig mc;
+  mc.grid = config.grid;
+  mc.cellM = config.cellM;
+  mc.labels = config.labels;
+  mc.validate();
+  return mc;
+}
+
+LocalityWorld loadLocalityWorld(const fs::path& root, const fs::path& featuresFile,
+                                const knowledge::LocalityMapConfig& mc, const LocalityProgressFn& progress) {
   LocalityWorld w{io::DatasetPaths::open(root), {}, {}, {}, {}, {}};
   w.graphs = graph::GraphSet::load(w.paths);
   WINNAV_CHECK(fs::exists(featuresFile), featuresFile.string(),
                ": no such features file (build one with: winnav features build --data ", root.string(), ")");
   w.store = features::loadStore(featuresFile);
   features::requireDepth(features::keysWithDepth(*w.store), featuresFile.string());  // before any work
-  knowledge::LocalityMapConfig mc;
-  mc.grid = grid;
-  mc.cellM = cellM;
   mc.validate();
-  if (progress) progress("locality map ground truth " + std::to_string(grid) + "x" + std::to_string(grid) + "...");
+  const int32_t grid = mc.grid;
+  if (progress) {
+    progress("locality map ground truth " + std::to_string(grid) + "x" + std::to_string(grid) + " (labelled graphs: " +
+             enumName(mc.labels) + ")...");
+  }
   w.table = knowledge::LocalityMapTable::build(root, mc);
   Gathered& d = w.data;
   d.dim = w.store->dim();

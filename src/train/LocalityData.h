@@ -57,11 +57,14 @@ struct LocalityWorld {
 };
 
 
-/// Loads the graphs, the feature store and the ground-truth maps of `root` at grid × cellM and
+/// The ground-truth map geometry and label rule of a predictor run's config.
+knowledge::LocalityMapConfig mapConfigOf(const LocalityTrainConfig& config);
+
+/// Loads the graphs, the feature store and the ground-truth maps of `root` by `maps` and
 /// gathers every viewpoint that has both; throws Error naming the features file when it holds
 /// none or has no depth summaries.
 LocalityWorld loadLocalityWorld(const std::filesystem::path& root, const std::filesystem::path& featuresFile,
-                                int32_t grid, double cellM, const LocalityProgressFn& progress);
+                                const knowledge::LocalityMapConfig& maps, const LocalityProgressFn& progress);
 /// The unique R2R paths of `split` (cut where a viewpoint lacks features), the first
 /// maxPaths of them when > 0; throws Error when none is usable.
 PathSplit loadPathSplit(const LocalityWorld& w, const std::string& split, int32_t maxPaths);

@@ -50,6 +50,7 @@ FrozenPredictor loadFrozenPredictor(const fs::path& runDir) {
   for (auto& param : p.net->parameters()) param.set_requires_grad(false);
   p.grid = run.config.grid;
   p.cellM = run.config.cellM;
+  p.labels = run.config.labels;
   p.featureDim = run.dim;
   p.features = run.features;
   return p;

@@ -25,6 +25,7 @@ struct FrozenPredictor {
   models::LocalityPredictor net{nullptr};  ///< best.pt, in eval mode, no gradients
   int32_t grid = 5;
   double cellM = 0.5;
+  knowledge::LabelRule labels = knowledge::LabelRule::kNearest;  ///< of its ground truth
   int64_t featureDim = 0;
   std::filesystem::path features;  ///< the feature file it was trained on
 };

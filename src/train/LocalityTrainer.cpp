@@ -72,7 +72,7 @@ LocalityEvalReport trainLocalityPredictor(const fs::path& root, const fs::path& 
   }
   config.validate();
   setTorchThreads(config.threads);
-  LocalityWorld w = loadLocalityWorld(root, features, config.grid, config.cellM, progress);
+  LocalityWorld w = loadLocalityWorld(root, features, mapConfigOf(config), progress);
   const PathSplit train = loadPathSplit(w, "train", config.maxTrainPaths);
   const PathSplit val = loadPathSplit(w, "val_unseen", config.maxEvalPaths);
   const Prior prior = buildPrior(root, w, train);
@@ -173,11 +173,13 @@ LocalityEvalReport trainLocalityPredictor(const fs::path& root, const fs::path& 
 
 
 LocalityEvalReport evaluateLocalityPredictor(const fs::path& root, const fs::path& runDir, const std::string& split,
-                                             const fs::path& featuresOverride) {
+                                             const fs::path& featuresOverride,
+                                             std::optional<knowledge::LabelRule> labels) {
   const LocalityRunConfig run = readLocalityRun(runDir);
   setTorchThreads(run.config.threads);
-  LocalityWorld w = loadLocalityWorld(root, featuresOverride.empty() ? run.features : featuresOverride, run.config.grid,
-                      run.config.cellM, {});
+  knowledge::LocalityMapConfig maps = mapConfigOf(run.config);
+  if (labels) maps.labels = *labels;
+  LocalityWorld w = loadLocalityWorld(root, featuresOverride.empty() ? run.features : featuresOverride, maps, {});
   WINNAV_CHECK(w.data.dim == run.dim, "features D=", w.data.dim, " but the run was trained on D=", run.dim);
   const PathSplit train = loadPathSplit(w, "train", run.config.maxTrainPaths);
   const PathSplit s = loadPathSplit(w, split, run.config.maxEvalPaths);
@@ -218,9 +220,7 @@ void showLocalityPrediction(const fs::path& root, const fs::path& runDir, const 
     const int64_t k = p.data_ptr<int64_t>()[c];
     predicted[c] = k == kNoneClass ? knowledge::kCellNone : static_cast<int8_t>(k);
   }
-  knowledge::LocalityMapConfig mc;
-  mc.grid = run.config.grid;
-  mc.cellM = run.config.cellM;
+  const knowledge::LocalityMapConfig mc = mapConfigOf(run.config);
   const knowledge::LocalityMapTable table = knowledge::LocalityMapTable::build(root, mc, {}, {scan});
   WINNAV_CHECK(table.contains(key), root.string(), ": no locality map for ", key);
   const int8_t* gt = table.map(key, h);

@@ -147,6 +147,7 @@ check "features build noise out of range" one_error_line "noise" "$W" features b
 
 # Locality Knowledge from labels, the heat map and a locality map.
 check "knowledge build from labels" bash -c "'$W' knowledge build --data '$T/world' --grid 7 > '$T/kb.txt' 2>&1 && test -s '$T/world/knowledge/knowledge.json' -a -s '$T/world/knowledge/adjacency.png' -a -s '$T/world/knowledge/locality_maps.bin'"
+check "knowledge build prints the known cells" grep -q "known cells by ring from the agent (labelled graphs: nearest): 100.0 % 100.0 % 100.0 % 100.0 %" "$T/kb.txt"
 check "knowledge adjacency" bash -c "'$W' knowledge adjacency --data '$T/world' --out '$T/adj.png' > /dev/null && test -s '$T/adj.png'"
 check "knowledge map" bash -c "'$W' knowledge map --data '$T/world' --scan $SCAN --viewpoint $VP --heading 0.5 --out '$T/map.png' > /dev/null && test -s '$T/map.png'"
 check "knowledge map even grid" one_error_line "odd" "$W" knowledge map --data "$T/world" --scan "$SCAN" --viewpoint "$VP" --heading 0 --grid 4 --out "$T/x.png"
@@ -156,6 +157,8 @@ check "knowledge score without a model" one_error_line "train-cnn" "$W" knowledg
 check "locality train" bash -c "'$W' locality train --data '$T/world' --features sem --epochs 2 --max-train-paths 8 --hidden 32 --out '$T/loc' > '$T/loc.txt' 2>&1 && grep -q 'prior-only' '$T/loc.txt' && test -s '$T/loc/best.pt'"
 check "locality eval --json" bash -c "'$W' locality eval --data '$T/world' --run '$T/loc' --split val_seen --json > '$T/loc.json'"
 check "locality eval keys" json_keys "$T/loc.json" split trajectories steps predictor prior_only visible_only prior_only_true_room
+check "locality eval --labels (no effect on floor plans)" bash -c "'$W' locality eval --data '$T/world' --run '$T/loc' --split val_seen --labels extent --json | cmp -s - '$T/loc.json'"
+check "locality eval bad --labels" one_error_line "walls" "$W" locality eval --data "$T/world" --run "$T/loc" --labels walls
 check "locality show" bash -c "'$W' locality show --data '$T/world' --run '$T/loc' --scan $SCAN --viewpoint $VP --heading 1 --out '$T/loc.png' > /dev/null && test -s '$T/loc.png'"
 check "locality train resume keeps epochs" bash -c "'$W' locality train --data '$T/world' --resume --out '$T/loc' > '$T/loc2.txt' 2>&1 && grep -q '\"epoch\": *2' '$T/loc/last.json'"
 check "locality train bad grids" one_error_line "odd grid" "$W" locality train --data "$T/world" --features sem --grids 3,4 --out "$T/x"

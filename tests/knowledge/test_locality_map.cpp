@@ -1,5 +1,6 @@
 // Locality Map ground truth: cell geometry, agreement with the floor plan, rotation by 90°,
-// and the labelled-graph rule (nearest viewpoint on the same floor within a radius).
+// and the labelled-graph rules (nearest viewpoint on the same floor within a radius; room
+// extents from the hulls of a room's viewpoints and objects).
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
@@ -9,6 +10,7 @@
 #include "winnav/core/Angles.h"
 #include "winnav/core/Error.h"
 #include "winnav/knowledge/LocalityMap.h"
+#include "winnav/knowledge/RoomExtents.h"
 #include "winnav/world/HouseGenerator.h"
 #include "winnav/world/SceneGraph.h"
 
@@ -132,6 +134,84 @@ TEST(LocalityMap, LabelledGraphsUseTheNearestViewpointOnTheSameFloor) {
   EXPECT_EQ(m[2 * 3 + 0], kCellUnknown);
 }
 
+TEST(LocalityMap, HullsAndTheirDistances) {
+  // A square with an inner point and a point on an edge: four corners, counter-clockwise.
+  const auto hull = convexHull({{0, 0}, {2, 0}, {1, 1}, {2, 2}, {0, 2}, {1, 0}, {2, 2}});
+  ASSERT_EQ(hull.size(), 4u);
+  for (size_t i = 0; i < hull.size(); ++i) {
+    const auto& a = hull[i];
+    const auto& b = hull[(i + 1) % 4];
+    const auto& c = hull[(i + 2) % 4];
+    EXPECT_GT((b[0] - a[0]) * (c[1] - a[1]) - (b[1] - a[1]) * (c[0] - a[0]), 0) << i;
+  }
+  EXPECT_EQ(distanceToHull(hull, 1, 1), 0.0);
+  EXPECT_EQ(distanceToHull(hull, 2, 1), 0.0);  // on an edge
+  EXPECT_NEAR(distanceToHull(hull, 3, 1), 1.0, 1e-12);
+  EXPECT_NEAR(distanceToHull(hull, 3, 3), std::sqrt(2.0), 1e-12);
+  // Collinear points make a segment, one point stays a point, none is nowhere.
+  const auto segment = convexHull({{0, 0}, {1, 1}, {2, 2}, {3, 3}});
+  ASSERT_EQ(segment.size(), 2u);
+  EXPECT_NEAR(distanceToHull(segment, 1, 0), std::sqrt(0.5), 1e-12);
+  EXPECT_NEAR(distanceToHull(segment, 4, 3), 1.0, 1e-12);
+  EXPECT_NEAR(distanceToHull(convexHull({{1, 1}}), 1, 3), 2.0, 1e-12);
+  EXPECT_TRUE(std::isinf(distanceToHull({}, 0, 0)));
+}
+
+// A kitchen whose viewpoints stand at the corners of x, y in 0..2, with a cupboard at (-0.4, 1);
+// a hallway with one viewpoint at (2.9, 1); a bedroom upstairs over the kitchen.
+std::vector<RoomExtent> kitchenAndHall(std::vector<LabelledPoint>& viewpoints) {
+  viewpoints = {{0, 0, 1.5, cellOfRoomCode("k")}, {2, 0, 1.5, cellOfRoomCode("k")}, {0, 2, 1.5, cellOfRoomCode("k")},
+                {2, 2, 1.5, cellOfRoomCode("k")}, {2.9, 1, 1.5, cellOfRoomCode("h")}, {1, 1, 4.5, cellOfRoomCode("b")}};
+  std::vector<RoomExtent> rooms(3);
+  rooms[0].type = cellOfRoomCode("k");
+  rooms[0].zMin = rooms[0].zMax = 1.5;
+  rooms[0].points = {{0, 0}, {2, 0}, {0, 2}, {2, 2}, {-0.4, 1}};
+  rooms[1].type = cellOfRoomCode("h");
+  rooms[1].zMin = rooms[1].zMax = 1.5;
+  rooms[1].points = {{2.9, 1}};
+  rooms[2].type = cellOfRoomCode("b");
+  rooms[2].zMin = rooms[2].zMax = 4.5;
+  rooms[2].points = {{1, 1}};
+  for (RoomExtent& r : rooms) r.hull = convexHull(r.points);
+  return rooms;
+}
+
+TEST(LocalityMap, ExtentsLabelACellByTheRoomThatHoldsIt) {
+  std::vector<LabelledPoint> viewpoints;
+  const std::vector<RoomExtent> rooms = kitchenAndHall(viewpoints);
+  LocalityMapConfig cfg;
+  cfg.grid = 5;
+  cfg.cellM = 1.0;
+  cfg.labelRadiusM = 1.2;
+  cfg.labels = LabelRule::kExtent;
+  // Facing +y from the kitchen's middle: column c is at x = c - 1, row r at y = 3 - r.
+  const auto m = localityMapFromExtents(rooms, viewpoints, 1, 1, 1.5, 0.0, cfg);
+  const auto near = localityMapFromLabels(viewpoints, 1, 1, 1.5, 0.0, cfg);
+  auto at = [&](const std::vector<int8_t>& cells, double x, double y) {
+    return cells[static_cast<size_t>(3 - y) * 5 + static_cast<size_t>(x + 1)];
+  };
+  const int8_t k = cellOfRoomCode("k"), h = cellOfRoomCode("h");
+  // The middle of the kitchen is 1.41 m from every viewpoint: unknown to the nearest rule.
+  EXPECT_EQ(at(near, 1, 1), kCellUnknown);
+  EXPECT_EQ(at(m, 1, 1), k);
+  // (2, 1) is on the kitchen's edge, nearer the hallway's viewpoint (0.9 m) than any kitchen one.
+  EXPECT_EQ(at(near, 2, 1), h);
+  EXPECT_EQ(at(m, 2, 1), k);
+  // (3, 1) is 0.1 m from the hallway's one point and 1 m outside the kitchen.
+  EXPECT_EQ(at(m, 3, 1), h);
+  // (-1, 1) is 0.6 m beyond the cupboard: outside every extent, and no viewpoint within 1.2 m.
+  EXPECT_EQ(at(m, -1, 1), kCellUnknown);
+  // (-1, 0) is 1 m from the kitchen's corner viewpoint: no extent, so the nearest rule.
+  EXPECT_EQ(at(m, -1, 0), k);
+  EXPECT_EQ(at(m, 3, 3), kCellUnknown);  // 1.4 m beyond the corner and 2 m from the hallway
+  // The bedroom upstairs never counts, though its point is the kitchen's middle.
+  for (const int8_t c : m) EXPECT_NE(c, cellOfRoomCode("b"));
+  const auto upstairs = localityMapFromExtents(rooms, viewpoints, 1, 1, 4.4, 0.0, cfg);
+  EXPECT_EQ(at(upstairs, 1, 1), cellOfRoomCode("b"));
+  EXPECT_EQ(at(upstairs, 0, 1), cellOfRoomCode("b"));  // 1 m away, within the radius
+  EXPECT_EQ(at(upstairs, 3, 1), kCellUnknown);
+}
+
 TEST(LocalityMap, BadConfigAndCodes) {
   LocalityMapConfig cfg;
   cfg.grid = 4;
@@ -149,6 +229,7 @@ TEST(LocalityMap, BadConfigAndCodes) {
 }  // namespace winnav::knowledge
 
 #include <fstream>
+#include <sstream>
 
 #include "TestUtil.h"
 #include "winnav/io/Connectivity.h"
@@ -193,6 +274,66 @@ TEST(LocalityMapTableFiles, BuildSaveLoadAndLookups) {
   std::ofstream(dir.path() / "junk.bin") << "junk";
   EXPECT_THAT(test::errorMessage([&] { LocalityMapTable::load(dir.path() / "junk.bin"); }),
               ::testing::HasSubstr("not a winnav locality map file"));
+}
+
+TEST(LocalityMapTableFiles, VersionOneFilesReadAsTheNearestRule) {
+  test::TempDir dir;
+  std::ostringstream v1;
+  v1.write("WNLM", 4);
+  const uint32_t version = 1, keys = 0;
+  const int32_t grid = 3;
+  const double cell = 0.5, radius = 1.5;
+  v1.write(reinterpret_cast<const char*>(&version), 4);
+  v1.write(reinterpret_cast<const char*>(&grid), 4);
+  v1.write(reinterpret_cast<const char*>(&cell), 8);
+  v1.write(reinterpret_cast<const char*>(&radius), 8);
+  v1.write(reinterpret_cast<const char*>(&keys), 4);
+  std::ofstream(dir.path() / "v1.bin", std::ios::binary) << v1.str();
+  const LocalityMapTable t = LocalityMapTable::load(dir.path() / "v1.bin");
+  EXPECT_EQ(t.config().grid, 3);
+  EXPECT_EQ(t.config().labels, LabelRule::kNearest);
+  // A version 2 file keeps its rule; a rule byte out of range is named.
+  std::string v2 = v1.str();
+  v2[4] = 2;
+  v2.insert(4 + 4 + 4 + 8 + 8, 1, '\1');
+  std::ofstream(dir.path() / "v2.bin", std::ios::binary) << v2;
+  EXPECT_EQ(LocalityMapTable::load(dir.path() / "v2.bin").config().labels, LabelRule::kExtent);
+  v2[28] = 7;
+  std::ofstream(dir.path() / "bad.bin", std::ios::binary) << v2;
+  EXPECT_THAT(test::errorMessage([&] { LocalityMapTable::load(dir.path() / "bad.bin"); }),
+              ::testing::AllOf(::testing::HasSubstr("bad.bin"), ::testing::HasSubstr("label rule 7")));
+  std::ofstream(dir.path() / "v9.bin", std::ios::binary) << std::string("WNLM\x09\0\0\0", 8);
+  EXPECT_THAT(test::errorMessage([&] { LocalityMapTable::load(dir.path() / "v9.bin"); }),
+              ::testing::HasSubstr("version 9"));
+}
+
+TEST(LocalityMapTableRealData, ExtentsKnowMoreCellsAndKeepEachViewpointsOwnRoom) {
+  WINNAV_REQUIRE_REAL_DATA(root);
+  LocalityMapConfig cfg;
+  cfg.grid = 9;
+  const std::vector<std::string> scans = {"8194nk5LbLH", "GdvgFV5R1Z5", "gZ6f7yhEvPG"};
+  const LocalityMapTable nearest = LocalityMapTable::build(root, cfg, {}, scans);
+  cfg.labels = LabelRule::kExtent;
+  const LocalityMapTable extent = LocalityMapTable::build(root, cfg, {}, scans);
+  ASSERT_EQ(extent.keys(), nearest.keys());
+  const auto a = nearest.knownByRing(), b = extent.knownByRing();
+  ASSERT_EQ(b.size(), 5u);
+  EXPECT_GT(b[0], 0.99);
+  for (size_t k = 1; k < b.size(); ++k) EXPECT_GE(b[k], a[k]) << "ring " << k;
+  EXPECT_GT(b[3], a[3] + 0.05);  // the extents reach where no viewpoint is within 1.5 m
+  // The centre cell of a labelled viewpoint is its own room under both rules.
+  size_t labelled = 0, same = 0;
+  for (const auto& key : extent.keys()) {
+    if (nearest.map(key, 0)[40] < 0) continue;
+    ++labelled;
+    same += extent.map(key, 0)[40] == nearest.map(key, 0)[40];
+  }
+  EXPECT_GT(labelled, 30u);
+  EXPECT_EQ(same, labelled);
+  // The rule survives the file.
+  test::TempDir dir;
+  extent.save(dir.path() / "maps.bin");
+  EXPECT_EQ(LocalityMapTable::load(dir.path() / "maps.bin").config().labels, LabelRule::kExtent);
 }
 
 TEST(LocalityMapTableRealData, LabelledMapsOfASmallScan) {

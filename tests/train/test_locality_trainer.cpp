@@ -123,6 +123,17 @@ TEST_F(LocalityTrainerFiles, BadInputIsRefusedNamingTheFile) {
   odd.grid = 4;
   EXPECT_THROW(odd.validate(), Error);
   EXPECT_THROW(LocalityTrainConfig::fromJson(io::Json::parse(R"({"grid": 5})"), "x.json"), Error);
+  // The label rule came after the first runs: a config.json without it reads as "nearest", and
+  // an unknown rule is named.
+  LocalityTrainConfig extent = tiny();
+  extent.labels = knowledge::LabelRule::kExtent;
+  io::Json j = extent.toJson();
+  EXPECT_EQ(j["labels"], "extent");
+  EXPECT_EQ(LocalityTrainConfig::fromJson(j, "x.json").labels, knowledge::LabelRule::kExtent);
+  j.erase("labels");
+  EXPECT_EQ(LocalityTrainConfig::fromJson(j, "x.json").labels, knowledge::LabelRule::kNearest);
+  j["labels"] = "walls";
+  EXPECT_NE(test::errorMessage([&] { LocalityTrainConfig::fromJson(j, "x.json"); }).find("walls"), std::string::npos);
 }
 
 }  // namespace

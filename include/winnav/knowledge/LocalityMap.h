@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "winnav/core/EgoGrid.h"
+#include "winnav/core/EnumNames.h"
 #include "winnav/core/Fields.h"
 #include "winnav/core/RoomTypes.h"
 #include "winnav/world/House.h"
@@ -17,18 +18,34 @@ namespace winnav::knowledge {
 constexpr int8_t kCellNone = -1;
 constexpr int8_t kCellUnknown = -2;
 
+/// How a labelled graph (Matterport3D, no floor plan) fills a cell:
+///  - nearest: the type of the nearest labelled viewpoint on the same floor within labelRadiusM;
+///  - extent: the room whose extent holds the cell (knowledge/RoomExtents.h), where no extent
+///    does the nearest rule.
+enum class LabelRule { kNearest, kExtent };
+inline const NameTable<LabelRule, 2>& names(LabelRule) {
+  static constexpr NameTable<LabelRule, 2> kNames{{{LabelRule::kNearest, "nearest"}, {LabelRule::kExtent, "extent"}}};
+  return kNames;
+}
+
 struct LocalityMapConfig {
   int32_t grid = 5;       ///< cells per side, odd (the agent needs a centre cell)
   double cellM = 0.5;     ///< cell side, metres
   /// Labelled graphs (Matterport3D): a cell takes the label of the nearest viewpoint on the
   /// same floor (|dz| < 1.5 m) within this horizontal radius, else kCellUnknown.
   double labelRadiusM = 1.5;
+  LabelRule labels = LabelRule::kNearest;  ///< labelled graphs only
   template <typename Self, typename Visit>
   static void fields(Self& c, Visit&& visit) {
     visit(Field("grid", "locality map cells per side (odd)").flag("--grid").in(1, 63), c.grid);
     visit(Field("cellM", "locality map cell side, metres").flag("--cell").above(0).atMost(10), c.cellM);
     visit(Field("labelRadiusM", "labelled graphs: radius of a cell's nearest viewpoint, metres").above(0),
           c.labelRadiusM);
+    visit(Field("labels", "labelled graphs (Matterport3D): nearest (the nearest labelled viewpoint) or extent (room "
+                          "extents from viewpoints and REVERIE objects, then nearest)")
+              .flag("--labels")
+              .addedLater(),
+          c.labels);
   }
   /// Throws Error naming the field for a value out of range or an even grid.
   void validate() const;

@@ -6,12 +6,14 @@
 
 #include "winnav/core/Fields.h"
 #include "winnav/io/JsonReader.h"
+#include "winnav/knowledge/LocalityMap.h"
 
 namespace winnav::train {
 
 struct LocalityTrainConfig {
   int32_t grid = 5;
   double cellM = 0.5;
+  knowledge::LabelRule labels = knowledge::LabelRule::kNearest;  ///< Matterport3D ground truth
   int32_t epochs = 10;
   int32_t batchSize = 32;       ///< trajectories per batch
   double lr = 1e-3;             ///< AdamW
@@ -32,6 +34,11 @@ struct LocalityTrainConfig {
   static void fields(Self& c, Visit&& visit) {
     visit(Field("grid", "locality map cells per side (odd)").flag("--grid").in(1, 63), c.grid);
     visit(Field("cellM", "cell side, metres").flag("--cell").above(0).atMost(10), c.cellM);
+    visit(Field("labels", "Matterport3D ground truth: nearest (the nearest labelled viewpoint) or extent (room "
+                          "extents from viewpoints and REVERIE objects, then nearest)")
+              .flag("--labels")
+              .addedLater(),
+          c.labels);
     visit(Field("epochs", "epochs").flag("--epochs").atLeast(1), c.epochs);
     visit(Field("batchSize", "trajectories per batch").flag("--batch").atLeast(1), c.batchSize);
     visit(Field("lr", "AdamW learning rate").flag("--lr").above(0), c.lr);

@@ -26,6 +26,7 @@
 #include <cstdint>
 #include <filesystem>
 #include <functional>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -66,11 +67,13 @@ LocalityEvalReport trainLocalityPredictor(const std::filesystem::path& root,
                                           const LocalityProgressFn& progress = {});
 
 /// Scores best.pt of `runDir` on `split` of `root` (the features file recorded in the run
-/// unless `features` is given).
+/// unless `features` is given), against ground truth by the run's label rule unless `labels`
+/// names another.
 LocalityEvalReport evaluateLocalityPredictor(const std::filesystem::path& root,
                                              const std::filesystem::path& runDir,
                                              const std::string& split,
-                                             const std::filesystem::path& features = {});
+                                             const std::filesystem::path& features = {},
+                                             std::optional<knowledge::LabelRule> labels = std::nullopt);
 
 /// Draws the prediction of best.pt at one viewpoint and heading (a first step: no history)
 /// next to its ground truth into `png`.
