@@ -5,9 +5,9 @@
 #  1. TD-STP and WIN + STP (the procedural world's 5x5 predictor) on the default procedural
 #     world, PROC_ITERATIONS (default 6000) iterations, half of every batch from its augmented
 #     paths (about 45 min here);
-#  2. each on Matterport3D R2R from its procedural best.pt (--init), ITERATIONS (default 6000)
+#  2. each on Matterport3D R2R from its procedural best.pt (--init), ITERATIONS (default 7500)
 #     iterations, WIN + STP on the 5x5 Matterport3D predictor (2 epochs) of
-#     scripts/mp3d_runs_lib.sh (about 50 min here).
+#     scripts/mp3d_runs_lib.sh (about 50 min here with the cores to itself).
 # Every run resumes: rerunning the script continues one that MAX_MINUTES (minutes per call)
 # or a kill stopped. Then writes docs/results/r2r_mp3d_procedural_init_stp.json (the
 # Matterport3D runs and their procedural starts), the curves and the README table.
@@ -27,7 +27,7 @@ if [ -n "${MAX_MINUTES:-}" ]; then limit=(--max-minutes "$MAX_MINUTES"); fi
 recipe=(--validate-every 1500 --lr-schedule cosine --threads 1 --seed 0)
 pd=(--data "$proc/world" --features sem --locality "$proc/loc5" --iterations "${PROC_ITERATIONS:-6000}"
   --aug "$proc/aug.json" --aug-ratio 0.5)
-md=(--data "$D" --features "$F" --iterations "${ITERATIONS:-6000}")
+md=(--data "$D" --features "$F" --iterations "${ITERATIONS:-7500}")
 stage() {  # stage AGENT: the procedural run, then the Matterport3D one from its best.pt
   local a="$1" loc=()
   [ "$a" = win-stp ] && loc=(--locality "$mp3d/loc5")
