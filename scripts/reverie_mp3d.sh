@@ -7,7 +7,9 @@
 # scratch, runs in RUNS/<iterations>/<agent>/seed<s>; "r2r" the same from an R2R model of the
 # same agent (teacher forcing on R2R train, R2R_ITERATIONS, default 2000, seed 0, one
 # validation at its end; its last.pt, not a val-selected one, starts every seed), runs in
-# RUNS/r2r/<agent> and RUNS/<iterations>-r2r/<agent>/seed<s>. RL_ITERATIONS=N (default 0:
+# RUNS/r2r/<agent> and RUNS/<iterations>-r2r/<agent>/seed<s>; "r2rproc" the same from the
+# best.pt of the R2R runs of scripts/mp3d_procedural_init_stp.sh (R2R_RUNS, default
+# ../runs/mp3d_stp), runs in RUNS/<iterations>-r2rproc. RL_ITERATIONS=N (default 0:
 # none) then continues each seed's best.pt for N iterations at lr 1e-4 (cosine) twice: with
 # TD-STP's sampled A2C pass and history teacher (--rl-weight 1), in RUNS/<folder>+rl<N>, and
 # without it, the control, in RUNS/<folder>+tf<N> (not with RL_CONTROL=0). IL_RL=1 trains the
@@ -30,7 +32,8 @@ recipe="--data $D --features $F --task reverie --validate-every 500 --lr-schedul
 case "$variant" in
   tf) folder="$iterations" ;;
   r2r) folder="$iterations-r2r" ;;
-  *) echo "reverie_mp3d.sh: VARIANT '$variant' is neither tf nor r2r" >&2; exit 2 ;;
+  r2rproc) folder="$iterations-r2rproc" ;;
+  *) echo "reverie_mp3d.sh: VARIANT '$variant' is not tf, r2r or r2rproc" >&2; exit 2 ;;
 esac
 main=(--iterations "$iterations")
 if [ "${IL_RL:-0}" = 1 ]; then folder="$folder-rl"; main+=(--rl-weight 1); fi
@@ -66,6 +69,12 @@ if [ "$variant" = r2r ]; then
   train "$pre/win-stp" "${r2r[@]}" --agent win-stp --locality "$mp3d/loc5" > "$pre/win-stp.log" 2>&1 &
   wait
   init="$pre/{agent}/last.pt"
+elif [ "$variant" = r2rproc ]; then
+  start="${R2R_RUNS:-../runs/mp3d_stp}"
+  for a in tdstp win-stp; do
+    [ -f "$start/$a/best.pt" ] || { echo "reverie_mp3d.sh: no $start/$a/best.pt (run scripts/mp3d_procedural_init_stp.sh first)" >&2; exit 1; }
+  done
+  init="$start/{agent}/best.pt"
 fi
 for s in $seeds; do pair "$runs/$folder" "$s" "$init" "${main[@]}"; done
 more="${RL_ITERATIONS:-0}"
@@ -84,7 +93,8 @@ for n in $(cd "$runs" && for d in */; do echo "${d%/}"; done | LC_ALL=C sort); d
   base="${n%%+*}"
   [ "$base" = r2r ] && continue
   how="${base%%-*} iterations"  # then the folder's -r2r, -rl and -fd<P> suffixes
-  if [[ "$base" == *-r2r* ]]; then how="from R2R, $how"; fi
+  if [[ "$base" == *-r2rproc* ]]; then how="from R2R after a procedural start, $how"
+  elif [[ "$base" == *-r2r* ]]; then how="from R2R, $how"; fi
   if [[ "$base" == *-rl* ]]; then how="$how of IL + RL"; fi
   if [[ "$base" == *-fd* ]]; then how="$how, feature dropout ${base##*-fd}"; fi
   case "$n" in
@@ -97,7 +107,7 @@ for n in $(cd "$runs" && for d in */; do echo "${d%/}"; done | LC_ALL=C sort); d
   done
 done
 $W results collect --keep --out docs/results/reverie_mp3d.json \
-  --caption "REVERIE on Matterport3D: small profile, semantic features at noise 0, teacher forcing (IL + RL where the label says so) with a cosine lr, feature dropout 0.3 unless the label says otherwise, 8 instructions per iteration, from scratch or (from R2R) from 2000 R2R iterations of the same agent, best.pt by val_unseen SPL, one core per run (scripts/reverie_mp3d.sh); RGS and RGSPL from the grounding head; RGS, biggest box: the same trajectories with the stop viewpoint's largest box" \
+  --caption "REVERIE on Matterport3D: small profile, semantic features at noise 0, teacher forcing (IL + RL where the label says so) with a cosine lr, feature dropout 0.3 unless the label says otherwise, 8 instructions per iteration, from scratch or (from R2R) from 2000 R2R iterations of the same agent or (after a procedural start) from the best.pt of scripts/mp3d_procedural_init_stp.sh, best.pt by val_unseen SPL, one core per run (scripts/reverie_mp3d.sh); RGS and RGSPL from the grounding head; RGS, biggest box: the same trajectories with the stop viewpoint's largest box" \
   "${args[@]}"
 $W results curves --run "$runs/$folder/tdstp/seed0" --out "docs/results/reverie_mp3d_tdstp_$folder.png"
 $W results curves --run "$runs/$folder/win-stp/seed0" --out "docs/results/reverie_mp3d_winstp_$folder.png"
