@@ -218,9 +218,7 @@ AgentContext loadAgentContext(const fs::path& root, const AgentTrainConfig& conf
                  config.features.string(), " has D=", c.store->dim());
     if (config.map == MapSource::kPredicted) features::requireDepth(features::keysWithDepth(*c.store), config.features.string());
     c.predictor->net->to(c.device);
-    c.mapConfig.grid = c.predictor->grid;
-    c.mapConfig.cellM = c.predictor->cellM;
-    c.mapConfig.labels = c.predictor->labels;  // GT maps by the rule the predictor learnt
+    c.mapConfig = c.predictor->maps;  // GT maps by the predictor's grid and rule
     if (config.map == MapSource::kGroundTruth || config.map == MapSource::kRandomDirection) {
       if (progress) progress(std::string("locality map ground truth for the map source '") + enumName(config.map) + "'...");
       c.table = knowledge::LocalityMapTable::build(root, c.mapConfig);

@@ -2,6 +2,7 @@
 
 #include <tuple>
 
+#include "LocalityData.h"
 #include "MapClasses.h"
 #include "RunFolder.h"
 #include "winnav/train/LocalityTrainer.h"
@@ -48,9 +49,7 @@ FrozenPredictor loadFrozenPredictor(const fs::path& runDir) {
   FrozenPredictor p;
   p.net = loadBestPredictor(runDir, run);
   for (auto& param : p.net->parameters()) param.set_requires_grad(false);
-  p.grid = run.config.grid;
-  p.cellM = run.config.cellM;
-  p.labels = run.config.labels;
+  p.maps = mapConfigOf(run.config);
   p.featureDim = run.dim;
   p.features = run.features;
   return p;

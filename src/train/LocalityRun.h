@@ -23,9 +23,7 @@ models::LocalityPredictor loadBestPredictor(const std::filesystem::path& runDir,
 
 struct FrozenPredictor {
   models::LocalityPredictor net{nullptr};  ///< best.pt, in eval mode, no gradients
-  int32_t grid = 5;
-  double cellM = 0.5;
-  knowledge::LabelRule labels = knowledge::LabelRule::kNearest;  ///< of its ground truth
+  knowledge::LocalityMapConfig maps;  ///< its grid, cell size and ground-truth rule (mapConfigOf)
   int64_t featureDim = 0;
   std::filesystem::path features;  ///< the feature file it was trained on
 };
