@@ -72,3 +72,8 @@ set_tests_properties(Cli.HostileInputs PROPERTIES LABELS "integration" TIMEOUT 6
 add_test(NAME Report.OpensInABrowser COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/report/test_report.sh
                                       $<TARGET_FILE:winnav> ${CMAKE_SOURCE_DIR} ${CMAKE_BINARY_DIR})
 set_tests_properties(Report.OpensInABrowser PROPERTIES LABELS "integration" TIMEOUT 600)
+# scripts/lsan_tracer_only.sh, which lets scripts/test.sh rerun a sanitizer test only when its one
+# fault was LeakSanitizer's tracer crash, on the logs of a real ctest run of a tiny project.
+add_test(NAME Scripts.LsanTracerOnlyRerunsNothingElse
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/scripts/test_lsan_tracer_only.sh ${CMAKE_SOURCE_DIR})
+set_tests_properties(Scripts.LsanTracerOnlyRerunsNothingElse PROPERTIES LABELS "unit" TIMEOUT 120)
