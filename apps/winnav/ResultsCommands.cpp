@@ -3,6 +3,7 @@
 #include <CLI/CLI.hpp>
 #include <cstdio>
 #include <iostream>
+#include <utility>
 
 #include "Commands.h"
 #include "winnav/core/AtomicFile.h"
@@ -16,20 +17,40 @@ namespace {
 struct CollectOptions {
   std::filesystem::path out;
   std::string experiment, caption;
-  std::vector<std::string> runs;  ///< LABEL=RUN_DIR
+  std::vector<std::string> runs;      ///< LABEL=RUN_DIR
+  std::vector<std::string> locality;  ///< LABEL=EVAL_JSON
   bool keep = false;
 };
 
+// LABEL=VALUE of --flag; throws naming the flag and the text.
+std::pair<std::string, std::string> labelled(const std::string& spec, const std::string& flag,
+                                             const std::string& value) {
+  const size_t eq = spec.find('=');
+  WINNAV_CHECK(eq != std::string::npos && eq > 0 && eq + 1 < spec.size(), "results collect: ", flag, " '", spec,
+               "' is not LABEL=", value);
+  return {spec.substr(0, eq), spec.substr(eq + 1)};
+}
+
 void collect(const CollectOptions& o) {
-  std::vector<experiments::RunRecord> records;
-  for (const std::string& spec : o.runs) {
-    const size_t eq = spec.find('=');
-    WINNAV_CHECK(eq != std::string::npos && eq > 0 && eq + 1 < spec.size(), "results collect: --run '", spec,
-                 "' is not LABEL=RUN_DIR");
-    records.push_back(experiments::readRunRecord(spec.substr(eq + 1), spec.substr(0, eq)));
-  }
+  WINNAV_CHECK(o.runs.empty() != o.locality.empty(),
+               "results collect: give --run (agent runs) or --locality (scored predictors), not both");
   const std::string experiment = o.experiment.empty() ? o.out.stem().string() : o.experiment;
-  io::Json results = experiments::resultsJson(experiment, o.caption, records);
+  io::Json results;
+  if (!o.runs.empty()) {
+    std::vector<experiments::RunRecord> records;
+    for (const std::string& spec : o.runs) {
+      const auto [label, dir] = labelled(spec, "--run", "RUN_DIR");
+      records.push_back(experiments::readRunRecord(dir, label));
+    }
+    results = experiments::resultsJson(experiment, o.caption, records);
+  } else {
+    std::vector<experiments::LocalityRecord> records;
+    for (const std::string& spec : o.locality) {
+      const auto [label, file] = labelled(spec, "--locality", "EVAL_JSON");
+      records.push_back(experiments::readLocalityRecord(file, label));
+    }
+    results = experiments::localityResultsJson(experiment, o.caption, records);
+  }
   if (o.keep && std::filesystem::exists(o.out)) {
     results = experiments::keepPreviousRows(io::readJsonFile(o.out), o.out.string(), std::move(results));
   }
@@ -62,10 +83,12 @@ void registerResultsCommands(CLI::App& app) {
   group->require_subcommand(1);
 
   auto c = std::make_shared<CollectOptions>();
-  auto* collectCmd = group->add_subcommand("collect", "Write a results file from agent run folders");
+  auto* collectCmd = group->add_subcommand("collect", "Write a results file from agent run folders or scored predictors");
   collectCmd->add_option("--out", c->out, "results JSON to write (e.g. docs/results/r2r_main.json)")->required();
-  collectCmd->add_option("--run", c->runs, "LABEL=RUN_DIR, once per run (runs sharing a label are seeds)")
-      ->required();
+  collectCmd->add_option("--run", c->runs, "LABEL=RUN_DIR, once per agent run (runs sharing a label are seeds)");
+  collectCmd->add_option("--locality", c->locality,
+                         "LABEL=EVAL_JSON, once per scored predictor (the output of winnav locality eval --json; "
+                         "predictors sharing a label are seeds)");
   collectCmd->add_option("--experiment", c->experiment, "experiment name (default: the file's stem)");
   collectCmd->add_option("--caption", c->caption, "one line above the table");
   collectCmd->add_flag("--keep", c->keep,

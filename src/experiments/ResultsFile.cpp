@@ -12,6 +12,7 @@
 #include "winnav/core/Error.h"
 #include "winnav/experiments/ResultsTable.h"
 #include "winnav/experiments/Scores.h"
+#include "winnav/train/LocalityTrainConfig.h"
 #include "winnav/experiments/Table.h"
 #include "winnav/viz/Curves.h"
 
@@ -137,6 +138,98 @@ RunRecord readRunRecord(const fs::path& run, const std::string& label) {
   return r;
 }
 
+LocalityRecord readLocalityRecord(const fs::path& evalFile, const std::string& label) {
+  LocalityRecord r;
+  r.evalFile = evalFile;
+  r.label = label;
+  WINNAV_CHECK(fs::exists(evalFile), evalFile.string(), ": missing (write it with winnav locality eval --json)");
+  const Json e = io::readJsonFile(evalFile);
+  const io::JsonWhere where(evalFile.string());
+  auto text = [&](const Json& j, const io::JsonWhere& at, const char* key) {
+    return io::asString(io::requireField(j, key, at), at.field(key));
+  };
+  r.run = text(e, where, "run");
+  const fs::path data = text(e, where, "data");
+  r.world = fs::exists(data / "world.json") ? "procedural" : "mp3d";
+  r.split = text(e, where, "split");
+  r.labels = text(e, where, "labels");
+  auto percent = [&](const char* method, const char* metric) {
+    const io::JsonWhere at = where.field(method);
+    const Json& m = io::requireField(e, method, where);
+    return 100.0 * io::asFiniteNumber(io::requireField(m, metric, at), at.field(metric));
+  };
+  r.accuracy = percent("predictor", "accuracy");
+  r.hiddenAccuracy = percent("predictor", "hidden_accuracy");
+  r.miou = percent("predictor", "miou");
+  r.priorMiou = percent("prior_only", "miou");
+  r.visibleMiou = percent("visible_only", "miou");
+
+  const fs::path configFile = r.run / "config.json";
+  WINNAV_CHECK(fs::exists(configFile), configFile.string(), ": missing (", evalFile.string(),
+               " names a run that is not a locality train folder)");
+  const Json config = io::readJsonFile(configFile);
+  const io::JsonWhere at(configFile.string());
+  const train::LocalityTrainConfig c =
+      train::LocalityTrainConfig::fromJson(io::requireField(config, "train", at), configFile.string());
+  r.grid = c.grid;
+  r.seed = c.seed;
+  r.cores = c.threads;
+  r.init = c.init;
+  r.trainWorld = fs::exists(fs::path(text(config, at, "data")) / "world.json") ? "procedural" : "mp3d";
+  for (const Json& line : jsonLines(r.run / "log.jsonl")) {
+    if (!line.contains("epoch")) continue;
+    ++r.epochs;
+    r.minutes += line.value("seconds", 0.0) / 60;
+  }
+  WINNAV_CHECK(r.epochs > 0, (r.run / "log.jsonl").string(), ": no epoch yet (nothing to report)");
+  return r;
+}
+
+Json localityResultsJson(const std::string& experiment, const std::string& caption,
+                         const std::vector<LocalityRecord>& records) {
+  using Key = std::tuple<std::string, std::string, int32_t, std::string, std::string>;
+  std::vector<Key> order;
+  std::map<Key, std::vector<const LocalityRecord*>> groups;
+  for (const LocalityRecord& r : records) {
+    const Key key{r.label, r.split, r.grid, r.world, r.labels};
+    if (!groups.count(key)) order.push_back(key);
+    groups[key].push_back(&r);
+  }
+  Json rows = Json::array();
+  for (const Key& key : order) {
+    const auto& group = groups[key];
+    const LocalityRecord& first = *group.front();
+    Json row{{"label", first.label}, {"world", first.world},   {"task", "locality"},
+             {"split", first.split}, {"grid", first.grid},     {"labels", first.labels},
+             {"train_world", first.trainWorld}, {"epochs", first.epochs},
+             {"init", first.init.empty() ? "" : first.init.string()}};
+    Json seeds = Json::array(), dirs = Json::array(), from = Json::array();
+    std::map<std::string, std::vector<double>> values;
+    double minutes = 0;
+    int32_t cores = 0;
+    for (const LocalityRecord* r : group) {
+      seeds.push_back(r->seed);
+      dirs.push_back(fs::absolute(r->run).lexically_normal().string());
+      from.push_back(fs::absolute(r->evalFile).lexically_normal().string());
+      values["accuracy"].push_back(r->accuracy);
+      values["hidden_accuracy"].push_back(r->hiddenAccuracy);
+      values["miou"].push_back(r->miou);
+      values["prior_miou"].push_back(r->priorMiou);
+      values["visible_miou"].push_back(r->visibleMiou);
+      minutes += r->minutes;
+      cores = std::max(cores, r->cores);
+    }
+    row["seeds"] = seeds;
+    for (const auto& [metric, v] : values) row[metric] = statistics(v);
+    row["minutes"] = minutes / static_cast<double>(group.size());
+    row["cores"] = cores;
+    row["runs"] = dirs;
+    row["scores_from"] = from;
+    rows.push_back(std::move(row));
+  }
+  return Json{{"experiment", experiment}, {"caption", caption}, {"rows", rows}};
+}
+
 Json keepPreviousRows(const Json& previous, const std::string& previousFile, Json fresh) {
   const Json* rows = previous.is_object() && previous.contains("rows") ? &previous.at("rows") : nullptr;
   WINNAV_CHECK(rows && rows->is_array(), previousFile, ": field 'rows' is missing or not an array");
@@ -217,9 +310,55 @@ Json resultsJson(const std::string& experiment, const std::string& caption, cons
   return Json{{"experiment", experiment}, {"caption", caption}, {"rows", rows}};
 }
 
+namespace {
+
+// The mean ± std of a row's metric {"mean", "std", "values"}.
+std::string metricCell(const Json& row, const io::JsonWhere& at, const std::string& metric, int digits) {
+  const Json& m = io::requireField(row, metric, at);
+  const Json& values = io::asArray(io::requireField(m, "values", at.field(metric)), at.field(metric).field("values"));
+  std::vector<double> v;
+  for (size_t k = 0; k < values.size(); ++k) v.push_back(io::asFiniteNumber(values[k], at.field(metric).element(k)));
+  WINNAV_CHECK(!v.empty(), at.field(metric).str(), ": no values");
+  return meanStd(v, digits);
+}
+
+std::string captionOf(const Json& results) {
+  return results.contains("caption") && results["caption"].is_string() ? results["caption"].get<std::string>() : "";
+}
+
+std::string localityMarkdown(const Json& results, const Json& rows, const io::JsonWhere& where) {
+  Table table{{"predictor", "scored on", "split", "grid", "epochs", "seeds", "accuracy", "hidden acc", "mIoU",
+               "prior-only mIoU", "visible-only mIoU", "minutes", "cores"},
+              {}};
+  for (size_t i = 0; i < rows.size(); ++i) {
+    const Json& row = rows[i];
+    const io::JsonWhere at = where.field("rows").element(i);
+    auto text = [&](const char* key) { return io::asString(io::requireField(row, key, at), at.field(key)); };
+    auto integer = [&](const char* key) { return io::asInt(io::requireField(row, key, at), at.field(key)); };
+    WINNAV_CHECK(text("task") == "locality", at.field("task").str(), ": '", text("task"),
+                 "', but the file's first row is locality (one task per results file)");
+    const int64_t grid = integer("grid");
+    table.rows.push_back({text("label"), text("world") + ", " + text("labels"), text("split"),
+                          std::to_string(grid) + "×" + std::to_string(grid), std::to_string(integer("epochs")),
+                          std::to_string(io::asArray(io::requireField(row, "seeds", at), at.field("seeds")).size()),
+                          metricCell(row, at, "accuracy", 1), metricCell(row, at, "hidden_accuracy", 1),
+                          metricCell(row, at, "miou", 1), metricCell(row, at, "prior_miou", 1),
+                          metricCell(row, at, "visible_miou", 1),
+                          fixed(io::asFiniteNumber(io::requireField(row, "minutes", at), at.field("minutes")), 0),
+                          std::to_string(integer("cores"))});
+  }
+  const std::string caption = captionOf(results);
+  return (caption.empty() ? "" : caption + "\n\n") + table.markdown();
+}
+
+}  // namespace
+
 std::string resultsMarkdown(const Json& results, const std::string& file) {
   const io::JsonWhere where(file);
   const Json& rows = io::asArray(io::requireField(results, "rows", where), where.field("rows"));
+  if (!rows.empty() && rows[0].is_object() && rows[0].value("task", std::string()) == "locality") {
+    return localityMarkdown(results, rows, where);
+  }
   // One task per file: its metrics are the columns.
   io::Task task = io::Task::kR2R;
   if (!rows.empty() && rows[0].contains("task") && rows[0]["task"].is_string()) {
@@ -236,14 +375,7 @@ std::string resultsMarkdown(const Json& results, const std::string& file) {
     const Json& row = rows[i];
     const io::JsonWhere at = where.field("rows").element(i);
     const int64_t cores = io::asInt(io::requireField(row, "cores", at), at.field("cores"));  // 0: not recorded
-    auto cell = [&](const std::string& metric, int digits) {
-      const Json& m = io::requireField(row, metric, at);
-      const Json& values = io::asArray(io::requireField(m, "values", at.field(metric)), at.field(metric).field("values"));
-      std::vector<double> v;
-      for (size_t k = 0; k < values.size(); ++k) v.push_back(io::asFiniteNumber(values[k], at.field(metric).element(k)));
-      WINNAV_CHECK(!v.empty(), at.field(metric).str(), ": no values");
-      return meanStd(v, digits);
-    };
+    auto cell = [&](const std::string& metric, int digits) { return metricCell(row, at, metric, digits); };
     const std::string rowTask = row.contains("task") && row["task"].is_string() ? row["task"].get<std::string>() : "r2r";
     WINNAV_CHECK(io::parseTask(rowTask) == task, at.field("task").str(), ": '", rowTask, "', but the file's first row is ",
                  io::taskName(task), " (one task per results file)");
@@ -258,7 +390,7 @@ std::string resultsMarkdown(const Json& results, const std::string& file) {
     line.push_back(cores > 0 ? std::to_string(cores) : "-");
     table.rows.push_back(std::move(line));
   }
-  std::string caption = results.contains("caption") && results["caption"].is_string() ? results["caption"].get<std::string>() : "";
+  const std::string caption = captionOf(results);
   return (caption.empty() ? "" : caption + "\n\n") + table.markdown();
 }
 

@@ -4,7 +4,6 @@
 #include <map>
 #include <numeric>
 #include <tuple>
-#include <unordered_set>
 
 #include "RunFolder.h"
 #include "winnav/core/Error.h"
@@ -14,7 +13,6 @@
 #include "winnav/io/DatasetPaths.h"
 #include "winnav/io/Episodes.h"
 #include "winnav/io/JsonReader.h"
-#include "winnav/models/StateDict.h"
 
 namespace winnav::train::detail {
 namespace fs = std::filesystem;
@@ -236,27 +234,11 @@ models::NavAgent loadAgentModel(const AgentContext& c, const fs::path& file) {
 }
 
 void loadInitialModel(models::NavAgent& net, const fs::path& file) {
-  WINNAV_CHECK(fs::exists(file), file.string(), ": missing (--init: give a run's best.pt or last.pt)");
-  const models::NamedTensors from = models::readModuleArchive(file);
-  std::unordered_map<std::string, torch::Tensor> mine;
-  for (auto& p : net->named_parameters()) mine.emplace(p.key(), p.value());
-  for (auto& b : net->named_buffers()) mine.emplace(b.key(), b.value());
-  torch::NoGradGuard noGrad;
-  std::unordered_set<std::string> copied;
-  for (const auto& [name, tensor] : from) {
-    const auto it = mine.find(name);
-    WINNAV_CHECK(it != mine.end(), file.string(), ": tensor '", name,
-                 "' has no place in this agent (--init needs a run of the same agent kind and profile)");
-    WINNAV_CHECK(it->second.sizes() == tensor.sizes(), file.string(), ": tensor '", name, "' has shape ",
-                 tensor.sizes(), ", this agent's has ", it->second.sizes(), " (same features, vocabulary and profile?)");
-    it->second.copy_(tensor);
-    copied.insert(name);
-  }
-  for (const auto& [name, tensor] : mine) {
-    const bool objectPart = name.rfind("obj_", 0) == 0 || name.rfind("ground_head.", 0) == 0;
-    WINNAV_CHECK(copied.count(name) > 0 || objectPart, file.string(), ": has no tensor '", name,
-                 "' (--init needs a run of the same agent kind and profile)");
-  }
+  // A REVERIE agent may start from an R2R one: its object parts then keep their fresh weights.
+  loadInitialWeights(*net, file, "agent", "a run of the same agent kind and profile, features and vocabulary",
+                     [](const std::string& name) {
+                       return name.rfind("obj_", 0) == 0 || name.rfind("ground_head.", 0) == 0;
+                     });
 }
 
 AgentRunConfig readAgentRunConfig(const fs::path& runDir) {

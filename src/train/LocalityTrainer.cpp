@@ -85,6 +85,10 @@ LocalityEvalReport trainLocalityPredictor(const fs::path& root, const fs::path& 
   if (resume) {
     folder.loadLast(net, optimizer);
   } else {
+    if (!config.init.empty()) {
+      loadInitialWeights(*net, config.init, "predictor",
+                         "a predictor of the same grid, sizes and feature dimension, D=" + std::to_string(w.data.dim));
+    }
     folder.start(io::Json{{"train", config.toJson()},
                           {"features", fs::absolute(features).string()},
                           {"feature_dim", w.data.dim},

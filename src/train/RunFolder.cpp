@@ -4,6 +4,10 @@
 #include <cstdio>
 #include <fstream>
 #include <sstream>
+#include <unordered_map>
+#include <unordered_set>
+
+#include "winnav/models/StateDict.h"
 
 namespace winnav::train::detail {
 namespace fs = std::filesystem;
@@ -186,6 +190,30 @@ void RunFolder::appendLine(const std::string& name, const io::Json& line) const 
     log.close();
     if (!ec) std::filesystem::resize_file(f, before, ec);
     fail(f.string(), ": cannot append (disk full?)");
+  }
+}
+
+void loadInitialWeights(torch::nn::Module& net, const std::filesystem::path& file, const std::string& what,
+                        const std::string& needs, const std::function<bool(const std::string&)>& mayBeMissing) {
+  WINNAV_CHECK(std::filesystem::exists(file), file.string(), ": missing (--init: give a run's best.pt or last.pt)");
+  const models::NamedTensors from = models::readModuleArchive(file);
+  std::unordered_map<std::string, torch::Tensor> mine;
+  for (auto& p : net.named_parameters()) mine.emplace(p.key(), p.value());
+  for (auto& b : net.named_buffers()) mine.emplace(b.key(), b.value());
+  torch::NoGradGuard noGrad;
+  std::unordered_set<std::string> copied;
+  for (const auto& [name, tensor] : from) {
+    const auto it = mine.find(name);
+    WINNAV_CHECK(it != mine.end(), file.string(), ": tensor '", name, "' has no place in this ", what,
+                 " (--init needs ", needs, ")");
+    WINNAV_CHECK(it->second.sizes() == tensor.sizes(), file.string(), ": tensor '", name, "' has shape ",
+                 tensor.sizes(), ", this ", what, "'s has ", it->second.sizes(), " (--init needs ", needs, ")");
+    it->second.copy_(tensor);
+    copied.insert(name);
+  }
+  for (const auto& [name, tensor] : mine) {
+    WINNAV_CHECK(copied.count(name) > 0 || (mayBeMissing && mayBeMissing(name)), file.string(),
+                 ": has no tensor '", name, "' (--init needs ", needs, ")");
   }
 }
 

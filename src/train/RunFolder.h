@@ -154,4 +154,12 @@ class RunFolder {
   std::filesystem::path dir_;
 };
 
+/// --init: copies the tensors of `file` (a run's best.pt or last.pt) into `net` by name. Every
+/// tensor of the file needs a place of the same shape in `net`, and every tensor of `net` must
+/// come from the file unless `mayBeMissing(name)`; the optimizer starts fresh. Throws Error
+/// naming the file and the tensor; `needs` says what a matching run shares (e.g. "a run of the
+/// same agent kind and profile") and `what` names the model ("agent", "predictor").
+void loadInitialWeights(torch::nn::Module& net, const std::filesystem::path& file, const std::string& what,
+                        const std::string& needs, const std::function<bool(const std::string&)>& mayBeMissing = {});
+
 }  // namespace winnav::train::detail

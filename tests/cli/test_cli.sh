@@ -27,6 +27,14 @@ obj = json.load(open(sys.argv[1]))
 sys.exit(0 if list(obj.keys()) == sys.argv[2:] else 1)
 PY
 }
+same_but_labels() {  # same_but_labels A B RULE_A RULE_B: two eval JSONs alike but for their "labels"
+  python3 - "$@" <<'PY'
+import json, sys
+a, b = (json.load(open(f)) for f in sys.argv[1:3])
+ok = a.pop("labels") == sys.argv[3] and b.pop("labels") == sys.argv[4] and a == b
+sys.exit(0 if ok else 1)
+PY
+}
 
 for cmd in "" "sim" "sim inspect" "agent" "agent run" "eval" "baselines" "bench" "bench env" "bench eval" \
            "bench world" "bench features" "world" "world generate" "world render" "world plan" "world stats" \
@@ -156,8 +164,9 @@ check "knowledge score without a model" one_error_line "train-cnn" "$W" knowledg
 # The Locality Predictor: a two-epoch run, its evaluation as JSON, a picture, bad arguments.
 check "locality train" bash -c "'$W' locality train --data '$T/world' --features sem --epochs 2 --max-train-paths 8 --hidden 32 --out '$T/loc' > '$T/loc.txt' 2>&1 && grep -q 'prior-only' '$T/loc.txt' && test -s '$T/loc/best.pt'"
 check "locality eval --json" bash -c "'$W' locality eval --data '$T/world' --run '$T/loc' --split val_seen --json > '$T/loc.json'"
-check "locality eval keys" json_keys "$T/loc.json" split trajectories steps predictor prior_only visible_only prior_only_true_room
-check "locality eval --labels (no effect on floor plans)" bash -c "'$W' locality eval --data '$T/world' --run '$T/loc' --split val_seen --labels extent --json | cmp -s - '$T/loc.json'"
+check "locality eval keys" json_keys "$T/loc.json" run data labels split trajectories steps predictor prior_only visible_only prior_only_true_room
+check "locality eval --labels (no effect on floor plans)" bash -c "'$W' locality eval --data '$T/world' --run '$T/loc' --split val_seen --labels extent --json > '$T/loc_extent.json'"
+check "locality eval --labels: the same scores, the rule named" same_but_labels "$T/loc.json" "$T/loc_extent.json" nearest extent
 check "locality eval bad --labels" one_error_line "walls" "$W" locality eval --data "$T/world" --run "$T/loc" --labels walls
 check "locality show" bash -c "'$W' locality show --data '$T/world' --run '$T/loc' --scan $SCAN --viewpoint $VP --heading 1 --out '$T/loc.png' > /dev/null && test -s '$T/loc.png'"
 check "locality train resume keeps epochs" bash -c "'$W' locality train --data '$T/world' --resume --out '$T/loc' > '$T/loc2.txt' 2>&1 && grep -q '\"epoch\": *2' '$T/loc/last.json'"

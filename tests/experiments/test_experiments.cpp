@@ -1,7 +1,8 @@
 // The experiments module: the table layout every printed table and results.md share (exact
 // bytes), mean ± std over seeds, the results table's columns, and the child-process job pool
 // (log files, the failure naming the job and its log's last line), and the results files
-// collected from run folders with the README blocks generated from them.
+// collected from run folders (agents, and scored Locality Predictors) with the README blocks
+// generated from them.
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -15,6 +16,7 @@
 #include "winnav/experiments/ResultsTable.h"
 #include "winnav/experiments/Table.h"
 #include "winnav/experiments/TrainJobs.h"
+#include "winnav/train/LocalityTrainConfig.h"
 
 namespace winnav::experiments {
 namespace {
@@ -183,6 +185,77 @@ TEST(ResultsFile, SeedsShareARowAndTheReadmeBlockIsGeneratedFromTheFile) {
   // A folder that is not a run is refused by name.
   EXPECT_NE(test::errorMessage([&] { readRunRecord(dir.path() / "results", "x"); }).find("config.json"),
             std::string::npos);
+}
+
+// A predictor run folder as `locality train` leaves it (config.json, one log line per epoch)
+// and a `locality eval --json` file that names it.
+void writeLocalityRun(const fs::path& run, const fs::path& data, uint64_t seed, int32_t grid) {
+  fs::create_directories(run);
+  train::LocalityTrainConfig c;
+  c.seed = seed;
+  c.grid = grid;
+  c.threads = 1;
+  c.init = "/runs/proc/best.pt";
+  std::ofstream(run / "config.json") << io::Json{{"train", c.toJson()}, {"data", data.string()}}.dump(1);
+  std::ofstream log(run / "log.jsonl");
+  for (int e = 1; e <= 2; ++e) log << io::Json{{"epoch", e}, {"seconds", 90.0}}.dump() << "\n";
+}
+void writeLocalityEval(const fs::path& file, const fs::path& run, const fs::path& data, double miou) {
+  auto m = [](double accuracy, double hidden, double iou) {
+    return io::Json{{"accuracy", accuracy}, {"hidden_accuracy", hidden}, {"miou", iou}, {"cells", 10}, {"hidden_cells", 2}};
+  };
+  std::ofstream(file) << io::Json{{"run", run.string()},
+                                  {"data", data.string()},
+                                  {"labels", "nearest"},
+                                  {"split", "val_unseen"},
+                                  {"trajectories", 3},
+                                  {"steps", 9},
+                                  {"predictor", m(0.8, 0.7, miou)},
+                                  {"prior_only", m(0.7, 0.6, 0.35)},
+                                  {"visible_only", m(0.75, 0.6, 0.4)},
+                                  {"prior_only_true_room", m(0.79, 0.62, 0.66)}}
+                             .dump();
+}
+
+TEST(ResultsFile, ScoredPredictorsMakeLocalityRows) {
+  test::TempDir dir;
+  const fs::path proc = dir.path() / "world", mp3d = dir.path() / "mp3d";
+  fs::create_directories(proc);
+  std::ofstream(proc / "world.json") << "{}";
+  writeLocalityRun(dir.path() / "p0", proc, 0, 5);
+  writeLocalityRun(dir.path() / "p1", proc, 1, 5);
+  writeLocalityEval(dir.path() / "e0.json", dir.path() / "p0", mp3d, 0.50);
+  writeLocalityEval(dir.path() / "e1.json", dir.path() / "p1", mp3d, 0.60);
+  const std::vector<LocalityRecord> records = {readLocalityRecord(dir.path() / "e0.json", "procedural 1k"),
+                                               readLocalityRecord(dir.path() / "e1.json", "procedural 1k")};
+  EXPECT_EQ(records[0].world, "mp3d");
+  EXPECT_EQ(records[0].trainWorld, "procedural");
+  EXPECT_EQ(records[0].epochs, 2);
+  EXPECT_DOUBLE_EQ(records[0].minutes, 3.0);
+  EXPECT_DOUBLE_EQ(records[0].miou, 50.0);
+  const io::Json j = localityResultsJson("loc", "caption", records);
+  ASSERT_EQ(j.at("rows").size(), 1u);  // two seeds of one row
+  const io::Json& row = j.at("rows")[0];
+  EXPECT_EQ(row.at("task"), "locality");
+  EXPECT_EQ(row.at("seeds"), io::Json::array({0, 1}));
+  EXPECT_DOUBLE_EQ(row.at("miou").at("mean").get<double>(), 55.0);
+  EXPECT_EQ(row.at("init"), "/runs/proc/best.pt");
+  const std::string md = resultsMarkdown(j, "loc.json");
+  EXPECT_NE(md.find("| procedural 1k | mp3d, nearest | val_unseen | 5×5 | 2 | 2 | 80.0 ± 0.0 | 70.0 ± 0.0 | "
+                    "55.0 ± 7.1 | 35.0 ± 0.0 | 40.0 ± 0.0 | 3 | 1 |"),
+            std::string::npos)
+      << md;
+  // An agent row in a locality file, a missing eval file, and an eval naming no run are named.
+  io::Json mixed = j;
+  mixed["rows"].push_back(mixed["rows"][0]);
+  mixed["rows"][1]["task"] = "r2r";
+  EXPECT_THAT(test::errorMessage([&] { resultsMarkdown(mixed, "loc.json"); }),
+              test::HasSubstr("loc.json: field 'rows'[1]: field 'task': 'r2r'"));
+  EXPECT_THAT(test::errorMessage([&] { readLocalityRecord(dir.path() / "none.json", "x"); }),
+              test::HasSubstr("none.json: missing"));
+  writeLocalityEval(dir.path() / "orphan.json", dir.path() / "gone", mp3d, 0.5);
+  EXPECT_THAT(test::errorMessage([&] { readLocalityRecord(dir.path() / "orphan.json", "x"); }),
+              test::HasSubstr("gone/config.json: missing"));
 }
 
 TEST(TrainJobsFiles, EveryJobWritesItsLogAndAFailureNamesItsLastLine) {

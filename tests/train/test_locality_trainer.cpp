@@ -1,7 +1,9 @@
 // Locality Predictor training on a small generated world with semantic features: a seeded tiny
 // run beats the prior-only reference on its own training data, a run resumed after its first
-// epoch continues exactly as an uninterrupted one, and bad input is refused with the file named.
+// epoch continues exactly as an uninterrupted one, a run started from another's weights (--init)
+// begins where that one ended, and bad input is refused with the file named.
 #include <gtest/gtest.h>
+#include <torch/torch.h>
 
 #include <fstream>
 
@@ -12,6 +14,7 @@
 #include "winnav/io/Connectivity.h"
 #include "winnav/io/DatasetPaths.h"
 #include "winnav/io/JsonReader.h"
+#include "winnav/models/StateDict.h"
 #include "winnav/train/LocalityTrainer.h"
 #include "winnav/world/WorldDataset.h"
 
@@ -103,6 +106,60 @@ TEST_F(LocalityTrainerFiles, AResumedRunContinuesLikeAnUninterruptedOne) {
     EXPECT_EQ(a[e].at("train_loss").get<double>(), b[e].at("train_loss").get<double>()) << e;
     EXPECT_EQ(a[e].at("val_unseen").at("predictor").dump(), b[e].at("val_unseen").at("predictor").dump()) << e;
   }
+}
+
+// --init: at a learning rate too small to move the weights, a run started from a trained
+// predictor scores what that predictor scores, and a fresh one does not; a predictor of another
+// shape, or no file, is refused naming the file.
+TEST_F(LocalityTrainerFiles, AnInitRunStartsFromTheGivenPredictor) {
+  LocalityTrainConfig c = tiny();
+  c.epochs = 6;
+  const fs::path base = dir_->path() / "init_base";
+  const LocalityEvalReport trained = trainLocalityPredictor(root(), features(), base, c, false);
+  LocalityTrainConfig still = tiny();
+  still.epochs = 1;
+  still.lr = 1e-12;
+  still.weightDecay = 0;
+  const LocalityEvalReport fresh = trainLocalityPredictor(root(), features(), dir_->path() / "init_fresh", still, false);
+  still.init = base / "best.pt";
+  const fs::path tuned = dir_->path() / "init_tuned";
+  const LocalityEvalReport started = trainLocalityPredictor(root(), features(), tuned, still, false);
+  std::printf("val_unseen mIoU: trained %.3f, started from it %.3f, fresh %.3f\n", trained.predictor.meanIoU,
+              started.predictor.meanIoU, fresh.predictor.meanIoU);
+  EXPECT_NEAR(started.predictor.meanIoU, trained.predictor.meanIoU, 1e-3);
+  EXPECT_NEAR(started.predictor.accuracy, trained.predictor.accuracy, 1e-3);
+  // Its weights after the step are the given ones; the fresh run's are not.
+  const models::NamedTensors given = models::readModuleArchive(base / "best.pt");
+  const models::NamedTensors after = models::readModuleArchive(tuned / "last.pt");
+  const models::NamedTensors freshAfter = models::readModuleArchive(dir_->path() / "init_fresh" / "last.pt");
+  ASSERT_EQ(given.size(), after.size());
+  ASSERT_EQ(given.size(), freshAfter.size());
+  size_t same = 0, freshSame = 0;
+  for (size_t k = 0; k < given.size(); ++k) {
+    ASSERT_EQ(given[k].first, after[k].first);
+    same += torch::allclose(given[k].second, after[k].second, 0, 1e-6) ? 1 : 0;
+    freshSame += torch::allclose(given[k].second, freshAfter[k].second, 0, 1e-6) ? 1 : 0;
+  }
+  EXPECT_EQ(same, given.size());
+  EXPECT_LT(freshSame, given.size() / 2);
+  EXPECT_EQ(io::readJsonFile(tuned / "config.json").at("train").at("init").get<std::string>(),
+            (base / "best.pt").string());
+  // Another shape: the file and the tensor are named.
+  LocalityTrainConfig wide = still;
+  wide.hiddenDim = 32;
+  const std::string shape =
+      test::errorMessage([&] { trainLocalityPredictor(root(), features(), dir_->path() / "init_wide", wide, false); });
+  EXPECT_NE(shape.find("best.pt"), std::string::npos) << shape;
+  EXPECT_NE(shape.find("has shape"), std::string::npos) << shape;
+  LocalityTrainConfig missing = still;
+  missing.init = dir_->path() / "nope.pt";
+  const std::string none = test::errorMessage(
+      [&] { trainLocalityPredictor(root(), features(), dir_->path() / "init_none", missing, false); });
+  EXPECT_NE(none.find("nope.pt: missing"), std::string::npos) << none;
+  // Runs from before --init read as fresh starts.
+  io::Json j = tiny().toJson();
+  j.erase("init");
+  EXPECT_TRUE(LocalityTrainConfig::fromJson(j, "x.json").init.empty());
 }
 
 TEST_F(LocalityTrainerFiles, BadInputIsRefusedNamingTheFile) {

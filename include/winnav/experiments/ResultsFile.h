@@ -13,6 +13,12 @@
 /// std is the sample std (0 for one seed); minutes is the mean over seeds of each run's
 /// summed training sessions, cores the most any of them used (processes × threads).
 ///
+/// A Locality Predictor file (`results collect --locality`) has rows of "task": "locality":
+///   {"label", "world" (scored on), "task", "split", "grid", "labels" (ground-truth rule),
+///    "train_world", "epochs", "init", "seeds", "accuracy", "hidden_accuracy", "miou",
+///    "prior_miou", "visible_miou" (each {"mean", "std", "values"}, percent), "minutes",
+///    "cores", "runs", "scores_from": [eval files]}.
+///
 /// A README block between `<!-- results:NAME -->` and `<!-- /results:NAME -->` holds the
 /// Markdown table of docs/results/NAME.json; updateReadmeTables rewrites every block.
 #include <cstdint>
@@ -45,6 +51,30 @@ struct RunRecord {
   io::Json recipe;          ///< the training recipe: weights, augmentation, schedule, init
 };
 
+/// One scored Locality Predictor as a results row sees it: a `winnav locality eval --json`
+/// file (its scores, its run, the data root it scored and the ground-truth rule) and the run's
+/// config.json and log.jsonl.
+struct LocalityRecord {
+  std::filesystem::path evalFile, run, init;
+  std::string label;
+  std::string world, trainWorld;  ///< "mp3d" or "procedural": scored on, trained on
+  std::string split, labels;
+  int32_t grid = 0, epochs = 0;   ///< epochs: lines of log.jsonl
+  uint64_t seed = 0;
+  double minutes = 0;             ///< the epochs' summed seconds
+  int32_t cores = 0;              ///< the run's LibTorch threads
+  double accuracy = 0, hiddenAccuracy = 0, miou = 0, priorMiou = 0, visibleMiou = 0;  ///< percent
+};
+
+/// Throws Error naming the file and field when the eval file or its run's files are missing or
+/// malformed.
+LocalityRecord readLocalityRecord(const std::filesystem::path& evalFile, const std::string& label);
+
+/// The results file of scored predictors: records sharing label, split, grid, world and label
+/// rule are the seeds of one row.
+io::Json localityResultsJson(const std::string& experiment, const std::string& caption,
+                             const std::vector<LocalityRecord>& records);
+
 /// The JSON values of a .jsonl file (log.jsonl, sessions.jsonl), one per non-empty line, each
 /// line bounded in length; an absent file gives none. Throws Error naming the file and line of
 /// a value that is not JSON.
@@ -65,8 +95,10 @@ io::Json resultsJson(const std::string& experiment, const std::string& caption, 
 io::Json keepPreviousRows(const io::Json& previous, const std::string& previousFile, io::Json fresh);
 
 /// The Markdown table of a results file: label, split, iterations, seeds, SR, SPL, NE, nDTW
-/// (REVERIE files: SR, OSR, SPL, RGS, RGSPL and the biggest box's RGS), minutes and cores ("-" where the runs recorded no sessions), mean ± std where there are
-/// several seeds, preceded by its caption.
+/// (REVERIE files: SR, OSR, SPL, RGS, RGSPL and the biggest box's RGS; Locality Predictor
+/// files: grid, epochs, accuracy, hidden accuracy, mIoU and the references' mIoU), minutes and
+/// cores ("-" where the runs recorded no sessions), mean ± std where there are several seeds,
+/// preceded by its caption.
 /// Throws Error naming `file` and the field of a malformed row.
 std::string resultsMarkdown(const io::Json& results, const std::string& file);
 

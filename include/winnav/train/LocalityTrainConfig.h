@@ -2,6 +2,7 @@
 /// The configuration of one Locality Predictor run (`winnav locality train`), declared once:
 /// fields() drives validation, config.json and the CLI flags. No LibTorch here.
 #include <cstdint>
+#include <filesystem>
 #include <string>
 
 #include "winnav/core/Fields.h"
@@ -28,6 +29,9 @@ struct LocalityTrainConfig {
   int32_t maxEvalPaths = 0;   ///< 0: all paths of the evaluated split, else the first N
   uint64_t seed = 0;
   int32_t threads = 2;
+  /// A predictor's best.pt or last.pt to start from (same grid, sizes and feature dimension;
+  /// e.g. one trained on procedural houses, fine-tuned on Matterport3D); empty: fresh weights.
+  std::filesystem::path init;
 
   /// Every field once: its JSON name, help, CLI flag and range (the grid must also be odd).
   template <typename Self, typename Visit>
@@ -63,6 +67,11 @@ struct LocalityTrainConfig {
           c.maxEvalPaths);
     visit(Field("seed", "seed").flag("--seed"), c.seed);
     visit(Field("threads", "LibTorch threads").flag("--threads").atLeast(1), c.threads);
+    visit(Field("init", "start from this predictor (a run's best.pt or last.pt: same grid, sizes and feature "
+                        "dimension; the optimizer starts fresh)")
+              .flag("--init")
+              .addedLater(),
+          c.init);
   }
 
   /// Throws Error naming the field.
