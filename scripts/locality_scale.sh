@@ -8,7 +8,9 @@
 #  2. RUNS/loc5, RUNS/loc9: the predictor on it, PROC_EPOCHS (default 3 at 5x5, 2 at 9x9),
 #     the 5x5 chain (2-4) on one core and the 9x9 one on the other;
 #  3. RUNS/loc5_ft, RUNS/loc9_ft: each fine-tuned on Matterport3D train, 2 epochs;
-#     RUNS/loc5_80_ft: the same from the default world's 5x5 predictor (80 houses);
+#     RUNS/loc5_80_ft: the same from the default world's 5x5 predictor (80 houses); at 5x5
+#     also 6 epochs (RUNS/loc5_ft6, RUNS/loc5_80_ft6) against 6 on Matterport3D alone
+#     (RUNS/loc5_mp3d6);
 #  4. every predictor scored on Matterport3D val_unseen (RUNS/eval_*.json, locality eval
 #     --json), beside MP3D_RUNS/loc5 and MP3D_RUNS/loc9 (2 epochs on Matterport3D alone: loc5
 #     from scripts/mp3d_runs_lib.sh, loc9 trained here when missing);
@@ -47,8 +49,13 @@ grid5() {  # the 5x5 predictors, one core
   predictor "$runs/loc5" --data "$world" --features sem --grid 5 --epochs "${PROC_EPOCHS:-3}"
   predictor "$runs/loc5_ft" --data "$D" --features "$F" --grid 5 --epochs 2 --init "$runs/loc5/best.pt"
   predictor "$runs/loc5_80_ft" --data "$D" --features "$F" --grid 5 --epochs 2 --init "$proc/loc5/best.pt"
+  # The same at 6 Matterport3D epochs, where the Matterport3D-only predictor has flattened.
+  predictor "$runs/loc5_mp3d6" --data "$D" --features "$F" --grid 5 --epochs 6
+  predictor "$runs/loc5_ft6" --data "$D" --features "$F" --grid 5 --epochs 6 --init "$runs/loc5/best.pt"
+  predictor "$runs/loc5_80_ft6" --data "$D" --features "$F" --grid 5 --epochs 6 --init "$proc/loc5/best.pt"
   score mp3d5 "$mp3d/loc5" && score proc80_5 "$proc/loc5" && score proc1k5 "$runs/loc5" &&
-    score ft5 "$runs/loc5_ft" && score ft80_5 "$runs/loc5_80_ft"
+    score ft5 "$runs/loc5_ft" && score ft80_5 "$runs/loc5_80_ft" && score mp3d5_6 "$runs/loc5_mp3d6" &&
+    score ft5_6 "$runs/loc5_ft6" && score ft80_5_6 "$runs/loc5_80_ft6"
 }
 grid9() {  # the 9x9 predictors, the other core
   predictor "$runs/loc9" --data "$world" --features sem --grid 9 --epochs "${PROC_EPOCHS:-2}"
@@ -59,7 +66,7 @@ grid9() {  # the 9x9 predictors, the other core
 grid5 > "$runs/grid5.log" 2>&1 &
 grid9 > "$runs/grid9.log" 2>&1 &
 wait
-for e in mp3d5 proc80_5 proc1k5 ft5 ft80_5 mp3d9 proc1k9 ft9; do
+for e in mp3d5 proc80_5 proc1k5 ft5 ft80_5 mp3d5_6 ft5_6 ft80_5_6 mp3d9 proc1k9 ft9; do
   [ -s "$runs/eval_$e.json" ] || { echo "locality_scale.sh: $runs/eval_$e.json is missing (see $runs/grid5.log, $runs/grid9.log); run the script again" >&2; exit 1; }
 done
 $W results collect --out docs/results/locality_mp3d_scale.json \
@@ -69,6 +76,9 @@ $W results collect --out docs/results/locality_mp3d_scale.json \
   --locality "80 procedural houses, then Matterport3D 2 epochs=$runs/eval_ft80_5.json" \
   --locality "999 procedural houses, 3 epochs=$runs/eval_proc1k5.json" \
   --locality "999 procedural houses, then Matterport3D 2 epochs=$runs/eval_ft5.json" \
+  --locality "Matterport3D train, 6 epochs=$runs/eval_mp3d5_6.json" \
+  --locality "80 procedural houses, then Matterport3D 6 epochs=$runs/eval_ft80_5_6.json" \
+  --locality "999 procedural houses, then Matterport3D 6 epochs=$runs/eval_ft5_6.json" \
   --locality "Matterport3D train, 2 epochs=$runs/eval_mp3d9.json" \
   --locality "999 procedural houses, 2 epochs=$runs/eval_proc1k9.json" \
   --locality "999 procedural houses, then Matterport3D 2 epochs=$runs/eval_ft9.json"

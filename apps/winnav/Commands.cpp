@@ -92,6 +92,7 @@ struct InspectOptions {
 struct AgentRunOptions {
   std::string agent = "shortest", data, task = "r2r", split = "val_unseen", out;
   std::string run, map;  ///< a trained agent's run folder (then --agent is ignored); map override
+  std::string locality;  ///< another Locality Predictor run for a WIN agent
   std::string instructions = "as-given";  ///< what a trained agent reads
   uint64_t seed = 0;
 };
@@ -161,8 +162,9 @@ void agentRun(const AgentRunOptions& o) {
   const eval::TaskData data = eval::TaskData::load(root, task, o.split);
   std::vector<eval::Prediction> predictions;
   if (!o.run.empty()) {
-    predictions = trainedAgentPredictions(root, o.run, o.split, o.map, task, o.instructions);
+    predictions = trainedAgentPredictions(root, o.run, o.split, o.map, o.locality, task, o.instructions);
   } else {
+    WINNAV_CHECK(o.locality.empty(), "agent run: --locality needs a trained WIN agent (--run)");
     WINNAV_CHECK(o.instructions == "as-given", "agent run: --instructions ", o.instructions,
                  " needs a trained agent (--run); the rule-based agents read no instructions");
     predictions = agents::runRuleAgent(agents::parseRuleAgent(o.agent), data, o.seed);
@@ -283,6 +285,8 @@ void registerSimCommands(CLI::App& app) {
   runCmd->add_option("--run", run->run, "run folder of winnav train: run its best.pt (instead of --agent)");
   runCmd->add_option("--map", run->map, "override the run's map source: predicted | gt | random | random-dir")
       ->check(CLI::IsMember({"predicted", "gt", "random", "random-dir"}));
+  runCmd->add_option("--locality", run->locality,
+                     "override a WIN run's Locality Predictor: another locality train run of the same grid and cell");
   runCmd->add_option("--agent", run->agent, "shortest | random | stop")
       ->check(CLI::IsMember({"shortest", "random", "stop"}));
   runCmd->add_option("--instructions", run->instructions,

@@ -85,10 +85,12 @@ struct RoomClassifierFns {
 };
 RoomClassifierFns loadRoomClassifier(const std::filesystem::path& model);
 /// best.pt of `run` greedily on `split` of `root` (`map`: a map source name, empty: the run's;
-/// `instructions`: an instruction source name, train::InstructionSource).
+/// `locality`: another predictor run, empty: the run's; `instructions`: an instruction source
+/// name, train::InstructionSource).
 std::vector<eval::Prediction> trainedAgentPredictions(const std::string& root, const std::string& run,
                                                       const std::string& split, const std::string& map,
-                                                      io::Task task, const std::string& instructions);
+                                                      const std::string& locality, io::Task task,
+                                                      const std::string& instructions);
 
 /// A left-aligned first column, right-aligned others, and a rule under the header (stdout).
 void printTable(const std::vector<std::string>& header, const std::vector<std::vector<std::string>>& rows);

@@ -137,7 +137,8 @@ RoomClassifierFns loadRoomClassifier(const std::filesystem::path&) { handOver(2)
 #endif
 
 std::vector<eval::Prediction> trainedAgentPredictions(const std::string&, const std::string&, const std::string&,
-                                                      const std::string&, io::Task, const std::string&) {
+                                                      const std::string&, const std::string&, io::Task,
+                                                      const std::string&) {
   handOver(2);
 }
 

@@ -31,10 +31,14 @@ RoomClassifierFns loadRoomClassifier(const std::filesystem::path& model) {
 
 std::vector<eval::Prediction> trainedAgentPredictions(const std::string& root, const std::string& run,
                                                       const std::string& split, const std::string& map,
-                                                      io::Task task, const std::string& instructions) {
-  return train::runTrainedAgent(root, run, split,
-                                map.empty() ? std::nullopt : std::optional(train::parseMapSource(map)), 0, task,
-                                train::parseInstructionSource(instructions));
+                                                      const std::string& locality, io::Task task,
+                                                      const std::string& instructions) {
+  train::RunOverrides o;
+  if (!map.empty()) o.map = train::parseMapSource(map);
+  o.locality = locality;
+  o.task = task;
+  o.instructions = train::parseInstructionSource(instructions);
+  return train::runTrainedAgent(root, run, split, o);
 }
 
 }  // namespace winnav::cli

@@ -437,8 +437,9 @@ void episodesSection(Page& page, const fs::path& run, const std::string& label, 
   for (size_t i = 0; i < data.episodes.size() && static_cast<int32_t>(chosen.size()) < count; ++i) {
     if (records.insert(data.episodes[i].record).second) chosen.push_back(i), needed = i + 1;
   }
-  const auto predictions =
-      train::runTrainedAgent(root, run, "val_unseen", std::nullopt, static_cast<int32_t>(needed));
+  train::RunOverrides firstPaths;
+  firstPaths.maxEpisodes = static_cast<int32_t>(needed);
+  const auto predictions = train::runTrainedAgent(root, run, "val_unseen", firstPaths);
   const std::string locality = config["train"].value("locality", std::string());
   // Only the WIN agents read the map (the others' configs name a map source they ignore).
   const std::string agent = config["train"].value("agent", std::string());

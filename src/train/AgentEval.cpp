@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cstdio>
 
+#include "LocalityRun.h"
 #include "Rollout.h"
 #include "winnav/train/Threads.h"
 #include "winnav/core/Rng.h"
@@ -72,25 +73,35 @@ std::string formatScores(const AgentScores& s) {
 
 namespace {
 
-// A finished run, ready to navigate `split` (with `map` overriding its map source when given).
+// A finished run, ready to navigate `split` with `o` applied.
 struct LoadedRun {
   detail::AgentContext context;
   detail::AgentSplit data;
   models::NavAgent net{nullptr};
 };
 
-LoadedRun loadRun(const fs::path& root, const fs::path& runDir, const std::string& split,
-                  std::optional<MapSource> map, int32_t maxEpisodes = 0, std::optional<io::Task> task = {},
-                  InstructionSource instructions = InstructionSource::kAsGiven) {
+LoadedRun loadRun(const fs::path& root, const fs::path& runDir, const std::string& split, const RunOverrides& o) {
   detail::AgentRunConfig run = detail::readAgentRunConfig(runDir);
-  WINNAV_CHECK(!task || *task == run.config.task, (runDir / "config.json").string(), ": the run was trained on ",
-               io::taskName(run.config.task), "; --task ", io::taskName(*task), " needs a run of winnav train --task ",
-               io::taskName(*task));
-  if (map) run.config.map = *map;
+  const fs::path config = runDir / "config.json";
+  WINNAV_CHECK(!o.task || *o.task == run.config.task, config.string(), ": the run was trained on ",
+               io::taskName(run.config.task), "; --task ", io::taskName(*o.task), " needs a run of winnav train --task ",
+               io::taskName(*o.task));
+  if (o.map) run.config.map = *o.map;
+  if (!o.locality.empty()) {
+    WINNAV_CHECK(models::usesLocality(run.config.agent), config.string(), ": agent ",
+                 models::agentKindName(run.config.agent), " reads no locality map, so --locality has nothing to replace");
+    const detail::LocalityRunConfig own = detail::readLocalityRun(run.config.locality);
+    const detail::LocalityRunConfig other = detail::readLocalityRun(o.locality);
+    WINNAV_CHECK(own.config.grid == other.config.grid && own.config.cellM == other.config.cellM,
+                 (o.locality / "config.json").string(), ": grid ", other.config.grid, " x ", other.config.cellM,
+                 " m, but the agent was trained on grid ", own.config.grid, " x ", own.config.cellM, " m (",
+                 (run.config.locality / "config.json").string(), ")");
+    run.config.locality = o.locality;
+  }
   setTorchThreads(run.config.threads);
   LoadedRun r{detail::loadAgentContext(root, run.config, {}), {}, nullptr};
-  r.data = detail::loadAgentSplit(r.context, split, maxEpisodes);
-  detail::replaceInstructions(r.context, r.data, instructions);
+  r.data = detail::loadAgentSplit(r.context, split, o.maxEpisodes);
+  detail::replaceInstructions(r.context, r.data, o.instructions);
   r.net = detail::loadAgentModel(r.context, runDir / "best.pt");
   return r;
 }
@@ -98,15 +109,16 @@ LoadedRun loadRun(const fs::path& root, const fs::path& runDir, const std::strin
 }  // namespace
 
 std::vector<eval::Prediction> runTrainedAgent(const fs::path& root, const fs::path& runDir, const std::string& split,
-                                              std::optional<MapSource> map, int32_t maxEpisodes,
-                                              std::optional<io::Task> task, InstructionSource instructions) {
-  LoadedRun r = loadRun(root, runDir, split, map, maxEpisodes, task, instructions);
+                                              const RunOverrides& overrides) {
+  LoadedRun r = loadRun(root, runDir, split, overrides);
   return detail::runGreedy(r.context, r.net, r.data);
 }
 
 AgentScores scoreTrainedAgent(const fs::path& root, const fs::path& runDir, const std::string& split,
                               std::optional<MapSource> map) {
-  LoadedRun r = loadRun(root, runDir, split, map);
+  RunOverrides o;
+  o.map = map;
+  LoadedRun r = loadRun(root, runDir, split, o);
   return detail::scoreSplit(r.context, r.net, r.data);
 }
 

@@ -42,6 +42,14 @@
 
 namespace winnav::train {
 namespace {
+
+// The map source `name` over a run's own ("": none).
+RunOverrides mapOverride(const char* name) {
+  RunOverrides o;
+  if (*name) o.map = parseMapSource(name);
+  return o;
+}
+
 namespace fs = std::filesystem;
 
 class AgentTrainerFiles : public ::testing::Test {
@@ -336,7 +344,7 @@ TEST_F(AgentTrainerFiles, WinAgentOnTheGroundTruthMapWritesAValidSubmission) {
     trainAgent(root(), run, c, false);
     for (const char* map : {"", "random", "random-dir", "predicted"}) {
       const auto preds =
-          runTrainedAgent(root(), run, "val_unseen", *map ? std::optional(parseMapSource(map)) : std::nullopt);
+          runTrainedAgent(root(), run, "val_unseen", mapOverride(map));
       const eval::TaskData data = eval::TaskData::load(root(), io::Task::kR2R, "val_unseen");
       ASSERT_EQ(preds.size(), data.episodes.size());
       // Every consecutive pair of the trajectory is the same node or a graph edge.
@@ -346,6 +354,51 @@ TEST_F(AgentTrainerFiles, WinAgentOnTheGroundTruthMapWritesAValidSubmission) {
       EXPECT_EQ(eval::readSubmission(file).size(), preds.size());
     }
   }
+}
+
+// --locality: a WIN run navigates on another predictor of its grid (its best.pt is the one read:
+// a damaged copy is named), and a predictor of another grid, or an agent without a map, is
+// refused naming the files.
+TEST_F(AgentTrainerFiles, AnotherPredictorReplacesTheRunsOwn) {
+  LocalityTrainConfig lc;
+  lc.epochs = 1;
+  lc.mapChannels = 8;
+  lc.decoderDim = 32;
+  lc.hiddenDim = 32;
+  lc.seed = 9;
+  const fs::path other = dir_->path() / "loc_other", coarse = dir_->path() / "loc_g3";
+  trainLocalityPredictor(root(), features(), other, lc, false);
+  lc.grid = 3;
+  trainLocalityPredictor(root(), features(), coarse, lc, false);
+  AgentTrainConfig c = tiny("win-stp");
+  c.iterations = 3;
+  const fs::path run = dir_->path() / "win-other-predictor";
+  trainAgent(root(), run, c, false);
+  RunOverrides o;
+  o.locality = other;
+  const auto preds = runTrainedAgent(root(), run, "val_unseen", o);
+  const eval::TaskData data = eval::TaskData::load(root(), io::Task::kR2R, "val_unseen");
+  ASSERT_EQ(preds.size(), data.episodes.size());
+  EXPECT_NO_THROW(eval::validateSubmission(preds, data.episodes, data.graphs, "preds"));
+  // The override's best.pt is what loads.
+  const fs::path damaged = dir_->path() / "loc_damaged";
+  fs::copy(other, damaged, fs::copy_options::recursive);
+  std::ofstream(damaged / "best.pt", std::ios::trunc) << "not a model";
+  o.locality = damaged;
+  EXPECT_THAT(test::errorMessage([&] { runTrainedAgent(root(), run, "val_unseen", o); }),
+              test::HasSubstr((damaged / "best.pt").string()));
+  o.locality = coarse;
+  const std::string grid = test::errorMessage([&] { runTrainedAgent(root(), run, "val_unseen", o); });
+  EXPECT_THAT(grid, test::HasSubstr("loc_g3/config.json: grid 3"));
+  EXPECT_THAT(grid, test::HasSubstr((locality() / "config.json").string()));
+  const fs::path plain = dir_->path() / "tdstp-no-map";
+  AgentTrainConfig t = tiny("tdstp");
+  t.iterations = 1;
+  t.validateEvery = 1;
+  trainAgent(root(), plain, t, false);
+  o.locality = other;
+  EXPECT_THAT(test::errorMessage([&] { runTrainedAgent(root(), plain, "val_unseen", o); }),
+              test::HasSubstr("reads no locality map"));
 }
 
 TEST_F(AgentTrainerFiles, BadInputNamesTheField) {
@@ -764,7 +817,9 @@ TEST_F(AgentTrainerFiles, InstructionAblationsReplaceWhatTheAgentReads) {
   // Run through the public entry point: the same instruction ids in the same order, and
   // without instructions the episodes of one path (same start and heading) walk alike.
   const auto asGiven = runTrainedAgent(root(), run, "val_unseen");
-  const auto blind = runTrainedAgent(root(), run, "val_unseen", {}, 0, {}, InstructionSource::kNone);
+  RunOverrides noInstructions;
+  noInstructions.instructions = InstructionSource::kNone;
+  const auto blind = runTrainedAgent(root(), run, "val_unseen", noInstructions);
   ASSERT_EQ(blind.size(), asGiven.size());
   std::map<int32_t, std::vector<std::string>> walks;
   for (size_t i = 0; i < blind.size(); ++i) {

@@ -35,6 +35,12 @@
 
 namespace winnav::train {
 namespace {
+
+RunOverrides taskOverride(io::Task task) {
+  RunOverrides o;
+  o.task = task;
+  return o;
+}
 namespace fs = std::filesystem;
 
 class ReverieAgentFiles : public ::testing::Test {
@@ -194,7 +200,7 @@ TEST_F(ReverieAgentFiles, TinyRunGroundsBetterThanTheRandomAgent) {
   EXPECT_GE(trained.get("sr"), metric(random.summary(), "sr") + 10.0);
   // The submission: the leaderboard's schema, predObjId an int of an object the stop viewpoint
   // sees (or -1 where it sees none), and the file scores as the run did.
-  const auto preds = runTrainedAgent(root(), run, "val_unseen", std::nullopt, 0, io::Task::kReverie);
+  const auto preds = runTrainedAgent(root(), run, "val_unseen", taskOverride(io::Task::kReverie));
   const eval::TaskData val = eval::TaskData::load(root(), io::Task::kReverie, "val_unseen");
   const fs::path file = dir_->path() / "reverie_submission.json";
   eval::writeSubmission(file, preds, val.episodes, val.graphs);
@@ -309,7 +315,7 @@ TEST_F(ReverieAgentFiles, AnR2RModelStartsAReverieOneAndOtherShapesAreRefused) {
   EXPECT_NE(wrongKind.find("tensor"), std::string::npos) << wrongKind;
   // A REVERIE run scores only as a REVERIE run.
   const std::string wrongTask =
-      test::errorMessage([&] { runTrainedAgent(root(), run, "val_unseen", std::nullopt, 0, io::Task::kR2R); });
+      test::errorMessage([&] { runTrainedAgent(root(), run, "val_unseen", taskOverride(io::Task::kR2R)); });
   EXPECT_NE(wrongTask.find("trained on reverie"), std::string::npos) << wrongTask;
 }
 

@@ -114,17 +114,27 @@ inline AgentTrainReport trainAgent(const std::filesystem::path& root, const std:
   return trainAgent(root, runDir, config, session, progress);
 }
 
+/// What a finished run's navigation may change (`winnav agent run`); each left empty keeps the
+/// run's own.
+struct RunOverrides {
+  std::optional<MapSource> map;  ///< the map source
+  /// Another Locality Predictor run for a WIN agent: same grid, cell size and feature dimension
+  /// as the run's own (Error naming both config.json files otherwise), e.g. a better predictor
+  /// under an agent trained on a worse one.
+  std::filesystem::path locality;
+  int32_t maxEpisodes = 0;  ///< > 0: only the split's first paths, whole, up to that many instructions
+  /// Must be the task the run was trained on (Error naming the run's config.json otherwise).
+  std::optional<io::Task> task;
+  InstructionSource instructions = InstructionSource::kAsGiven;  ///< what the agent reads
+};
+
 /// Runs best.pt of `runDir` greedily on `split` of `root`: one prediction per instruction in
-/// split order, every hop of a multi-hop move in the trajectory. `map`, when given, overrides
-/// the run's map source; `maxEpisodes` > 0 runs only the split's first paths, whole, up to that
-/// many instructions. The split is of the task the run was trained on (REVERIE predictions
-/// carry predObjId); `task`, when given, must be that task (Error naming the run's config.json
-/// otherwise). `instructions` replaces what the agent reads (InstructionSource); the
-/// predictions keep the instructions' ids, so they are scored against the real paths.
+/// split order, every hop of a multi-hop move in the trajectory, with `overrides` applied. The
+/// split is of the task the run was trained on (REVERIE predictions carry predObjId). The
+/// predictions keep the instructions' ids, so a replaced instruction is scored against the
+/// real path.
 std::vector<eval::Prediction> runTrainedAgent(const std::filesystem::path& root, const std::filesystem::path& runDir,
-                                              const std::string& split, std::optional<MapSource> map = {},
-                                              int32_t maxEpisodes = 0, std::optional<io::Task> task = {},
-                                              InstructionSource instructions = InstructionSource::kAsGiven);
+                                              const std::string& split, const RunOverrides& overrides = {});
 
 /// runTrainedAgent followed by the official metrics.
 AgentScores scoreTrainedAgent(const std::filesystem::path& root, const std::filesystem::path& runDir,
