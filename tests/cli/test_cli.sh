@@ -179,6 +179,8 @@ check "bench locality" bash -c "'$W' bench locality --grid 3 | grep -q 'batch 32
 printf '[PAD]\n[UNK]\n[CLS]\n[SEP]\nwalk\nthe\n' > "$T/agentvocab.txt"
 check "train tdstp" bash -c "'$W' train --data '$T/world' --features sem --agent tdstp --iterations 2 --validate-every 2 --max-eval 6 --vocab '$T/agentvocab.txt' --out '$T/agent' > '$T/train.txt' 2>&1 && grep -q 'best model' '$T/train.txt' && test -s '$T/agent/report.json' -a -s '$T/agent/last.optim.pt'"
 check "agent run --run" bash -c "'$W' agent run --run '$T/agent' --data '$T/world' --split val_seen --out '$T/agent.json' 2>/dev/null && test -s '$T/agent.json'"
+check "agent run --locality without --run" one_error_line "needs a trained WIN agent" "$W" agent run --data "$T/world" --split val_seen --locality "$T/loc" --out "$T/x.json"
+check "agent run --locality on an agent without a map" one_error_line "reads no locality map" "$W" agent run --run "$T/agent" --data "$T/world" --split val_seen --locality "$T/loc" --out "$T/x.json"
 check "eval of a trained agent" bash -c "'$W' eval --data '$T/world' --split val_seen --preds '$T/agent.json' --json > '$T/agent_eval.json'"
 # The agent to PyTorch and back (train/Interop.h): export, torch.load where python3-torch is,
 # import into a new run folder whose agent takes the same trajectories.
