@@ -10,7 +10,7 @@
 #  3. RUNS/loc5_ft, RUNS/loc9_ft: each fine-tuned on Matterport3D train, 2 epochs;
 #     RUNS/loc5_80_ft: the same from the default world's 5x5 predictor (80 houses); at 5x5
 #     also 6 epochs (RUNS/loc5_ft6, RUNS/loc5_80_ft6) against 6 on Matterport3D alone
-#     (RUNS/loc5_mp3d6);
+#     (RUNS/loc5_mp3d6), and at 9x9 RUNS/loc9_ft6 against RUNS/loc9_mp3d6;
 #  4. every predictor scored on Matterport3D val_unseen (RUNS/eval_*.json, locality eval
 #     --json), beside MP3D_RUNS/loc5 and MP3D_RUNS/loc9 (2 epochs on Matterport3D alone: loc5
 #     from scripts/mp3d_runs_lib.sh, loc9 trained here when missing);
@@ -61,12 +61,15 @@ grid9() {  # the 9x9 predictors, the other core
   predictor "$runs/loc9" --data "$world" --features sem --grid 9 --epochs "${PROC_EPOCHS:-2}"
   [ -f "$mp3d/loc9/best.pt" ] || predictor "$mp3d/loc9" --data "$D" --features "$F" --grid 9 --epochs 2
   predictor "$runs/loc9_ft" --data "$D" --features "$F" --grid 9 --epochs 2 --init "$runs/loc9/best.pt"
-  score mp3d9 "$mp3d/loc9" && score proc1k9 "$runs/loc9" && score ft9 "$runs/loc9_ft"
+  predictor "$runs/loc9_mp3d6" --data "$D" --features "$F" --grid 9 --epochs 6
+  predictor "$runs/loc9_ft6" --data "$D" --features "$F" --grid 9 --epochs 6 --init "$runs/loc9/best.pt"
+  score mp3d9 "$mp3d/loc9" && score proc1k9 "$runs/loc9" && score ft9 "$runs/loc9_ft" &&
+    score mp3d9_6 "$runs/loc9_mp3d6" && score ft9_6 "$runs/loc9_ft6"
 }
 grid5 > "$runs/grid5.log" 2>&1 &
 grid9 > "$runs/grid9.log" 2>&1 &
 wait
-for e in mp3d5 proc80_5 proc1k5 ft5 ft80_5 mp3d5_6 ft5_6 ft80_5_6 mp3d9 proc1k9 ft9; do
+for e in mp3d5 proc80_5 proc1k5 ft5 ft80_5 mp3d5_6 ft5_6 ft80_5_6 mp3d9 proc1k9 ft9 mp3d9_6 ft9_6; do
   [ -s "$runs/eval_$e.json" ] || { echo "locality_scale.sh: $runs/eval_$e.json is missing (see $runs/grid5.log, $runs/grid9.log); run the script again" >&2; exit 1; }
 done
 $W results collect --out docs/results/locality_mp3d_scale.json \
@@ -81,5 +84,7 @@ $W results collect --out docs/results/locality_mp3d_scale.json \
   --locality "999 procedural houses, then Matterport3D 6 epochs=$runs/eval_ft5_6.json" \
   --locality "Matterport3D train, 2 epochs=$runs/eval_mp3d9.json" \
   --locality "999 procedural houses, 2 epochs=$runs/eval_proc1k9.json" \
-  --locality "999 procedural houses, then Matterport3D 2 epochs=$runs/eval_ft9.json"
+  --locality "999 procedural houses, then Matterport3D 2 epochs=$runs/eval_ft9.json" \
+  --locality "Matterport3D train, 6 epochs=$runs/eval_mp3d9_6.json" \
+  --locality "999 procedural houses, then Matterport3D 6 epochs=$runs/eval_ft9_6.json"
 $W results readme
