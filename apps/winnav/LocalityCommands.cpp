@@ -110,18 +110,10 @@ void localityEval(const LocalityEvalOptions& o) {
     };
     // What `winnav results collect --locality` needs besides the scores: the run, the data
     // root scored on and the ground-truth rule.
-    knowledge::LabelRule rule = labels.value_or(knowledge::LabelRule::kNearest);
-    if (!labels) {
-      const fs::path config = fs::path(o.run) / "config.json";
-      const io::Json c = io::readJsonFile(config);
-      rule = train::LocalityTrainConfig::fromJson(io::requireField(c, "train", io::JsonWhere(config.string())),
-                                                  config.string())
-                 .labels;
-    }
     Ordered j;
     j["run"] = fs::absolute(o.run).lexically_normal().string();
     j["data"] = fs::absolute(o.data).lexically_normal().string();
-    j["labels"] = enumName(rule);
+    j["labels"] = enumName(r.labels);
     j["split"] = r.split;
     j["trajectories"] = r.trajectories;
     j["steps"] = r.steps;

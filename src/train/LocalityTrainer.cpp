@@ -189,7 +189,10 @@ LocalityEvalReport evaluateLocalityPredictor(const fs::path& root, const fs::pat
   const PathSplit s = loadPathSplit(w, split, run.config.maxEvalPaths);
   const Prior prior = buildPrior(root, w, train);
   models::LocalityPredictor net = loadBestPredictor(runDir, run);
-  return evaluatePredictor(net, w, prior, makeTrajectories(w, s, 2, 0.0, run.config.seed + 7919, false), split);
+  LocalityEvalReport r =
+      evaluatePredictor(net, w, prior, makeTrajectories(w, s, 2, 0.0, run.config.seed + 7919, false), split);
+  r.labels = maps.labels;
+  return r;
 }
 
 

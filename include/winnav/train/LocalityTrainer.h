@@ -52,6 +52,8 @@ struct LocalityEvalReport {
   int64_t trajectories = 0, steps = 0;
   LocalityMetrics predictor, priorOnly, visibleOnly;
   LocalityMetrics priorTrueRoom;  ///< prior-only given the true current room type
+  /// The ground-truth rule scored against (evaluateLocalityPredictor); not in toJson().
+  knowledge::LabelRule labels = knowledge::LabelRule::kNearest;
   io::Json toJson() const;
 };
 
