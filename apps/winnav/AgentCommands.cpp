@@ -190,7 +190,7 @@ void registerAgentBench(CLI::App& bench) {
 
   auto o = std::make_shared<BenchAgentOptions>();
   auto* cmd = bench.add_subcommand("agent", "Agent step latency (batch 1) and training episodes/s (batch 8)");
-  cmd->add_option("--profile", o->profile, "small | paper")->check(CLI::IsMember({"small", "paper"}));
+  cmd->add_option("--profile", o->profile, "small | medium | paper")->check(CLI::IsMember({"small", "medium", "paper"}));
   cmd->add_option("--dim", o->dim, "feature size D")->check(CLI::Range(1, 4096));
   cmd->add_option("--threads", o->threads, "threads")->check(CLI::Range(1, 256));
   cmd->add_flag("--no-shortcuts", o->noShortcuts, "compute everything the plain way (models/NavAgent.h setShortcuts)");

@@ -89,14 +89,6 @@ struct InspectOptions {
   double headingRad = 0, elevationRad = 0;
 };
 
-struct AgentRunOptions {
-  std::string agent = "shortest", data, task = "r2r", split = "val_unseen", out;
-  std::string run, map;  ///< a trained agent's run folder (then --agent is ignored); map override
-  std::string locality;  ///< another Locality Predictor run for a WIN agent
-  std::string instructions = "as-given";  ///< what a trained agent reads
-  uint64_t seed = 0;
-};
-
 struct EvalOptions {
   std::string data, task = "r2r", split = "val_unseen", preds, perEpisode;
   bool json = false;
@@ -162,9 +154,10 @@ void agentRun(const AgentRunOptions& o) {
   const eval::TaskData data = eval::TaskData::load(root, task, o.split);
   std::vector<eval::Prediction> predictions;
   if (!o.run.empty()) {
-    predictions = trainedAgentPredictions(root, o.run, o.split, o.map, o.locality, task, o.instructions);
+    predictions = trainedAgentPredictions(root, o);
   } else {
     WINNAV_CHECK(o.locality.empty(), "agent run: --locality needs a trained WIN agent (--run)");
+    WINNAV_CHECK(o.roomPriorEps == 0, "agent run: --room-prior-eps needs a trained WIN agent (--run)");
     WINNAV_CHECK(o.instructions == "as-given", "agent run: --instructions ", o.instructions,
                  " needs a trained agent (--run); the rule-based agents read no instructions");
     predictions = agents::runRuleAgent(agents::parseRuleAgent(o.agent), data, o.seed);
@@ -197,7 +190,12 @@ void evaluate(const EvalOptions& o) {
     writeFileAtomically(o.perEpisode, lines);  // all of it or, on a full disk, nothing and an error
   }
   if (o.json) {
-    std::cout << summaryJson(report.summary()).dump() << '\n';
+    // What was scored beside the scores: `results collect --rescored` reads it back.
+    Json j = summaryJson(report.summary());
+    j["task"] = io::taskName(task);
+    j["split"] = o.split;
+    j["episodes"] = report.episodes.size();
+    std::cout << j.dump() << '\n';
     return;
   }
   std::vector<std::string> header{"split"};
@@ -287,6 +285,10 @@ void registerSimCommands(CLI::App& app) {
       ->check(CLI::IsMember({"predicted", "gt", "random", "random-dir"}));
   runCmd->add_option("--locality", run->locality,
                      "override a WIN run's Locality Predictor: another locality train run of the same grid and cell");
+  runCmd->add_option("--room-prior-eps", run->roomPriorEps,
+                     "a WIN agent's epsilon of the action fusion, probabilities x (epsilon + q(a)), instead of its run's "
+                     "(tuned on val_seen)")
+      ->check(CLI::Range(1e-6, 100.0));
   runCmd->add_option("--agent", run->agent, "shortest | random | stop")
       ->check(CLI::IsMember({"shortest", "random", "stop"}));
   runCmd->add_option("--instructions", run->instructions,

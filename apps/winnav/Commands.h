@@ -84,13 +84,20 @@ struct RoomClassifierFns {
   knowledge::PanoramaBatchClassifier classifyBatch;
 };
 RoomClassifierFns loadRoomClassifier(const std::filesystem::path& model);
-/// best.pt of `run` greedily on `split` of `root` (`map`: a map source name, empty: the run's;
-/// `locality`: another predictor run, empty: the run's; `instructions`: an instruction source
-/// name, train::InstructionSource).
-std::vector<eval::Prediction> trainedAgentPredictions(const std::string& root, const std::string& run,
-                                                      const std::string& split, const std::string& map,
-                                                      const std::string& locality, io::Task task,
-                                                      const std::string& instructions);
+/// `winnav agent run`'s flags.
+struct AgentRunOptions {
+  std::string agent = "shortest", data, task = "r2r", split = "val_unseen", out;
+  std::string run, map;  ///< a trained agent's run folder (then --agent is ignored); map override
+  std::string locality;  ///< another Locality Predictor run for a WIN agent
+  std::string instructions = "as-given";  ///< what a trained agent reads
+  double roomPriorEps = 0;                ///< > 0: a WIN agent's ε of the action fusion
+  uint64_t seed = 0;
+};
+
+/// best.pt of `o.run` greedily on `o.split` of `root`, with the overrides `o` names (`map`: a
+/// map source name, empty: the run's; `locality`: another predictor run, empty: the run's;
+/// `instructions`: an instruction source name, train::InstructionSource; `roomPriorEps` > 0).
+std::vector<eval::Prediction> trainedAgentPredictions(const std::string& root, const AgentRunOptions& o);
 
 /// A left-aligned first column, right-aligned others, and a rule under the header (stdout).
 void printTable(const std::vector<std::string>& header, const std::vector<std::vector<std::string>>& rows);

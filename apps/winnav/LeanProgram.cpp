@@ -136,9 +136,7 @@ void registerModelBenches(CLI::App& bench) {
 RoomClassifierFns loadRoomClassifier(const std::filesystem::path&) { handOver(2); }
 #endif
 
-std::vector<eval::Prediction> trainedAgentPredictions(const std::string&, const std::string&, const std::string&,
-                                                      const std::string&, const std::string&, io::Task,
-                                                      const std::string&) {
+std::vector<eval::Prediction> trainedAgentPredictions(const std::string&, const AgentRunOptions&) {
   handOver(2);
 }
 

@@ -29,16 +29,14 @@ RoomClassifierFns loadRoomClassifier(const std::filesystem::path& model) {
           [classifier](const std::vector<std::vector<world::ViewImage>>& p) { return classifier->classifyBatch(p); }};
 }
 
-std::vector<eval::Prediction> trainedAgentPredictions(const std::string& root, const std::string& run,
-                                                      const std::string& split, const std::string& map,
-                                                      const std::string& locality, io::Task task,
-                                                      const std::string& instructions) {
+std::vector<eval::Prediction> trainedAgentPredictions(const std::string& root, const AgentRunOptions& a) {
   train::RunOverrides o;
-  if (!map.empty()) o.map = train::parseMapSource(map);
-  o.locality = locality;
-  o.task = task;
-  o.instructions = train::parseInstructionSource(instructions);
-  return train::runTrainedAgent(root, run, split, o);
+  if (!a.map.empty()) o.map = train::parseMapSource(a.map);
+  o.locality = a.locality;
+  o.task = io::parseTask(a.task);
+  o.instructions = train::parseInstructionSource(a.instructions);
+  if (a.roomPriorEps > 0) o.roomPriorEps = a.roomPriorEps;
+  return train::runTrainedAgent(root, a.run, a.split, o);
 }
 
 }  // namespace winnav::cli

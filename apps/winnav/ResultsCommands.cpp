@@ -18,6 +18,7 @@ struct CollectOptions {
   std::filesystem::path out;
   std::string experiment, caption;
   std::vector<std::string> runs;      ///< LABEL=RUN_DIR
+  std::vector<std::string> rescored;  ///< LABEL=RUN_DIR:VAL_SEEN_EVAL:VAL_UNSEEN_EVAL
   std::vector<std::string> locality;  ///< LABEL=EVAL_JSON
   bool keep = false;
 };
@@ -32,15 +33,24 @@ std::pair<std::string, std::string> labelled(const std::string& spec, const std:
 }
 
 void collect(const CollectOptions& o) {
-  WINNAV_CHECK(o.runs.empty() != o.locality.empty(),
-               "results collect: give --run (agent runs) or --locality (scored predictors), not both");
+  const bool agents = !o.runs.empty() || !o.rescored.empty();
+  WINNAV_CHECK(agents != !o.locality.empty(),
+               "results collect: give --run or --rescored (agent runs) or --locality (scored predictors), not both");
   const std::string experiment = o.experiment.empty() ? o.out.stem().string() : o.experiment;
   io::Json results;
-  if (!o.runs.empty()) {
+  if (agents) {
     std::vector<experiments::RunRecord> records;
     for (const std::string& spec : o.runs) {
       const auto [label, dir] = labelled(spec, "--run", "RUN_DIR");
       records.push_back(experiments::readRunRecord(dir, label));
+    }
+    for (const std::string& spec : o.rescored) {
+      const auto [label, value] = labelled(spec, "--rescored", "RUN_DIR:VAL_SEEN_EVAL:VAL_UNSEEN_EVAL");
+      const size_t a = value.find(':'), b = value.rfind(':');
+      WINNAV_CHECK(a != std::string::npos && a != b && a > 0 && b + 1 < value.size() && b > a + 1,
+                   "results collect: --rescored '", spec, "' is not LABEL=RUN_DIR:VAL_SEEN_EVAL:VAL_UNSEEN_EVAL");
+      records.push_back(experiments::rescoredRunRecord(experiments::readRunRecord(value.substr(0, a), label),
+                                                       value.substr(a + 1, b - a - 1), value.substr(b + 1)));
     }
     results = experiments::resultsJson(experiment, o.caption, records);
   } else {
@@ -86,6 +96,9 @@ void registerResultsCommands(CLI::App& app) {
   auto* collectCmd = group->add_subcommand("collect", "Write a results file from agent run folders or scored predictors");
   collectCmd->add_option("--out", c->out, "results JSON to write (e.g. docs/results/r2r_main.json)")->required();
   collectCmd->add_option("--run", c->runs, "LABEL=RUN_DIR, once per agent run (runs sharing a label are seeds)");
+  collectCmd->add_option("--rescored", c->rescored,
+                         "LABEL=RUN_DIR:VAL_SEEN_EVAL:VAL_UNSEEN_EVAL, once per run whose best.pt was run again under "
+                         "overrides (agent run --map, --locality, --room-prior-eps; then winnav eval --json per split)");
   collectCmd->add_option("--locality", c->locality,
                          "LABEL=EVAL_JSON, once per scored predictor (the output of winnav locality eval --json; "
                          "predictors sharing a label are seeds)");

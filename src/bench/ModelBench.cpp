@@ -5,6 +5,7 @@
 #include "winnav/core/ViewGrid.h"
 #include "winnav/models/LocalityPredictor.h"
 #include "winnav/models/NavAgent.h"
+#include "winnav/train/AgentProfile.h"
 #include "winnav/train/LocalityTrainer.h"
 #include "winnav/train/Threads.h"
 
@@ -23,8 +24,7 @@ std::vector<AgentBenchRow> benchAgents(train::Profile profile, int64_t featureDi
                                                           {AgentKind::kTdStp, true},    {AgentKind::kWinStp, true}};
   for (const auto& [kind, objects] : agents) {
     torch::manual_seed(0);
-    models::NavAgentOptions o = profile == train::Profile::kPaper ? models::NavAgentOptions::paper(kind, featureDim)
-                                                   : models::NavAgentOptions::small(kind, featureDim);
+    models::NavAgentOptions o = train::profileOptions(profile, kind, featureDim);
     o.objects = objects;
     models::NavAgent net(o);
     net->setShortcuts(shortcuts);

@@ -230,6 +230,20 @@ Json localityResultsJson(const std::string& experiment, const std::string& capti
   return Json{{"experiment", experiment}, {"caption", caption}, {"rows", rows}};
 }
 
+RunRecord rescoredRunRecord(RunRecord record, const fs::path& valSeenEval, const fs::path& valUnseenEval) {
+  auto read = [&](const fs::path& file, const char* split) {
+    train::AgentScores s = scoresFromJson(io::readJsonFile(file), file.string());
+    WINNAV_CHECK(s.split == split, file.string(), ": field 'split' is '", s.split, "', but it stands for ", split);
+    WINNAV_CHECK(s.task == record.task, file.string(), ": field 'task' is '", io::taskName(s.task), "', but ",
+                 record.dir.string(), " was trained on ", io::taskName(record.task));
+    return s;
+  };
+  record.valSeen = read(valSeenEval, "val_seen");
+  record.valUnseen = read(valUnseenEval, "val_unseen");
+  record.scoresFrom = valSeenEval.string() + "," + valUnseenEval.string();
+  return record;
+}
+
 Json keepPreviousRows(const Json& previous, const std::string& previousFile, Json fresh) {
   const Json* rows = previous.is_object() && previous.contains("rows") ? &previous.at("rows") : nullptr;
   WINNAV_CHECK(rows && rows->is_array(), previousFile, ": field 'rows' is missing or not an array");

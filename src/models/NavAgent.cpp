@@ -40,6 +40,12 @@ NavAgentOptions NavAgentOptions::small(AgentKind kind, int64_t featureDim) {
   return o;
 }
 
+NavAgentOptions NavAgentOptions::medium(AgentKind kind, int64_t featureDim) {
+  NavAgentOptions o = small(kind, featureDim);
+  o.text = TextEncoderOptions::medium();
+  return o;
+}
+
 NavAgentOptions NavAgentOptions::paper(AgentKind kind, int64_t featureDim) {
   NavAgentOptions o;
   o.kind = kind;

@@ -56,6 +56,13 @@ TextEncoderOptions TextEncoderOptions::small() {
   return o;
 }
 
+TextEncoderOptions TextEncoderOptions::medium() {
+  TextEncoderOptions o = small();
+  o.hidden = 256;
+  o.intermediate = 512;
+  return o;
+}
+
 void TextEncoderOptions::validate() const {
   validateFields(*this, "TextEncoderOptions");
   WINNAV_CHECK(hidden % heads == 0, "TextEncoderOptions: hidden must be a positive multiple of heads, got ", hidden,

@@ -13,19 +13,19 @@
 #include "winnav/io/DatasetPaths.h"
 #include "winnav/io/Episodes.h"
 #include "winnav/io/JsonReader.h"
+#include "winnav/train/AgentProfile.h"
 
 namespace winnav::train::detail {
 namespace fs = std::filesystem;
 
 models::NavAgentOptions agentOptions(const AgentContext& c) {
   const models::AgentKind kind = c.config.agent;
-  models::NavAgentOptions o = c.config.profile == Profile::kPaper
-                                  ? models::NavAgentOptions::paper(kind, c.store->dim())
-                                  : models::NavAgentOptions::small(kind, c.store->dim());
+  models::NavAgentOptions o = profileOptions(c.config.profile, kind, c.store->dim());
   o.text.vocabSize = static_cast<int64_t>(c.tokenizer->size());
   o.dropout = c.config.dropout;
   o.text.dropout = c.config.dropout;
   o.featureDropout = c.config.featureDropout;
+  o.roomPriorEps = c.config.roomPriorEps;
   o.maxSteps = std::max<int64_t>(o.maxSteps, c.config.maxActions + 1);
   o.objects = c.config.task == io::Task::kReverie;
   return o;

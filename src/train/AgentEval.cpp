@@ -87,6 +87,13 @@ LoadedRun loadRun(const fs::path& root, const fs::path& runDir, const std::strin
                io::taskName(run.config.task), "; --task ", io::taskName(*o.task), " needs a run of winnav train --task ",
                io::taskName(*o.task));
   if (o.map) run.config.map = *o.map;
+  if (o.roomPriorEps) {
+    WINNAV_CHECK(models::usesLocality(run.config.agent), config.string(), ": agent ",
+                 models::agentKindName(run.config.agent), " has no map fusion, so --room-prior-eps has nothing to set");
+    WINNAV_CHECK(*o.roomPriorEps > 0 && *o.roomPriorEps <= 100, "--room-prior-eps: must be in (0, 100], got ",
+                 *o.roomPriorEps);
+    run.config.roomPriorEps = *o.roomPriorEps;
+  }
   if (!o.locality.empty()) {
     WINNAV_CHECK(models::usesLocality(run.config.agent), config.string(), ": agent ",
                  models::agentKindName(run.config.agent), " reads no locality map, so --locality has nothing to replace");

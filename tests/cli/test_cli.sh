@@ -70,7 +70,7 @@ check "--help shows defaults" bash -c "'$W' agent run --help | grep -q -- '--spl
 
 check "agent run shortest r2r" "$W" agent run --agent shortest --data "$D" --task r2r --split val_seen --out "$T/r2r.json" 2>/dev/null
 check "eval --json r2r" bash -c "'$W' eval --data '$D' --task r2r --split val_seen --preds '$T/r2r.json' --json > '$T/r2r_eval.json'"
-check "r2r json keys" json_keys "$T/r2r_eval.json" tl ne sr osr spl ndtw sdtw cls
+check "r2r json keys" json_keys "$T/r2r_eval.json" tl ne sr osr spl ndtw sdtw cls task split episodes
 check "shortest scores SR 100" python3 -c "import json,sys; m=json.load(open('$T/r2r_eval.json')); sys.exit(0 if m['sr']==100 and m['spl']==100 else 1)"
 check "per-episode jsonl" bash -c "'$W' eval --data '$D' --task r2r --split val_seen --preds '$T/r2r.json' --per-episode '$T/ep.jsonl' >/dev/null && [ \$(wc -l < '$T/ep.jsonl') -eq \$(python3 -c \"import json; print(len(json.load(open('$T/r2r.json'))))\") ]"
 split_sum=$(md5sum < "$D/R2R/R2R_val_seen.json")
@@ -81,7 +81,7 @@ check "outputs never land in the input folders" one_error_line "a folder of the 
 check "inputs unchanged" bash -c "[ \"\$(md5sum < '$D/R2R/R2R_val_seen.json')\" = '$split_sum' ] && python3 -c \"import json; json.load(open('$T/r2r.json'))\""
 check "agent run random reverie" "$W" agent run --agent random --seed 3 --data "$D" --task reverie --split val_seen --out "$T/rev.json" 2>/dev/null
 check "eval --json reverie" bash -c "'$W' eval --data '$D' --task reverie --split val_seen --preds '$T/rev.json' --json > '$T/rev_eval.json'"
-check "reverie json keys" json_keys "$T/rev_eval.json" sr osr spl rgs rgspl tl
+check "reverie json keys" json_keys "$T/rev_eval.json" sr osr spl rgs rgspl tl task split episodes
 check "sim inspect json" bash -c "'$W' sim inspect --data '$D' --scan tiny --viewpoint aaa --heading 0.1 --elevation 0.3 > '$T/inspect.json'"
 check "sim inspect keys" json_keys "$T/inspect.json" viewIndex heading elevation navigable candidates
 check "sim inspect snaps" python3 -c "import json,sys; s=json.load(open('$T/inspect.json')); sys.exit(0 if s['viewIndex']==24 and s['heading']==0 and s['navigable'][0]['viewpointId']=='aaa' else 1)"
@@ -180,6 +180,8 @@ printf '[PAD]\n[UNK]\n[CLS]\n[SEP]\nwalk\nthe\n' > "$T/agentvocab.txt"
 check "train tdstp" bash -c "'$W' train --data '$T/world' --features sem --agent tdstp --iterations 2 --validate-every 2 --max-eval 6 --vocab '$T/agentvocab.txt' --out '$T/agent' > '$T/train.txt' 2>&1 && grep -q 'best model' '$T/train.txt' && test -s '$T/agent/report.json' -a -s '$T/agent/last.optim.pt'"
 check "agent run --run" bash -c "'$W' agent run --run '$T/agent' --data '$T/world' --split val_seen --out '$T/agent.json' 2>/dev/null && test -s '$T/agent.json'"
 check "agent run --locality without --run" one_error_line "needs a trained WIN agent" "$W" agent run --data "$T/world" --split val_seen --locality "$T/loc" --out "$T/x.json"
+check "agent run --room-prior-eps on an agent without a map" one_error_line "no map fusion" "$W" agent run --run "$T/agent" --data "$T/world" --split val_seen --room-prior-eps 0.5 --out "$T/x.json"
+check "a rule agent refuses --room-prior-eps" one_error_line "needs a trained WIN agent" "$W" agent run --agent shortest --data "$T/world" --split val_seen --room-prior-eps 0.5 --out "$T/x.json"
 check "agent run --locality on an agent without a map" one_error_line "reads no locality map" "$W" agent run --run "$T/agent" --data "$T/world" --split val_seen --locality "$T/loc" --out "$T/x.json"
 check "eval of a trained agent" bash -c "'$W' eval --data '$T/world' --split val_seen --preds '$T/agent.json' --json > '$T/agent_eval.json'"
 # The agent to PyTorch and back (train/Interop.h): export, torch.load where python3-torch is,

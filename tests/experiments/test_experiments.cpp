@@ -187,6 +187,46 @@ TEST(ResultsFile, SeedsShareARowAndTheReadmeBlockIsGeneratedFromTheFile) {
             std::string::npos);
 }
 
+// --rescored: a finished run's best.pt scored again under overrides (`agent run`, then `eval
+// --json` per split) keeps the run's recipe, minutes and seed and takes the files' scores.
+TEST(ResultsFile, RescoredRunsTakeTheirScoresFromEvalFiles) {
+  test::TempDir dir;
+  writeRun(dir.path() / "a", dir.path() / "mp3d", 3, 40.0, true);
+  auto evalFile = [&](const std::string& name, const std::string& split, double sr, const std::string& task) {
+    const fs::path f = dir.path() / name;
+    std::ofstream(f) << io::Json{{"tl", 9.0}, {"ne", 6.0}, {"sr", sr},  {"osr", sr},   {"spl", sr - 1},
+                                 {"ndtw", 50.0}, {"sdtw", 20.0}, {"cls", 40.0}, {"task", task}, {"split", split},
+                                 {"episodes", 7}}
+                            .dump();
+    return f;
+  };
+  const fs::path seen = evalFile("seen.json", "val_seen", 31.0, "r2r");
+  const fs::path unseen = evalFile("unseen.json", "val_unseen", 33.0, "r2r");
+  const RunRecord own = readRunRecord(dir.path() / "a", "own map");
+  const RunRecord again = rescoredRunRecord(own, seen, unseen);
+  EXPECT_DOUBLE_EQ(again.valSeen.get("sr"), 31.0);
+  EXPECT_DOUBLE_EQ(again.valUnseen.get("spl"), 32.0);
+  EXPECT_EQ(again.valUnseen.episodes, 7);
+  EXPECT_EQ(again.scoresFrom, seen.string() + "," + unseen.string());
+  const io::Json j = resultsJson("eps", "c", {own, again});
+  ASSERT_EQ(j.at("rows").size(), 2u);  // one label: the two records are seeds of one row
+  RunRecord relabelled = again;
+  relabelled.label = "eps 1";
+  const io::Json two = resultsJson("eps", "c", {own, relabelled});
+  ASSERT_EQ(two.at("rows").size(), 4u);
+  EXPECT_DOUBLE_EQ(two.at("rows")[3].at("sr").at("mean").get<double>(), 33.0);
+  EXPECT_EQ(two.at("rows")[3].at("seeds"), io::Json::array({3}));
+  EXPECT_DOUBLE_EQ(two.at("rows")[3].at("minutes").get<double>(), two.at("rows")[1].at("minutes").get<double>());
+  // Swapped splits, another task and a missing metric are named with their file.
+  EXPECT_THAT(test::errorMessage([&] { rescoredRunRecord(own, unseen, seen); }),
+              test::HasSubstr(unseen.string() + ": field 'split' is 'val_unseen', but it stands for val_seen"));
+  const fs::path reverie = evalFile("rev.json", "val_unseen", 10.0, "reverie");
+  EXPECT_THAT(test::errorMessage([&] { rescoredRunRecord(own, seen, reverie); }), test::HasSubstr(reverie.string()));
+  std::ofstream(dir.path() / "short.json") << io::Json{{"split", "val_unseen"}, {"episodes", 3}}.dump();
+  EXPECT_THAT(test::errorMessage([&] { rescoredRunRecord(own, seen, dir.path() / "short.json"); }),
+              test::HasSubstr("short.json"));
+}
+
 // A predictor run folder as `locality train` leaves it (config.json, one log line per epoch)
 // and a `locality eval --json` file that names it.
 void writeLocalityRun(const fs::path& run, const fs::path& data, uint64_t seed, int32_t grid) {

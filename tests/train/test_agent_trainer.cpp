@@ -34,6 +34,7 @@
 #include "AgentLosses.h"
 #include "Rollout.h"
 #include "RunFolder.h"
+#include "winnav/train/AgentProfile.h"
 #include "winnav/train/AgentTrainer.h"
 #include "winnav/train/Distributed.h"
 #include "winnav/train/LocalityTrainer.h"
@@ -401,6 +402,44 @@ TEST_F(AgentTrainerFiles, AnotherPredictorReplacesTheRunsOwn) {
               test::HasSubstr("reads no locality map"));
 }
 
+// --room-prior-eps: the fusion's ε is a config.json field, and agent run can replace it (the ε
+// sweep on val_seen) for a WIN agent only.
+TEST_F(AgentTrainerFiles, TheFusionEpsilonComesFromTheRunOrTheOverride) {
+  AgentTrainConfig c = tiny("win-vlnbert");
+  c.map = MapSource::kGroundTruth;
+  c.iterations = 3;
+  c.validateEvery = 3;
+  const fs::path run = dir_->path() / "win-eps";
+  trainAgent(root(), run, c, false);
+  EXPECT_DOUBLE_EQ(io::readJsonFile(run / "config.json").at("train").at("roomPriorEps").get<double>(), 0.1);
+  auto trajectories = [&](std::optional<double> eps) {
+    RunOverrides o;
+    o.roomPriorEps = eps;
+    std::vector<std::vector<std::string>> out;
+    for (const eval::Prediction& p : runTrainedAgent(root(), run, "val_unseen", o)) {
+      out.emplace_back();
+      for (const auto& step : p.trajectory) out.back().push_back(step.viewpoint);
+    }
+    return out;
+  };
+  const auto own = trajectories(std::nullopt);
+  EXPECT_EQ(trajectories(0.1), own);  // the run's own value
+  EXPECT_NE(trajectories(100.0), own);  // a map that barely weighs moves the agent
+  RunOverrides bad;
+  bad.roomPriorEps = 0.0;
+  EXPECT_THAT(test::errorMessage([&] { runTrainedAgent(root(), run, "val_unseen", bad); }),
+              test::HasSubstr("--room-prior-eps"));
+  const fs::path plain = dir_->path() / "tdstp-no-fusion";
+  AgentTrainConfig t = tiny("tdstp");
+  t.iterations = 1;
+  t.validateEvery = 1;
+  trainAgent(root(), plain, t, false);
+  bad.roomPriorEps = 0.5;
+  const std::string m = test::errorMessage([&] { runTrainedAgent(root(), plain, "val_unseen", bad); });
+  EXPECT_THAT(m, test::HasSubstr((plain / "config.json").string()));
+  EXPECT_THAT(m, test::HasSubstr("no map fusion"));
+}
+
 TEST_F(AgentTrainerFiles, BadInputNamesTheField) {
   auto message = [&](AgentTrainConfig c) {
     return test::errorMessage([&] { trainAgent(root(), dir_->path() / "bad", c, false); });
@@ -756,6 +795,39 @@ TEST_F(AgentTrainerFiles, InitStartsFromAnotherRunsModel) {
   const std::string m = test::errorMessage([&] { trainAgent(root(), dir_->path() / "init_bad", f, false); });
   EXPECT_THAT(m, ::testing::HasSubstr("best.pt"));
   EXPECT_THAT(m, ::testing::HasSubstr("--init"));
+}
+
+TEST_F(AgentTrainerFiles, TheMediumProfileIsSmallAtTwiceTheWidth) {
+  // Each profile's shape, as the trainer and `bench agent` build it.
+  const auto small = profileOptions(Profile::kSmall, models::AgentKind::kTdStp, 74);
+  const auto medium = profileOptions(parseEnum<Profile>("medium", "train", "profile"), models::AgentKind::kTdStp, 74);
+  const auto paper = profileOptions(Profile::kPaper, models::AgentKind::kTdStp, 74);
+  EXPECT_EQ(small.hidden(), 128);
+  EXPECT_EQ(medium.hidden(), 256);
+  EXPECT_EQ(paper.hidden(), 768);
+  EXPECT_EQ(medium.text.intermediate, 2 * small.text.intermediate);
+  EXPECT_EQ(medium.text.layers, small.text.layers);
+  EXPECT_EQ(medium.crossLayers, small.crossLayers);
+  EXPECT_THAT(test::errorMessage([] { parseEnum<Profile>("large", "train", "profile"); }), ::testing::HasSubstr("large"));
+  // A medium run trains, records its profile, and its model is 256 wide.
+  AgentTrainConfig c = tinyRun(2);
+  c.profile = Profile::kMedium;
+  const fs::path run = dir_->path() / "medium";
+  trainAgent(root(), run, c, false);
+  EXPECT_EQ(io::readJsonFile(run / "config.json").at("train").at("profile").get<std::string>(), "medium");
+  size_t wide = 0;
+  for (const auto& [name, t] : weights(run / "best.pt")) {
+    if (t.dim() == 1 && t.size(0) == 256) ++wide;
+    // target_head's inner layer is h / 2 wide in every profile.
+    if (name.find("target_head") == std::string::npos) EXPECT_FALSE(t.dim() == 1 && t.size(0) == 128) << name;
+  }
+  EXPECT_GT(wide, 10u);
+  // A small model is no start for a medium one: refused, naming the file.
+  AgentTrainConfig s = tinyRun(1);
+  trainAgent(root(), dir_->path() / "medium_small_base", s, false);
+  c.init = dir_->path() / "medium_small_base" / "best.pt";
+  const std::string m = test::errorMessage([&] { trainAgent(root(), dir_->path() / "medium_bad", c, false); });
+  EXPECT_THAT(m, ::testing::HasSubstr("medium_small_base/best.pt"));
 }
 
 TEST_F(AgentTrainerFiles, RunFoldersWrittenBeforeNewerFieldsStillResume) {

@@ -84,6 +84,13 @@ std::vector<io::Json> jsonLines(const std::filesystem::path& file);
 /// Throws Error naming the file and field when one is missing or malformed.
 RunRecord readRunRecord(const std::filesystem::path& run, const std::string& label);
 
+/// `record` with its scores taken from one `winnav eval --json` file per split instead: the
+/// run's best.pt navigated again under overrides (another map, predictor or fusion ε, with
+/// `agent run`). scoresFrom names the two files. Throws Error naming a file that is malformed
+/// or scores another split or task.
+RunRecord rescoredRunRecord(RunRecord record, const std::filesystem::path& valSeenEval,
+                            const std::filesystem::path& valUnseenEval);
+
 /// The results file of `runs` (rows in first-appearance order, val_seen before val_unseen).
 io::Json resultsJson(const std::string& experiment, const std::string& caption, const std::vector<RunRecord>& runs);
 

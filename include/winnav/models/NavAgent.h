@@ -59,7 +59,7 @@ struct NavAgentOptions {
   AgentKind kind = AgentKind::kTdStp;
   TextEncoderOptions text = TextEncoderOptions::small();
   int64_t featureDim = 74;    ///< D of the view features
-  int64_t crossLayers = 2;    ///< small 2, paper 4
+  int64_t crossLayers = 2;    ///< small and medium 2, paper 4
   int64_t maxSteps = 50;      ///< size of the step embedding f_T (later steps share the last)
   int64_t sceneGrid = 5;      ///< G, odd
   double sceneSpacingM = 6.0;
@@ -80,11 +80,14 @@ struct NavAgentOptions {
     visit(Field("mapClasses", "locality classes").atLeast(2), c.mapClasses);
     visit(Field("dropout", "dropout").inOpen(0, 1), c.dropout);
     visit(Field("featureDropout", "dropout on the raw view features").inOpen(0, 1), c.featureDropout);
-    visit(Field("roomPriorEps", "floor of the multiplied map probability").above(0).atMost(1), c.roomPriorEps);
+    visit(Field("roomPriorEps", "floor of the multiplied map probability").above(0).atMost(100), c.roomPriorEps);
     visit(Field("objects", "object tokens and the grounding head (REVERIE)"), c.objects);
   }
   /// 128-d, 4 heads, 2 text + 2 cross-modal layers: trains on 2 CPU cores in minutes.
   static NavAgentOptions small(AgentKind kind, int64_t featureDim);
+  /// small at twice the width: 256-d, 4 heads, 2 text + 2 cross-modal layers (about 4x the
+  /// arithmetic of small per token).
+  static NavAgentOptions medium(AgentKind kind, int64_t featureDim);
   /// 768-d, 12 heads, 9 text + 4 cross-modal layers (HAMT / TD-STP sizes).
   static NavAgentOptions paper(AgentKind kind, int64_t featureDim);
   int64_t hidden() const { return text.hidden; }

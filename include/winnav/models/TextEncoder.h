@@ -39,6 +39,8 @@ struct TextEncoderOptions {
   static TextEncoderOptions paper() { return {}; }
   /// Trains on 2 CPU cores in minutes: 128-d, 4 heads, 2 layers.
   static TextEncoderOptions small();
+  /// small at twice the width: 256-d, 4 heads, 2 layers, feed-forward 512.
+  static TextEncoderOptions medium();
   /// Throws winnav::Error naming the field.
   void validate() const;
 };

@@ -45,10 +45,12 @@ inline InstructionSource parseInstructionSource(const std::string& name) {
   return parseEnum<InstructionSource>(name, "agent", "instruction source");
 }
 
-/// Model size: the small profile trains on 2 CPU cores; paper is the paper's BERT-base shape.
-enum class Profile { kSmall, kPaper };
-inline const NameTable<Profile, 2>& names(Profile) {
-  static constexpr NameTable<Profile, 2> kNames{{{Profile::kSmall, "small"}, {Profile::kPaper, "paper"}}};
+/// Model size: the small profile trains on 2 CPU cores; medium is small at twice the width;
+/// paper is the paper's BERT-base shape (train/AgentProfile.h has each shape).
+enum class Profile { kSmall, kMedium, kPaper };
+inline const NameTable<Profile, 3>& names(Profile) {
+  static constexpr NameTable<Profile, 3> kNames{
+      {{Profile::kSmall, "small"}, {Profile::kMedium, "medium"}, {Profile::kPaper, "paper"}}};
   return kNames;
 }
 
@@ -104,6 +106,8 @@ struct AgentTrainConfig {
   int32_t maxObjects = 32;  ///< REVERIE: object tokens per viewpoint, the largest boxes first
   double dropout = 0.1;
   double featureDropout = 0.3;
+  /// WIN agents: ε of the action fusion, probabilities × (ε + q(a)); larger ε, weaker map.
+  double roomPriorEps = 0.1;
   int32_t maxTrainEpisodes = 0;  ///< 0: all train instructions, else the first N (whole paths)
   /// Augmented R2R file (`winnav augment`) over train scans of the root; empty: none. Each
   /// iteration then takes round(augRatio·batch) of its instructions from it, the rest from
@@ -121,7 +125,7 @@ struct AgentTrainConfig {
     visit(Field("task", "r2r | reverie").flag("--task").addedLater(), c.task);
     visit(Field("agent", "agent kind").flag("--agent"), c.agent);
     visit(Field("map", "where a WIN agent's locality map comes from").flag("--map"), c.map);
-    visit(Field("profile", "model size (paper: BERT-base text encoder)").flag("--profile"), c.profile);
+    visit(Field("profile", "model size: small (128-d), medium (256-d) or paper (BERT-base text encoder)").flag("--profile"), c.profile);
     visit(Field("device", "LibTorch device").flag("--device"), c.device);
     visit(Field("features", "feature file"), c.features);
     visit(Field("locality", "Locality Predictor run folder (WIN agents)").flag("--locality"), c.locality);
@@ -173,6 +177,12 @@ struct AgentTrainConfig {
     visit(Field("dropout", "dropout in the model").flag("--dropout").inOpen(0, 1), c.dropout);
     visit(Field("featureDropout", "dropout on the view features").flag("--feature-dropout").inOpen(0, 1),
           c.featureDropout);
+    visit(Field("roomPriorEps", "WIN agents: epsilon of the action fusion, probabilities x (epsilon + q(a))")
+              .flag("--room-prior-eps")
+              .above(0)
+              .atMost(100)
+              .addedLater(),
+          c.roomPriorEps);
     visit(Field("maxTrainEpisodes", "use the first train paths up to N instructions (whole paths: a few more)")
               .flag("--max-train")
               .atLeast(0),

@@ -126,6 +126,9 @@ struct RunOverrides {
   /// Must be the task the run was trained on (Error naming the run's config.json otherwise).
   std::optional<io::Task> task;
   InstructionSource instructions = InstructionSource::kAsGiven;  ///< what the agent reads
+  /// A WIN agent's ε of the action fusion instead of its run's (Error naming the run's
+  /// config.json for an agent without a map): ε tuned at test time, on val_seen.
+  std::optional<double> roomPriorEps;
 };
 
 /// Runs best.pt of `runDir` greedily on `split` of `root`: one prediction per instruction in
