@@ -1,0 +1,29 @@
+#!/usr/bin/env bash
+# Two variants of the TD-STP RL stage of scripts/mp3d_procedural_init_stp.sh (1500 iterations of
+# the procedural-start best.pt, --rl-weight 1, lr 1e-4 cosine, seed 0, one core each, side by
+# side), each changing one thing: less regularisation (feature dropout 0.1 instead of 0.3,
+# dropout 0.05 instead of 0.1) and the history teacher at weight 1 instead of 0.4. The stage
+# itself is the control. Writes docs/results/r2r_mp3d_rl_variants.json and its README table.
+# Usage: scripts/rl_stage_variants.sh [STP_RUNS (default ../runs/mp3d_stp)] [OUT (default
+# ../runs/reg)] [MP3D_ROOT]; WINNAV names another winnav binary. Resumes.
+set -euo pipefail
+cd "$(dirname "$0")/.."
+stp="${1:-../runs/mp3d_stp}"
+runs="${2:-../runs/reg}"
+# shellcheck source=scripts/mp3d_runs_lib.sh
+source scripts/mp3d_runs_lib.sh "$runs" ../runs/mp3d "${3:-../shared/data/mp3d}"
+[ -f "$stp/tdstp_rl/report.json" ] || { echo "rl_stage_variants.sh: $stp/tdstp_rl/report.json: missing (run scripts/mp3d_procedural_init_stp.sh first)" >&2; exit 1; }
+rl=(--data "$D" --features "$F" --task r2r --agent tdstp --init "$stp/tdstp/best.pt" --iterations 1500
+  --validate-every 500 --lr 1e-4 --lr-schedule cosine --rl-weight 1 --threads 1 --seed 0)
+train "$runs/tdstp_rl_lowdrop" "${rl[@]}" --feature-dropout 0.1 --dropout 0.05 > "$runs/tdstp_rl_lowdrop.log" 2>&1 &
+train "$runs/tdstp_rl_teacher1" "${rl[@]}" --teacher-weight 1 > "$runs/tdstp_rl_teacher1.log" 2>&1 &
+wait
+for r in tdstp_rl_lowdrop tdstp_rl_teacher1; do
+  [ -f "$runs/$r/report.json" ] || { echo "rl_stage_variants.sh: $runs/$r has not finished (see $runs/$r.log); run the script again" >&2; exit 1; }
+done
+$W results collect --out docs/results/r2r_mp3d_rl_variants.json \
+  --caption "TD-STP's RL stage and two variants of it: 1500 iterations of the procedural-start best.pt (40.8 val_unseen SR), --rl-weight 1, lr 1e-4 cosine, seed 0, one core each (scripts/rl_stage_variants.sh)" \
+  --run "the RL stage (feature dropout 0.3, dropout 0.1, history teacher 0.4)=$stp/tdstp_rl" \
+  --run "feature dropout 0.1, dropout 0.05=$runs/tdstp_rl_lowdrop" \
+  --run "history teacher weight 1=$runs/tdstp_rl_teacher1"
+$W results readme
