@@ -4,8 +4,8 @@
 # (probabilities × (ε + q(a)); larger ε, weaker map; 100 all but switches the fusion off), no
 # retraining. Each score goes to OUT/eval_NAME_eps<E>_<split>.json (winnav eval --json); the
 # table printed at the end marks, per run, the ε with the best val_seen SR, and RESULTS (a
-# results file, e.g. docs/results/r2r_mp3d_win_eps.json) gets a row per run and ε. One core,
-# about a minute per ε and split here. Reruns skip the scores already written.
+# results file, e.g. docs/results/r2r_mp3d_win_eps.json, captioned CAPTION) gets a row per run
+# and ε. One core, about a minute per ε and split here. Reruns skip the scores already written.
 # Usage: scripts/win_fusion_eps.sh OUT RESULTS NAME=RUN ... ; EPS (default "0.03 0.1 0.3 1 3 100"),
 # MP3D_ROOT (default ../shared/data/mp3d); WINNAV names another binary.
 set -euo pipefail
@@ -48,5 +48,5 @@ for spec in specs:
         print("%-14s %6s %14.1f %16.1f%s" % (name, e, scores[e][0], scores[e][1], mark))
 PY
 $W results collect --out "$results" \
-  --caption "WIN + STP runs navigated again with another epsilon of the action fusion, probabilities x (epsilon + q(a)), no retraining; trained at epsilon 0.1; seed 0 (scripts/win_fusion_eps.sh)" \
+  --caption "${CAPTION:-WIN runs navigated again with another epsilon of the action fusion, probabilities x (epsilon + q(a)), no retraining (scripts/win_fusion_eps.sh)}" \
   "${rescored[@]}"
