@@ -35,4 +35,7 @@ $W results collect --out docs/results/r2r_mp3d_rl_variants.json \
   --run "TD-STP, history teacher weight 1=$runs/tdstp_rl_teacher1" \
   --run "WIN + STP (5x5 predicted map), the RL stage=$stp/win-stp_rl" \
   --run "WIN + STP (5x5 predicted map), feature dropout 0.1, dropout 0.05=$runs/win-stp_rl_lowdrop"
+for v in lowdrop:tdstp_rl_lowdrop nodrop:tdstp_rl_nodrop teacher1:tdstp_rl_teacher1 win_lowdrop:win-stp_rl_lowdrop; do
+  $W results curves --run "$runs/${v#*:}" --out "docs/results/r2r_mp3d_rl_variants_${v%%:*}.png"
+done
 $W results readme
