@@ -207,7 +207,7 @@ check "import" bash -c "'$W' import --state-dict '$T/agent_sd.pt.py.pt' --run '$
 check "the imported agent takes the same trajectories" bash -c "'$W' agent run --run '$T/agent2' --data '$T/world' --split val_seen --out '$T/agent2.json' 2>/dev/null && cmp -s '$T/agent.json' '$T/agent2.json'"
 check "import over a run refused" one_error_line "not empty" "$W" import --state-dict "$T/agent_sd.pt" --run "$T/agent" --out "$T/agent2"
 check "import into a run of another model" one_error_line "has no tensor" "$W" import --state-dict "$T/agent_sd.pt" --run "$T/loc" --out "$T/agent3"
-check "eval keys of a trained agent" json_keys "$T/agent_eval.json" tl ne sr osr spl ndtw sdtw cls
+check "eval keys of a trained agent" json_keys "$T/agent_eval.json" tl ne sr osr spl ndtw sdtw cls task split episodes
 check "train --nproc 2" bash -c "'$W' train --data '$T/world' --features sem --agent tdstp --iterations 2 --validate-every 2 --max-eval 6 --vocab '$T/agentvocab.txt' --nproc 2 --out '$T/agent2' > '$T/train2.txt' 2>&1 && grep -q '2 ranks of 8' '$T/train2.txt' && grep -q 'best model' '$T/train2.txt' && test -f '$T/agent2/rank1.log' && grep -q '\"iteration\": *2' '$T/agent2/last.json'"
 check "bench train phase table" bash -c "'$W' bench train --data '$T/world' --features sem --iterations 2 --max-eval 4 --vocab '$T/agentvocab.txt' 2>/dev/null | grep -q 'model: cross-modal layers'"
 # REVERIE (issue 19): a trained agent's submission carries predObjId in the leaderboard's
@@ -224,7 +224,7 @@ for e in entries:
     assert all(isinstance(p, list) and len(p) == 3 and isinstance(p[0], str) for p in e["trajectory"])
 PY
 check "eval --task reverie of a trained agent" bash -c "'$W' eval --data '$T/world' --task reverie --split val_seen --preds '$T/ragent.json' --json > '$T/ragent_eval.json'"
-check "reverie eval keys of a trained agent" json_keys "$T/ragent_eval.json" sr osr spl rgs rgspl tl
+check "reverie eval keys of a trained agent" json_keys "$T/ragent_eval.json" sr osr spl rgs rgspl tl task split episodes
 check "a REVERIE run refuses R2R" one_error_line "trained on reverie" "$W" agent run --run "$T/ragent" --data "$T/world" --task r2r --split val_seen --out "$T/x.json"
 check "train --task reverie --aug refused" one_error_line "REVERIE" "$W" train --data "$T/world" --features sem --task reverie --aug "$T/agent.json" --vocab "$T/agentvocab.txt" --out "$T/x"
 check "train --max-minutes negative" one_error_line "max-minutes" "$W" train --data "$T/world" --features sem --max-minutes -1 --vocab "$T/agentvocab.txt" --out "$T/x"
