@@ -19,7 +19,7 @@ common=(--data "$D" --features "$F" --task r2r --iterations 14000 --validate-eve
 train "$runs/tdstp" "${common[@]}" --agent tdstp > "$runs/tdstp.log" 2>&1 &
 train "$runs/win-stp" "${common[@]}" --agent win-stp --locality "$mp3d/loc5" > "$runs/win-stp.log" 2>&1 &
 wait
-for a in tdstp win-stp; do [ -f "$runs/$a/report.json" ] || { echo "mp3d_cosine_runs.sh: $runs/$a has not finished; run the script again to continue it" >&2; exit 1; }; done
+finished tdstp win-stp
 $W results collect --out docs/results/r2r_mp3d_cosine.json \
   --caption "R2R on Matterport3D from scratch: semantic features (noise 0), small profile, seed 0, 14000 teacher-forced iterations with a cosine lr, one core each (scripts/mp3d_cosine_runs.sh)" \
   --run "TD-STP=$runs/tdstp" \

@@ -42,7 +42,7 @@ stage() {  # stage AGENT: the procedural run, then the Matterport3D one from its
 stage tdstp >> "$runs/tdstp.log" 2>&1 &
 stage win-stp >> "$runs/win-stp.log" 2>&1 &
 wait
-for a in tdstp win-stp tdstp_rl win-stp_rl; do [ -f "$runs/$a/report.json" ] || { echo "mp3d_procedural_init_stp.sh: $runs/$a has not finished (see $runs/$a.log); run the script again to continue it" >&2; exit 1; }; done
+finished tdstp win-stp tdstp_rl win-stp_rl
 $W results collect --out docs/results/r2r_mp3d_procedural_init_stp.json \
   --caption "The STP agents on Matterport3D R2R from a procedural start: small profile, seed 0, semantic features at noise 0, teacher forcing with a cosine lr, one core each; the procedural rows are the starts, scored on the procedural world (scripts/mp3d_procedural_init_stp.sh)" \
   --run "TD-STP on the procedural world + augmented 0.5 (the start)=$runs/proc_tdstp" \

@@ -2,7 +2,7 @@
 # scripts/mp3d_cosine_runs.sh) after they set `runs` (their first argument's default): reads
 # their second and third arguments as MP3D_RUNS (default ../runs/mp3d) and MP3D_ROOT, builds
 # what is missing of MP3D_RUNS/mp3d_sem.hdf5 (semantic features) and MP3D_RUNS/loc5 (the 5x5
-# Locality Predictor, 2 epochs), and defines train(). WINNAV names another winnav binary (e.g. a
+# Locality Predictor, 2 epochs), and defines train() and finished() (exit naming the first run without report.json). WINNAV names another winnav binary (e.g. a
 # copy that a rebuild during a long run leaves alone).
 # shellcheck shell=bash
 : "${runs:?set runs before sourcing scripts/mp3d_runs_lib.sh}"
@@ -25,4 +25,10 @@ train() {  # train RUN ARGS...: a fresh `winnav train ARGS` run, or the rest of 
   else
     $W train "$@" "${limit[@]}" --out "$run"
   fi
+}
+finished() {  # finished RUN_NAME...: exit 1 naming the first of $runs/RUN_NAME without report.json
+  local r
+  for r in "$@"; do
+    [ -f "$runs/$r/report.json" ] || { echo "$(basename "$0"): $runs/$r has not finished (see $runs/$r.log); run the script again to continue it" >&2; exit 1; }
+  done
 }

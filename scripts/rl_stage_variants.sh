@@ -24,9 +24,7 @@ train "$runs/win-stp_rl_lowdrop" --data "$D" --features "$F" --task r2r --agent 
   --init "$stp/win-stp/best.pt" --iterations 1500 --validate-every 500 --lr 1e-4 --lr-schedule cosine --rl-weight 1 \
   --threads 1 --seed 0 --feature-dropout 0.1 --dropout 0.05 > "$runs/win-stp_rl_lowdrop.log" 2>&1 &
 wait
-for r in tdstp_rl_lowdrop tdstp_rl_nodrop tdstp_rl_teacher1 win-stp_rl_lowdrop; do
-  [ -f "$runs/$r/report.json" ] || { echo "rl_stage_variants.sh: $runs/$r has not finished (see $runs/$r.log); run the script again" >&2; exit 1; }
-done
+finished tdstp_rl_lowdrop tdstp_rl_nodrop tdstp_rl_teacher1 win-stp_rl_lowdrop
 $W results collect --out docs/results/r2r_mp3d_rl_variants.json \
   --caption "The STP agents' RL stage and variants of it: 1500 iterations of the procedural-start best.pt (val_unseen SR 40.8 TD-STP, 38.6 WIN + STP), --rl-weight 1, lr 1e-4 cosine, seed 0, one core each (scripts/rl_stage_variants.sh)" \
   --run "TD-STP, the RL stage (feature dropout 0.3, dropout 0.1, history teacher 0.4)=$stp/tdstp_rl" \

@@ -19,9 +19,7 @@ rl=(--data "$D" --features "$F" --agent win-stp --init "$runs/win-stp/best.pt" -
 train "$runs/win-stp_rl_mp3d6" "${rl[@]}" --locality "$pred/loc5_mp3d6" > "$runs/win-stp_rl_mp3d6.log" 2>&1 &
 train "$runs/win-stp_rl_80ft6" "${rl[@]}" --locality "$pred/loc5_80_ft6" > "$runs/win-stp_rl_80ft6.log" 2>&1 &
 wait
-for r in win-stp_rl_mp3d6 win-stp_rl_80ft6; do
-  [ -f "$runs/$r/report.json" ] || { echo "win_better_predictor.sh: $runs/$r has not finished (see $runs/$r.log); run the script again" >&2; exit 1; }
-done
+finished win-stp_rl_mp3d6 win-stp_rl_80ft6
 for r in win-stp_rl win-stp_rl_mp3d6 win-stp_rl_80ft6; do
   WINNAV="$W" MP3D_ROOT="$D" bash scripts/win_map_quality.sh "$runs/$r" "$runs/mapq_$r"
 done
