@@ -14,6 +14,8 @@ void AgentTrainConfig::validate() const {
   WINNAV_CHECK(task == io::Task::kR2R || aug.empty(), "train: --aug ", aug.string(),
                ": augmented files are R2R paths without a goal object; REVERIE (--task reverie) trains on its own "
                "split only");
+  WINNAV_CHECK(mapDropout == 0 || models::usesLocality(agent), "train: --map-dropout ", mapDropout, ": agent ",
+               models::agentKindName(agent), " reads no locality map (only win-vlnbert and win-stp do)");
 }
 
 double AgentTrainConfig::learningRate(int32_t iteration) const {

@@ -5,11 +5,15 @@
 
 #include "winnav/core/Error.h"
 #include "winnav/core/PhaseClock.h"
+#include "winnav/core/Rng.h"
 #include "winnav/core/ViewGrid.h"
 #include "winnav/eval/Metrics.h"
 #include "winnav/eval/Reward.h"
 
 namespace winnav::train::detail {
+namespace {
+constexpr uint64_t kMapDropoutSalt = 0x6d61702d64726f70ull;  // "map-drop"
+}  // namespace
 
 Rollout::Rollout(const AgentContext& c, models::NavAgent& net, const AgentSplit& split,
                  const std::vector<size_t>& episodes, RolloutMode mode, uint64_t seed)
@@ -66,6 +70,12 @@ Rollout::Rollout(const AgentContext& c, models::NavAgent& net, const AgentSplit&
   if (win_) {
     const EgoGrid egoGrid{c_.mapConfig.grid, c_.mapConfig.cellM};
     maps_.emplace(c_, b_, seed);
+    if (mode_ != RolloutMode::kGreedy && c_.config.mapDropout > 0) {
+      // Its own stream (item b of this seed), so the random maps' draws stay what they were.
+      for (int32_t b = 0; b < b_; ++b) {
+        items_[b].blankMap = Rng::forItem(seed ^ kMapDropoutSalt, static_cast<uint64_t>(b)).uniform() < c_.config.mapDropout;
+      }
+    }
     sectors_.emplace(egoGrid);
     if (c_.config.agent == models::AgentKind::kWinStp) scene_.emplace(b_, egoGrid, sceneGrid);
   }
@@ -195,6 +205,9 @@ RolloutResult Rollout::run() {
     if (win_) {
       const phases::PhaseScope predictor("rollout: map source (Locality Predictor)");
       ego = maps_->next(obs, frames_);
+      for (int32_t b = 0; b < b_; ++b) {
+        if (items_[b].blankMap) ego[b].zero_();
+      }
     }
     models::NavStepInput in = buildInput(cmax, ego);
     for (torch::Tensor* t : {&in.obsFeat, &in.obsAngle, &in.obsType, &in.obsPos, &in.obsMask, &in.obsAction}) {

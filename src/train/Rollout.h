@@ -55,6 +55,7 @@ class Rollout {
     std::vector<float> histPrior;  // WIN + STP: the stop slot's room prior at each token
     std::vector<graph::NodeId> path;  // every hop, for nDTW
     int32_t goalCell = 0;
+    bool blankMap = false;  // training with --map-dropout: this episode's map is all unknown
   };
   models::NavStepInput buildInput(int64_t cmax, const torch::Tensor& ego);
   torch::Tensor oscillationPenalty(int64_t historyTokens, int64_t actions) const;

@@ -231,6 +231,8 @@ check "train --max-minutes negative" one_error_line "max-minutes" "$W" train --d
 check "train --resume past the end" bash -c "'$W' train --data '$T/world' --out '$T/agent' --resume > /dev/null 2>&1"
 check "train win-stp without a predictor" one_error_line "--locality" "$W" train --data "$T/world" --features sem --agent win-stp --vocab "$T/agentvocab.txt" --out "$T/x"
 check "train missing features" one_error_line "nope.hdf5" "$W" train --data "$T/world" --features nope --vocab "$T/agentvocab.txt" --out "$T/x"
+check "train --map-dropout on an agent without a map" one_error_line "reads no locality map" "$W" train --data "$T/world" --features sem --agent tdstp --map-dropout 0.3 --vocab "$T/agentvocab.txt" --out "$T/x"
+check "train --map-dropout 1" one_error_line "--map-dropout: must be in" "$W" train --data "$T/world" --features sem --agent win-stp --map-dropout 1 --vocab "$T/agentvocab.txt" --out "$T/x"
 # Augmented instructions, mixed into training; the results files and their README blocks.
 check "augment" bash -c "'$W' augment --data '$T/world' --out '$T/aug.json' --paths 20 2>/dev/null | grep -q 'train scans' && test -s '$T/aug.json'"
 check "augment --paths 0" one_error_line "paths" "$W" augment --data "$T/world" --out "$T/x.json" --paths 0

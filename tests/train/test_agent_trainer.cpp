@@ -752,6 +752,61 @@ TEST_F(AgentTrainerFiles, ShortcutsChangeNoTrajectoryAndNoLoss) {
   }
 }
 
+// --map-dropout: in a training pass a dropped episode's map is blank, so what the map source
+// says no longer reaches the loss; greedy acting (validation, agent run) never drops a map.
+TEST_F(AgentTrainerFiles, MapDropoutBlanksTrainingMapsOnly) {
+  auto context = [&](MapSource map, double dropout) {
+    AgentTrainConfig c = tiny("win-stp");
+    c.map = map;
+    c.mapDropout = dropout;
+    return detail::loadAgentContext(root(), c, {});
+  };
+  const detail::AgentContext gt = context(MapSource::kGroundTruth, 0), random = context(MapSource::kRandom, 0);
+  const detail::AgentContext gtDropped = context(MapSource::kGroundTruth, 0.999);
+  const detail::AgentContext randomDropped = context(MapSource::kRandom, 0.999);
+  const detail::AgentSplit split = detail::loadAgentSplit(gt, "val_unseen", 16);
+  torch::manual_seed(4);
+  models::NavAgent net(detail::agentOptions(gt));
+  net->eval();  // no dropout draws: the map is the only difference
+  std::vector<size_t> episodes;
+  for (size_t e = 0; e < 8; ++e) episodes.push_back(e);
+  auto il = [&](const detail::AgentContext& c) {
+    return detail::Rollout(c, net, split, episodes, detail::RolloutMode::kTeacher, 7).run().ilLoss;
+  };
+  const double ilGt = il(gt), ilRandom = il(random);
+  EXPECT_GT(std::abs(ilGt - ilRandom), 1e-4 * std::abs(ilGt)) << "the map should reach the loss";
+  const double ilGtDropped = il(gtDropped);
+  EXPECT_NEAR(ilGtDropped, il(randomDropped), 1e-6 * std::abs(ilGtDropped));
+  EXPECT_GT(std::abs(ilGtDropped - ilGt), 1e-4 * std::abs(ilGt));
+  // Greedy acting keeps every map.
+  const std::vector<eval::Prediction> kept = detail::runGreedy(gt, net, split);
+  const std::vector<eval::Prediction> droppedRun = detail::runGreedy(gtDropped, net, split);
+  ASSERT_EQ(kept.size(), droppedRun.size());
+  for (size_t i = 0; i < kept.size(); ++i) {
+    ASSERT_EQ(kept[i].trajectory.size(), droppedRun[i].trajectory.size()) << kept[i].instrId;
+    for (size_t k = 0; k < kept[i].trajectory.size(); ++k) {
+      EXPECT_EQ(kept[i].trajectory[k].viewpoint, droppedRun[i].trajectory[k].viewpoint) << kept[i].instrId;
+    }
+  }
+  // A run records it; an agent without a map and a certain drop are refused.
+  AgentTrainConfig c = tiny("win-vlnbert");
+  c.map = MapSource::kGroundTruth;
+  c.mapDropout = 0.5;
+  c.iterations = 2;
+  c.validateEvery = 2;
+  const fs::path run = dir_->path() / "map-dropout";
+  trainAgent(root(), run, c, false);
+  EXPECT_DOUBLE_EQ(io::readJsonFile(run / "config.json").at("train").at("mapDropout").get<double>(), 0.5);
+  c = tiny("tdstp");
+  c.mapDropout = 0.3;
+  const std::string plain = test::errorMessage([&] { trainAgent(root(), dir_->path() / "bad", c, false); });
+  EXPECT_THAT(plain, ::testing::AllOf(::testing::HasSubstr("--map-dropout"), ::testing::HasSubstr("reads no locality map")));
+  c = tiny("win-stp");
+  c.mapDropout = 1;
+  EXPECT_THAT(test::errorMessage([&] { trainAgent(root(), dir_->path() / "bad", c, false); }),
+              ::testing::HasSubstr("mapDropout"));
+}
+
 TEST(LearningRate, WarmUpThenTheSchedule) {
   AgentTrainConfig c;
   c.lr = 1e-3;

@@ -108,6 +108,11 @@ struct AgentTrainConfig {
   double featureDropout = 0.3;
   /// WIN agents: ε of the action fusion, probabilities × (ε + q(a)); larger ε, weaker map.
   double roomPriorEps = 0.1;
+  /// WIN agents, training passes only: the probability that an episode's map is blank (every
+  /// cell unknown, all zeros, as a ground-truth cell nobody labelled), drawn per episode. The
+  /// fusion is then neutral and the agent navigates from the views alone, so it cannot come to
+  /// depend on what a predicted map gets wrong. Validation and `agent run` never blank a map.
+  double mapDropout = 0;
   int32_t maxTrainEpisodes = 0;  ///< 0: all train instructions, else the first N (whole paths)
   /// Augmented R2R file (`winnav augment`) over train scans of the root; empty: none. Each
   /// iteration then takes round(augRatio·batch) of its instructions from it, the rest from
@@ -183,6 +188,12 @@ struct AgentTrainConfig {
               .atMost(100)
               .addedLater(),
           c.roomPriorEps);
+    visit(Field("mapDropout", "WIN agents: probability that a training episode's map is blank (all cells unknown)")
+              .flag("--map-dropout")
+              .atLeast(0)
+              .below(1)
+              .addedLater(),
+          c.mapDropout);
     visit(Field("maxTrainEpisodes", "use the first train paths up to N instructions (whole paths: a few more)")
               .flag("--max-train")
               .atLeast(0),
