@@ -13,7 +13,6 @@ cd "$(dirname "$0")/.."
 runs="${1:-../runs/long}"
 # shellcheck source=scripts/mp3d_runs_lib.sh
 source scripts/mp3d_runs_lib.sh
-if [ -n "${MAX_MINUTES:-}" ]; then limit=(--max-minutes "$MAX_MINUTES"); fi
 common=(--data "$D" --features "$F" --task r2r --iterations 14000 --validate-every 2000 --lr-schedule cosine
   --threads 1 --seed 0)
 train "$runs/tdstp" "${common[@]}" --agent tdstp > "$runs/tdstp.log" 2>&1 &

@@ -13,7 +13,6 @@ cd "$(dirname "$0")/.."
 runs="${1:-../runs/medium}"
 # shellcheck source=scripts/mp3d_runs_lib.sh
 source scripts/mp3d_runs_lib.sh
-if [ -n "${MAX_MINUTES:-}" ]; then limit=(--max-minutes "$MAX_MINUTES"); fi
 small="${SMALL_RUN:-../runs/long/tdstp}"
 train "$runs/tdstp" --data "$D" --features "$F" --task r2r --agent tdstp --profile medium --iterations 14000 \
   --validate-every 2000 --lr-schedule cosine --threads 1 --seed 0 > "$runs/tdstp.log" 2>&1

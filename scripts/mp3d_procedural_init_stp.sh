@@ -26,7 +26,6 @@ source scripts/mp3d_runs_lib.sh
 # shellcheck source=scripts/procedural_world_lib.sh
 source scripts/procedural_world_lib.sh
 procedural_world "$proc"
-if [ -n "${MAX_MINUTES:-}" ]; then limit=(--max-minutes "$MAX_MINUTES"); fi
 recipe=(--validate-every 1500 --lr-schedule cosine --threads 1 --seed 0)
 pd=(--data "$proc/world" --features sem --locality "$proc/loc5" --iterations "${PROC_ITERATIONS:-6000}"
   --aug "$proc/aug.json" --aug-ratio 0.5)

@@ -2,8 +2,10 @@
 # scripts/mp3d_cosine_runs.sh) after they set `runs` (their first argument's default): reads
 # their second and third arguments as MP3D_RUNS (default ../runs/mp3d) and MP3D_ROOT, builds
 # what is missing of MP3D_RUNS/mp3d_sem.hdf5 (semantic features) and MP3D_RUNS/loc5 (the 5x5
-# Locality Predictor, 2 epochs), and defines train() and finished() (exit naming the first run without report.json). WINNAV names another winnav binary (e.g. a
-# copy that a rebuild during a long run leaves alone).
+# Locality Predictor, 2 epochs), and defines train() and finished() (exit naming the first run
+# without report.json). MAX_MINUTES stops every train call at a checkpoint after that many
+# minutes (rerun to continue). WINNAV names another winnav binary (e.g. a copy that a rebuild
+# during a long run leaves alone).
 # shellcheck shell=bash
 : "${runs:?set runs before sourcing scripts/mp3d_runs_lib.sh}"
 W="${WINNAV:-./build/release/winnav}"
@@ -13,7 +15,8 @@ F="$mp3d/mp3d_sem.hdf5"
 mkdir -p "$runs" "$mp3d"
 [ -s "$F" ] || $W features build --data "$D" --kind semantic --out "$F"
 [ -f "$mp3d/loc5/best.pt" ] || $W locality train --data "$D" --features "$F" --grid 5 --epochs 2 --threads 1 --out "$mp3d/loc5"
-limit=()  # a caller's --max-minutes for every train call
+limit=()  # --max-minutes for every train call: MAX_MINUTES minutes per call, if set
+if [ -n "${MAX_MINUTES:-}" ]; then limit=(--max-minutes "$MAX_MINUTES"); fi
 train() {  # train RUN ARGS...: a fresh `winnav train ARGS` run, or the rest of an interrupted one
   # (a resume reads the run's own config.json; its --data is the one in ARGS, else MP3D_ROOT)
   local run="$1"; shift
