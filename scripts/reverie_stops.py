@@ -85,7 +85,7 @@ def main():
         return start_offer(items, graphs, label)
     preds = json.load(open(a.preds))
     start, stop, moves = collections.Counter(), collections.Counter(), collections.Counter()
-    room = collections.Counter()
+    in_room = in_room_failed = 0  # stops in a region with the goal's room label (and not a success)
     for p in preds:
         item_id = "_".join(p["instr_id"].split("_")[:2])
         if item_id not in items:
@@ -97,14 +97,16 @@ def main():
         start[dist.get(traj[0], 99)] += 1
         stop[dist.get(traj[-1], 99)] += 1
         moves[sum(1 for x, y in zip(traj, traj[1:]) if x != y)] += 1
-        room[(dist.get(traj[-1], 99) == 0, label(scan, traj[-1]) == label(scan, it["path"][-1]))] += 1
+        if label(scan, traj[-1]) == label(scan, it["path"][-1]):
+            in_room += 1
+            in_room_failed += dist.get(traj[-1], 99) > 0
     n = len(preds)
     print(f"{a.preds}: {n} instructions of REVERIE {a.split}, percent")
     print("hops from the start to the success set:", percent(start, n, 6))
     print("hops from the stop to the success set: ", percent(stop, n, 6))
     print("moves taken:", percent(moves, n, 8))
-    print(f"stop in a region with the goal's room label: {100 * (room[(True, True)] + room[(False, True)]) / n:.1f} "
-          f"(of which failed: {100 * room[(False, True)] / n:.1f})")
+    print(f"stop in a region with the goal's room label: {100 * in_room / n:.1f} "
+          f"(of which failed: {100 * in_room_failed / n:.1f})")
 
 
 def start_offer(items, graphs, label):

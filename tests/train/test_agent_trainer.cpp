@@ -755,39 +755,40 @@ TEST_F(AgentTrainerFiles, ShortcutsChangeNoTrajectoryAndNoLoss) {
 // --map-dropout: in a training pass a dropped episode's map is blank, so what the map source
 // says no longer reaches the loss; greedy acting (validation, agent run) never drops a map.
 TEST_F(AgentTrainerFiles, MapDropoutBlanksTrainingMapsOnly) {
-  auto context = [&](MapSource map, double dropout) {
+  // Two contexts, each used with and without dropout (a rollout reads config.mapDropout when
+  // it is built).
+  auto context = [&](MapSource map) {
     AgentTrainConfig c = tiny("win-stp");
     c.map = map;
-    c.mapDropout = dropout;
     return detail::loadAgentContext(root(), c, {});
   };
-  const detail::AgentContext gt = context(MapSource::kGroundTruth, 0), random = context(MapSource::kRandom, 0);
-  const detail::AgentContext gtDropped = context(MapSource::kGroundTruth, 0.999);
-  const detail::AgentContext randomDropped = context(MapSource::kRandom, 0.999);
+  detail::AgentContext gt = context(MapSource::kGroundTruth), random = context(MapSource::kRandom);
   const detail::AgentSplit split = detail::loadAgentSplit(gt, "val_unseen", 16);
   torch::manual_seed(4);
   models::NavAgent net(detail::agentOptions(gt));
   net->eval();  // no dropout draws: the map is the only difference
   std::vector<size_t> episodes;
   for (size_t e = 0; e < 8; ++e) episodes.push_back(e);
-  auto il = [&](const detail::AgentContext& c) {
+  auto il = [&](detail::AgentContext& c, double dropout) {
+    c.config.mapDropout = dropout;
     return detail::Rollout(c, net, split, episodes, detail::RolloutMode::kTeacher, 7).run().ilLoss;
   };
-  const double ilGt = il(gt), ilRandom = il(random);
+  auto viewpoints = [&](detail::AgentContext& c, double dropout) {
+    c.config.mapDropout = dropout;
+    std::vector<std::vector<std::string>> out;
+    for (const eval::Prediction& p : detail::runGreedy(c, net, split)) {
+      out.emplace_back();
+      for (const auto& step : p.trajectory) out.back().push_back(step.viewpoint);
+    }
+    return out;
+  };
+  const double ilGt = il(gt, 0), ilRandom = il(random, 0);
   EXPECT_GT(std::abs(ilGt - ilRandom), 1e-4 * std::abs(ilGt)) << "the map should reach the loss";
-  const double ilGtDropped = il(gtDropped);
-  EXPECT_NEAR(ilGtDropped, il(randomDropped), 1e-6 * std::abs(ilGtDropped));
+  const double ilGtDropped = il(gt, 0.999);
+  EXPECT_NEAR(ilGtDropped, il(random, 0.999), 1e-6 * std::abs(ilGtDropped));
   EXPECT_GT(std::abs(ilGtDropped - ilGt), 1e-4 * std::abs(ilGt));
   // Greedy acting keeps every map.
-  const std::vector<eval::Prediction> kept = detail::runGreedy(gt, net, split);
-  const std::vector<eval::Prediction> droppedRun = detail::runGreedy(gtDropped, net, split);
-  ASSERT_EQ(kept.size(), droppedRun.size());
-  for (size_t i = 0; i < kept.size(); ++i) {
-    ASSERT_EQ(kept[i].trajectory.size(), droppedRun[i].trajectory.size()) << kept[i].instrId;
-    for (size_t k = 0; k < kept[i].trajectory.size(); ++k) {
-      EXPECT_EQ(kept[i].trajectory[k].viewpoint, droppedRun[i].trajectory[k].viewpoint) << kept[i].instrId;
-    }
-  }
+  EXPECT_EQ(viewpoints(gt, 0.999), viewpoints(gt, 0));
   // A run records it; an agent without a map and a certain drop are refused.
   AgentTrainConfig c = tiny("win-vlnbert");
   c.map = MapSource::kGroundTruth;
