@@ -16,6 +16,9 @@
 # main runs with that sampled pass from the first iteration (IL + RL, about 2.5 times the
 # time), in RUNS/<folder>-rl. FEATURE_DROPOUT=P sets the dropout on the view features (the
 # trainer's default is 0.3) of the main runs and their continuations, in RUNS/<folder>-fd<P>.
+# AUG=N mixes N augmented REVERIE items (`winnav augment --task reverie --paths N`, seed 0, one
+# instruction each, written once to RUNS/aug_reverie_N.json) into the main runs, half of each
+# batch (AUG_RATIO, default 0.5), in RUNS/<folder>-aug<N>.
 # Every run resumes where a kill stopped it. Then adds every finished run under RUNS to
 # docs/results/reverie_mp3d.json (rows of labels not collected again are kept), draws the
 # curves and regenerates the README table.
@@ -42,6 +45,12 @@ if [ -n "${FEATURE_DROPOUT:-}" ]; then
   folder="$folder-fd$FEATURE_DROPOUT"
   main+=(--feature-dropout "$FEATURE_DROPOUT")
   cont+=(--feature-dropout "$FEATURE_DROPOUT")
+fi
+if [ -n "${AUG:-}" ]; then
+  aug="$runs/aug_reverie_$AUG.json"
+  [ -s "$aug" ] || $W augment --data "$D" --task reverie --paths "$AUG" --seed 0 --out "$aug"
+  folder="$folder-aug$AUG"
+  main+=(--aug "$aug" --aug-ratio "${AUG_RATIO:-0.5}")
 fi
 pair() {  # pair DIR SEED INIT ARGS...: TD-STP and WIN + STP side by side, one core each, in
   # DIR/<agent>/seed<SEED>; INIT (empty: none) names the start model with {agent} for the agent
@@ -92,11 +101,12 @@ for n in $(cd "$runs" && for d in */; do echo "${d%/}"; done | LC_ALL=C sort); d
   r="$runs/$n/"
   base="${n%%+*}"
   [ "$base" = r2r ] && continue
-  how="${base%%-*} iterations"  # then the folder's -r2r, -rl and -fd<P> suffixes
+  how="${base%%-*} iterations"  # then the folder's -r2r, -rl, -fd<P> and -aug<N> suffixes
   if [[ "$base" == *-r2rproc* ]]; then how="from R2R after a procedural start, $how"
   elif [[ "$base" == *-r2r* ]]; then how="from R2R, $how"; fi
   if [[ "$base" == *-rl* ]]; then how="$how of IL + RL"; fi
-  if [[ "$base" == *-fd* ]]; then how="$how, feature dropout ${base##*-fd}"; fi
+  if [[ "$base" == *-fd* ]]; then fd="${base##*-fd}"; how="$how, feature dropout ${fd%%-*}"; fi
+  if [[ "$base" == *-aug* ]]; then how="$how with ${base##*-aug} augmented items"; fi
   case "$n" in
     *+rl*) how="$how + ${n##*+rl} with RL" ;;
     *+tf*) how="$how + ${n##*+tf} without RL" ;;
@@ -107,7 +117,7 @@ for n in $(cd "$runs" && for d in */; do echo "${d%/}"; done | LC_ALL=C sort); d
   done
 done
 $W results collect --keep --out docs/results/reverie_mp3d.json \
-  --caption "REVERIE on Matterport3D: small profile, semantic features at noise 0, teacher forcing (IL + RL where the label says so) with a cosine lr, feature dropout 0.3 unless the label says otherwise, 8 instructions per iteration, from scratch or (from R2R) from 2000 R2R iterations of the same agent or (after a procedural start) from the best.pt of scripts/mp3d_procedural_init_stp.sh, best.pt by val_unseen SPL, one core per run (scripts/reverie_mp3d.sh); RGS and RGSPL from the grounding head; RGS, biggest box: the same trajectories with the stop viewpoint's largest box" \
+  --caption "REVERIE on Matterport3D: small profile, semantic features at noise 0, teacher forcing (IL + RL where the label says so) with a cosine lr, feature dropout 0.3 unless the label says otherwise, 8 instructions per iteration (half of them augmented items of winnav augment --task reverie where the label says so), from scratch or (from R2R) from 2000 R2R iterations of the same agent or (after a procedural start) from the best.pt of scripts/mp3d_procedural_init_stp.sh, best.pt by val_unseen SPL, one core per run (scripts/reverie_mp3d.sh); RGS and RGSPL from the grounding head; RGS, biggest box: the same trajectories with the stop viewpoint's largest box" \
   "${args[@]}"
 $W results curves --run "$runs/$folder/tdstp/seed0" --out "docs/results/reverie_mp3d_tdstp_$folder.png"
 $W results curves --run "$runs/$folder/win-stp/seed0" --out "docs/results/reverie_mp3d_winstp_$folder.png"

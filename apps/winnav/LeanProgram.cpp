@@ -36,7 +36,7 @@ struct HandedCommand {
 
 constexpr HandedCommand kHandedCommands[] = {
     {"", "world", "The procedural world: generate, render, draw, compare", 1},
-    {"", "augment", "Write augmented R2R instruction-path pairs for the train scans of a dataset root", 1},
+    {"", "augment", "Write augmented R2R paths or REVERIE items (--task) for the train scans of a dataset root", 1},
     {"", "knowledge", "Locality Knowledge: rooms, adjacency, locality maps", 1},
     {"bench", "world", "Houses generated per second and views rendered per second", 1},
     {"", "features", "View features: build, train the CNN, inspect, convert", 2},

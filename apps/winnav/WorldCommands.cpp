@@ -284,9 +284,9 @@ void registerWorldCommands(CLI::App& app) {
 
   auto aug = std::make_shared<AugmentOptions>();
   auto* augCmd = app.add_subcommand(
-      "augment", "Write augmented R2R instruction-path pairs for the train scans of a dataset root");
+      "augment", "Write augmented R2R paths or REVERIE items (--task) for the train scans of a dataset root");
   augCmd->add_option("--data", aug->data, "dataset root (default ../shared/data/mp3d)");
-  augCmd->add_option("--out", aug->out, "R2R JSON file to write")->required();
+  augCmd->add_option("--out", aug->out, "JSON file to write (R2R or REVERIE format, as --task)")->required();
   addConfigFlags(augCmd, aug->config);
   augCmd->callback([aug] { augment(*aug); });
 }

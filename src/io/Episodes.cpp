@@ -58,6 +58,8 @@ std::vector<EpisodeRecord> loadList(const std::filesystem::path& file, ReadEntry
 
 std::vector<EpisodeRecord> loadR2R(const std::filesystem::path& file) {
   return loadList(file, [](const Json& entry, const JsonWhere& at, EpisodeRecord& ep) {
+    WINNAV_CHECK(!entry.contains("objId"), at.field("objId").str(),
+                 ": an R2R entry has no goal object (a REVERIE file? read it as --task reverie)");
     ep.pathId = asInt(requireField(entry, "path_id", at), at.field("path_id"));
     ep.id = std::to_string(ep.pathId);
     if (entry.contains("distance")) {
@@ -69,6 +71,8 @@ std::vector<EpisodeRecord> loadR2R(const std::filesystem::path& file) {
 
 std::vector<EpisodeRecord> loadReverie(const std::filesystem::path& file) {
   return loadList(file, [](const Json& entry, const JsonWhere& at, EpisodeRecord& ep) {
+    WINNAV_CHECK(entry.contains("id") || entry.contains("objId") || !entry.contains("path_id"), at.str(),
+                 ": no field 'id' (\"<path_id>_<objId>\"), but a 'path_id': an R2R file? read it as --task r2r");
     ep.id = asString(requireField(entry, "id", at), at.field("id"));
     WINNAV_CHECK(!ep.id.empty(), at.str(), ": field 'id' is empty");
     if (entry.contains("path_id")) ep.pathId = asInt(entry["path_id"], at.field("path_id"));

@@ -133,19 +133,27 @@ AgentSplit loadTrainSplit(const AgentContext& c) {
   const fs::path& file = c.config.aug;
   WINNAV_CHECK(fs::exists(file), file.string(), ": no such augmented file (write one with: winnav augment --data ",
                c.root.string(), " --out ", file.string(), ")");
-  std::vector<io::EpisodeRecord> augmented = io::loadR2R(file);
+  const io::Task task = c.config.task;
+  std::vector<io::EpisodeRecord> augmented = io::loadEpisodes(task, file);
   WINNAV_CHECK(!augmented.empty(), file.string(), ": no augmented paths");
   for (size_t r = 0; r < augmented.size(); ++r) {
-    WINNAV_CHECK(d.task.graphs.find(augmented[r].scan).has_value(), file.string(), ": entry ", r, ": field 'scan': '",
-                 augmented[r].scan, "' is not a scan of ", d.task.episodesFile.string(),
-                 " (augmented paths must lie in train houses)");
+    const io::EpisodeRecord& record = augmented[r];
+    const std::optional<int32_t> scan = d.task.graphs.find(record.scan);
+    WINNAV_CHECK(scan.has_value(), file.string(), ": entry ", r, ": field 'scan': '", record.scan,
+                 "' is not a scan of ", d.task.episodesFile.string(), " (augmented paths must lie in train houses)");
+    if (task != io::Task::kReverie) continue;
+    WINNAV_CHECK(record.objId.has_value(), file.string(), ": entry ", r,
+                 ": no field 'objId' (an augmented REVERIE item needs its goal object)");
+    WINNAV_CHECK(!d.task.objects->goalNodes(*scan, *record.objId).empty(), file.string(), ": entry ", r,
+                 ": field 'objId': ", *record.objId, " is seen from no viewpoint of scan '", record.scan,
+                 "' (REVERIE/BBox)");
   }
   // Paths and viewpoints checked against the graphs under the augmented file's own name.
-  (void)sim::EpisodeSet::resolve(augmented, io::Task::kR2R, file.string(), d.task.graphs);
+  (void)sim::EpisodeSet::resolve(augmented, task, file.string(), d.task.graphs);
   std::vector<io::EpisodeRecord> records = d.task.episodes.records();
   records.insert(records.end(), augmented.begin(), augmented.end());
   const size_t first = d.task.episodes.size();
-  d.task.episodes = sim::EpisodeSet::resolve(std::move(records), io::Task::kR2R,
+  d.task.episodes = sim::EpisodeSet::resolve(std::move(records), task,
                                              d.task.episodesFile.string() + " + " + file.string(), d.task.graphs);
   tokenize(c, d, first);
   d.firstAugmented = first;

@@ -11,9 +11,6 @@ void AgentTrainConfig::validate() const {
   validateFields(*this, "train");
   WINNAV_CHECK(ilWeight > 0 || rlWeight > 0 || historyTeacherWeight > 0,
                "train: ilWeight, rlWeight and historyTeacherWeight are all 0: nothing to learn from");
-  WINNAV_CHECK(task == io::Task::kR2R || aug.empty(), "train: --aug ", aug.string(),
-               ": augmented files are R2R paths without a goal object; REVERIE (--task reverie) trains on its own "
-               "split only");
   WINNAV_CHECK(mapDropout == 0 || models::usesLocality(agent), "train: --map-dropout ", mapDropout, ": agent ",
                models::agentKindName(agent), " reads no locality map (only win-vlnbert and win-stp do)");
 }

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <limits>
 #include <map>
 #include <mutex>
 #include <optional>
@@ -190,14 +191,17 @@ DescribedScan describeMatterportScan(const io::ScanConnectivity& scan, const io:
 
 namespace {
 
-// The scans of `train` (the root's R2R train split) that no val_unseen or test split uses, sorted.
+// The scans of `train` (the root's train split of the task) that no val_unseen or test split
+// of either task uses, sorted.
 std::vector<std::string> trainScans(const io::DatasetPaths& paths, const std::vector<io::EpisodeRecord>& train) {
   std::set<std::string> scans, held;
   for (const io::EpisodeRecord& r : train) scans.insert(r.scan);
-  for (const char* split : {"val_unseen", "test"}) {
-    const fs::path file = paths.root() / "R2R" / (std::string("R2R_") + split + ".json");
-    if (!fs::exists(file)) continue;
-    for (const io::EpisodeRecord& r : io::loadR2R(file)) held.insert(r.scan);
+  for (const io::Task task : {io::Task::kR2R, io::Task::kReverie}) {
+    for (const char* split : {"val_unseen", "test"}) {
+      const fs::path file = paths.episodes(task, split);
+      if (!fs::exists(file)) continue;
+      for (const io::EpisodeRecord& r : io::loadEpisodes(task, file)) held.insert(r.scan);
+    }
   }
   std::vector<std::string> out;
   for (const std::string& s : scans)
@@ -228,6 +232,98 @@ struct ScanPaths {
   int64_t words = 0;
 };
 
+int64_t wordCount(const std::string& text) { return static_cast<int64_t>(std::count(text.begin(), text.end(), ' ')) + 1; }
+
+using TakenItems = std::set<std::tuple<std::string, std::string, std::string>>;
+
+// R2R paths of one scan: shortest paths of R2R's shape between random viewpoints, described
+// step by step. `taken` holds the split's (scan, start, goal) triples, left to R2R.
+void sampleRoutes(const io::ScanConnectivity& sc, const DescribedScan& described, const graph::NavGraph& g,
+                  const TakenItems& taken, int64_t want, int32_t instructions, Rng& rng, ScanPaths& mine) {
+  std::unordered_map<std::string, size_t> record;
+  for (size_t v = 0; v < sc.viewpoints.size(); ++v) record[sc.viewpoints[v].id] = v;
+  std::set<std::pair<graph::NodeId, graph::NodeId>> used;
+  const int32_t nodes = g.numNodes();
+  for (int64_t tries = 0; tries < 200 * want + 1000 && static_cast<int64_t>(mine.records.size()) < want; ++tries) {
+    const auto s = static_cast<graph::NodeId>(rng.uniformInt(0, nodes - 1));
+    const auto t = static_cast<graph::NodeId>(rng.uniformInt(0, nodes - 1));
+    if (s == t || used.count({s, t})) continue;
+    const std::vector<graph::NodeId> path = g.shortestPath(s, t);
+    if (!isR2RPathShape(g, path)) continue;
+    if (taken.count({sc.scan, g.viewpointId(s), g.viewpointId(t)})) continue;
+    used.insert({s, t});
+    std::vector<PathStep> steps;
+    io::EpisodeRecord r;
+    r.scan = sc.scan;
+    for (const graph::NodeId node : path) {
+      r.path.push_back(g.viewpointId(node));
+      steps.push_back(described.steps[record.at(g.viewpointId(node))]);
+    }
+    r.headingRad = rng.uniform() * kTwoPi;
+    r.distanceM = g.distanceM(s, t);
+    for (const Instruction& i :
+         describePath(described.house, joinSameTypeRooms(described.house, steps), r.headingRad, instructions, rng)) {
+      r.instructions.push_back(i.text);
+      mine.words += wordCount(i.text);
+    }
+    mine.records.push_back(std::move(r));
+  }
+}
+
+// REVERIE items of one scan: a goal object (not a door) that some viewpoint sees, a start, and
+// the shortest path to the nearest viewpoint that sees the object (so no earlier step sees it)
+// of 5–7 viewpoints and 5–20 m, the shape of REVERIE's own paths. `taken` holds the split's
+// (scan, start, objId) triples, left to REVERIE.
+void sampleRemoteObjects(const DescribedScan& described, const graph::NavGraph& g,
+                         const std::vector<io::ViewpointObjects>& seen, const TakenItems& taken, int64_t want,
+                         int32_t instructions, Rng& rng, ScanPaths& mine) {
+  std::map<int64_t, std::vector<graph::NodeId>> seenFrom;
+  for (const io::ViewpointObjects& record : seen) {
+    const std::optional<graph::NodeId> node = g.find(record.viewpoint);
+    if (!node) continue;
+    for (const io::BBoxObject& o : record.objects) {
+      if (!o.visibleViews.empty()) seenFrom[o.objId].push_back(*node);  // as sim::ObjectIndex's success set
+    }
+  }
+  std::map<int64_t, const Object*> goals;
+  for (const Object& o : described.house.objects) {
+    if (o.room < 0 || o.category == "door" || o.name == "door" || !seenFrom.count(o.objId)) continue;
+    goals.emplace(o.objId, &o);
+  }
+  if (goals.empty()) return;
+  std::vector<int64_t> ids;
+  for (const auto& [id, object] : goals) ids.push_back(id);
+  std::set<std::pair<graph::NodeId, int64_t>> used;
+  const int32_t nodes = g.numNodes();
+  for (int64_t tries = 0; tries < 200 * want + 1000 && static_cast<int64_t>(mine.records.size()) < want; ++tries) {
+    const int64_t objId = ids[static_cast<size_t>(rng.uniformInt(0, static_cast<int64_t>(ids.size()) - 1))];
+    const auto s = static_cast<graph::NodeId>(rng.uniformInt(0, nodes - 1));
+    if (used.count({s, objId})) continue;
+    graph::NodeId goal = graph::kInvalidNode;
+    double best = std::numeric_limits<double>::infinity();
+    for (const graph::NodeId n : seenFrom[objId]) {
+      if (g.distanceM(s, n) < best) best = g.distanceM(s, n), goal = n;
+    }
+    if (goal == graph::kInvalidNode || goal == s) continue;
+    const std::vector<graph::NodeId> path = g.shortestPath(s, goal);
+    if (path.size() < 5 || !isR2RPathShape(g, path)) continue;
+    if (taken.count({g.scan(), g.viewpointId(s), std::to_string(objId)})) continue;
+    used.insert({s, objId});
+    io::EpisodeRecord r;
+    r.scan = g.scan();
+    for (const graph::NodeId node : path) r.path.push_back(g.viewpointId(node));
+    r.headingRad = rng.uniform() * kTwoPi;
+    r.distanceM = g.distanceM(s, goal);
+    r.objId = objId;
+    for (int32_t k = 0; k < instructions; ++k) {
+      const Instruction i = describeRemoteObject(described.house, *goals.at(objId), rng);
+      r.instructions.push_back(i.text);
+      mine.words += wordCount(i.text);
+    }
+    mine.records.push_back(std::move(r));
+  }
+}
+
 }  // namespace
 
 AugmentReport writeAugmented(const fs::path& root, const AugmentConfig& config, const fs::path& out,
@@ -235,32 +331,43 @@ AugmentReport writeAugmented(const fs::path& root, const AugmentConfig& config, 
   config.validate();
   const io::DatasetPaths paths = io::DatasetPaths::open(root);
   AugmentReport report;
-  const std::vector<io::EpisodeRecord> r2rTrain = io::loadR2R(paths.episodes(io::Task::kR2R, "train"));
-  report.scans = trainScans(paths, r2rTrain);
-  WINNAV_CHECK(!report.scans.empty(), paths.episodes(io::Task::kR2R, "train").string(),
-               ": no train scan that val_unseen and test leave out");
+  const bool reverie = config.task == io::Task::kReverie;
+  const fs::path trainFile = paths.episodes(config.task, "train");
+  const std::vector<io::EpisodeRecord> train = io::loadEpisodes(config.task, trainFile);
+  report.scans = trainScans(paths, train);
+  WINNAV_CHECK(!report.scans.empty(), trainFile.string(), ": no train scan that val_unseen and test leave out");
   const io::RoomLabels labels = io::loadRoomLabels(paths.roomLabels());
   auto houseFile = [&](const std::string& scan) { return root / "houses" / (scan + ".json"); };
   bool anyMatterport = false;
   for (const std::string& s : report.scans) anyMatterport |= !fs::exists(houseFile(s));
   std::optional<io::ObjectPositions> positions;
   std::optional<io::CategoryMapping> mapping;
-  std::map<std::string, std::vector<io::ViewpointObjects>> objectsOf;  // Matterport3D scans
-  if (anyMatterport) {
-    std::vector<std::string> matterport;
+  // BBox records: of the Matterport3D scans (their objects), of every scan for REVERIE items.
+  std::map<std::string, std::vector<io::ViewpointObjects>> objectsOf;
+  if (reverie) {
+    WINNAV_CHECK(fs::exists(paths.bboxDir()), paths.bboxDir().string(),
+                 ": no such folder (augment --task reverie needs the REVERIE BBox files)");
+  }
+  if (anyMatterport || reverie) {
+    std::vector<std::string> described;
     for (const std::string& s : report.scans)
-      if (!fs::exists(houseFile(s))) matterport.push_back(s);
+      if (reverie || !fs::exists(houseFile(s))) described.push_back(s);
     if (fs::exists(paths.bboxDir())) {
-      for (io::ViewpointObjects& v : io::loadBBoxDir(paths.bboxDir(), matterport)) objectsOf[v.scan].push_back(std::move(v));
+      for (io::ViewpointObjects& v : io::loadBBoxDir(paths.bboxDir(), described)) objectsOf[v.scan].push_back(std::move(v));
     }
+  }
+  if (anyMatterport) {
     positions = fs::exists(paths.objectPositions()) ? io::loadObjectPositions(paths.objectPositions())
                                                     : io::ObjectPositions{};
     const fs::path mappingFile = root / "metadata" / "category_mapping.tsv";
     if (fs::exists(mappingFile)) mapping = io::CategoryMapping::load(mappingFile);
   }
-  // R2R's own (scan, start, goal) triples are left to R2R.
-  std::set<std::tuple<std::string, std::string, std::string>> taken;
-  for (const io::EpisodeRecord& r : r2rTrain) taken.insert({r.scan, r.path.front(), r.path.back()});
+  // The split's own (scan, start, goal viewpoint) triples, for REVERIE (scan, start, objId), are
+  // left to it.
+  TakenItems taken;
+  for (const io::EpisodeRecord& r : train) {
+    taken.insert({r.scan, r.path.front(), reverie && r.objId ? std::to_string(*r.objId) : r.path.back()});
+  }
 
   std::vector<io::ScanConnectivity> scans;
   std::vector<double> sizes;
@@ -297,37 +404,13 @@ AugmentReport writeAugmented(const fs::path& root, const AugmentConfig& config, 
                                              *positions, mapping ? &*mapping : nullptr);
         }
         const graph::NavGraph g = graph::NavGraph::build(sc);
-        std::unordered_map<std::string, size_t> record;
-        for (size_t v = 0; v < sc.viewpoints.size(); ++v) record[sc.viewpoints[v].id] = v;
         Rng rng = Rng::forItem(config.seed, static_cast<uint64_t>(index));
         const int64_t want = quota[static_cast<size_t>(index)];
-        std::set<std::pair<graph::NodeId, graph::NodeId>> used;
         ScanPaths& mine = perScan[static_cast<size_t>(index)];
-        const int32_t nodes = g.numNodes();
-        for (int64_t tries = 0; tries < 200 * want + 1000 && static_cast<int64_t>(mine.records.size()) < want; ++tries) {
-          const auto s = static_cast<graph::NodeId>(rng.uniformInt(0, nodes - 1));
-          const auto t = static_cast<graph::NodeId>(rng.uniformInt(0, nodes - 1));
-          if (s == t || used.count({s, t})) continue;
-          const std::vector<graph::NodeId> path = g.shortestPath(s, t);
-          if (!isR2RPathShape(g, path)) continue;
-          if (taken.count({sc.scan, g.viewpointId(s), g.viewpointId(t)})) continue;
-          used.insert({s, t});
-          std::vector<PathStep> steps;
-          io::EpisodeRecord r;
-          r.scan = sc.scan;
-          for (const graph::NodeId node : path) {
-            r.path.push_back(g.viewpointId(node));
-            steps.push_back(described.steps[record.at(g.viewpointId(node))]);
-          }
-          r.headingRad = rng.uniform() * kTwoPi;
-          r.distanceM = g.distanceM(s, t);
-          for (const Instruction& i :
-               describePath(described.house, joinSameTypeRooms(described.house, steps), r.headingRad,
-                            config.instructions, rng)) {
-            r.instructions.push_back(i.text);
-            mine.words += static_cast<int64_t>(std::count(i.text.begin(), i.text.end(), ' ')) + 1;
-          }
-          mine.records.push_back(std::move(r));
+        if (!reverie) {
+          sampleRoutes(sc, described, g, taken, want, config.instructions, rng, mine);
+        } else if (const auto seen = objectsOf.find(sc.scan); seen != objectsOf.end()) {
+          sampleRemoteObjects(described, g, seen->second, taken, want, config.instructions, rng, mine);
         }
         if (progress) {
           const std::lock_guard<std::mutex> lock(mutex);
@@ -340,12 +423,18 @@ AugmentReport writeAugmented(const fs::path& root, const AugmentConfig& config, 
   int64_t pathId = kAugmentPathIdBase;
   for (const ScanPaths& s : perScan) {
     for (const io::EpisodeRecord& r : s.records) {
-      file.push_back({{"path_id", pathId++},
-                      {"scan", r.scan},
-                      {"path", r.path},
-                      {"heading", r.headingRad},
-                      {"distance", *r.distanceM},
-                      {"instructions", r.instructions}});
+      io::Json entry = {{"path_id", pathId},
+                        {"scan", r.scan},
+                        {"path", r.path},
+                        {"heading", r.headingRad},
+                        {"distance", *r.distanceM},
+                        {"instructions", r.instructions}};
+      if (r.objId) {  // REVERIE v2: the id joins the path and its goal object
+        entry["id"] = std::to_string(pathId) + "_" + std::to_string(*r.objId);
+        entry["objId"] = *r.objId;
+      }
+      file.push_back(std::move(entry));
+      ++pathId;
       ++report.paths;
       report.instructions += static_cast<int64_t>(r.instructions.size());
       if (report.examples.size() < 3) report.examples.push_back({r.scan, r.instructions.front()});

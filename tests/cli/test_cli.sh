@@ -226,7 +226,6 @@ PY
 check "eval --task reverie of a trained agent" bash -c "'$W' eval --data '$T/world' --task reverie --split val_seen --preds '$T/ragent.json' --json > '$T/ragent_eval.json'"
 check "reverie eval keys of a trained agent" json_keys "$T/ragent_eval.json" sr osr spl rgs rgspl tl task split episodes
 check "a REVERIE run refuses R2R" one_error_line "trained on reverie" "$W" agent run --run "$T/ragent" --data "$T/world" --task r2r --split val_seen --out "$T/x.json"
-check "train --task reverie --aug refused" one_error_line "REVERIE" "$W" train --data "$T/world" --features sem --task reverie --aug "$T/agent.json" --vocab "$T/agentvocab.txt" --out "$T/x"
 check "train --max-minutes negative" one_error_line "max-minutes" "$W" train --data "$T/world" --features sem --max-minutes -1 --vocab "$T/agentvocab.txt" --out "$T/x"
 check "train --resume past the end" bash -c "'$W' train --data '$T/world' --out '$T/agent' --resume > /dev/null 2>&1"
 check "train win-stp without a predictor" one_error_line "--locality" "$W" train --data "$T/world" --features sem --agent win-stp --vocab "$T/agentvocab.txt" --out "$T/x"
@@ -238,6 +237,18 @@ check "augment" bash -c "'$W' augment --data '$T/world' --out '$T/aug.json' --pa
 check "augment --paths 0" one_error_line "paths" "$W" augment --data "$T/world" --out "$T/x.json" --paths 0
 check "train --aug" bash -c "'$W' train --data '$T/world' --features sem --agent tdstp --iterations 2 --validate-every 2 --max-eval 6 --vocab '$T/agentvocab.txt' --aug '$T/aug.json' --aug-ratio 0.5 --lr-schedule cosine --out '$T/agentaug' > '$T/trainaug.txt' 2>&1 && grep -q 'augmented (4 per iteration)' '$T/trainaug.txt' && test -s '$T/agentaug/sessions.jsonl'"
 check "train --aug missing" one_error_line "winnav augment" "$W" train --data "$T/world" --features sem --vocab "$T/agentvocab.txt" --aug "$T/none.json" --out "$T/x"
+check "augment --task reverie" bash -c "'$W' augment --data '$T/world' --task reverie --out '$T/raug.json' --paths 20 > /dev/null 2>&1"
+check "augmented REVERIE items: ids, goal objects, train houses" python3 - "$T/raug.json" "$T/world/REVERIE/REVERIE_val_unseen.json" <<'PY'
+import json, sys
+items, held = json.load(open(sys.argv[1])), {e["scan"] for e in json.load(open(sys.argv[2]))}
+assert items, "no items"
+for e in items:
+    assert e["id"] == "%d_%d" % (e["path_id"], e["objId"]), e["id"]
+    assert 5 <= len(e["path"]) <= 7 and e["instructions"] and e["scan"] not in held, e
+PY
+check "train --task reverie --aug" bash -c "'$W' train --data '$T/world' --features sem --task reverie --agent tdstp --iterations 2 --validate-every 2 --max-eval 6 --vocab '$T/agentvocab.txt' --aug '$T/raug.json' --out '$T/ragentaug' > '$T/trainraug.txt' 2>&1 && grep -q 'augmented (4 per iteration)' '$T/trainraug.txt'"
+check "train --task reverie --aug of R2R paths" one_error_line "--task r2r" "$W" train --data "$T/world" --features sem --task reverie --aug "$T/aug.json" --vocab "$T/agentvocab.txt" --out "$T/x"
+check "train --aug of REVERIE items" one_error_line "--task reverie" "$W" train --data "$T/world" --features sem --aug "$T/raug.json" --vocab "$T/agentvocab.txt" --out "$T/x"
 check "train --init of another shape" one_error_line "--init" "$W" train --data "$T/world" --features sem --agent vlnbert --iterations 1 --vocab "$T/agentvocab.txt" --init "$T/agent/best.pt" --out "$T/x2"
 check "results collect" bash -c "'$W' results collect --out '$T/res/main.json' --run 'TD-STP=$T/agent' --run 'TD-STP + aug=$T/agentaug' > /dev/null"
 check "results file keys" json_keys "$T/res/main.json" caption experiment rows

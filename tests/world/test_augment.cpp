@@ -4,16 +4,21 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <cctype>
 #include <fstream>
 #include <set>
 #include <sstream>
 
 #include "TestUtil.h"
+#include "winnav/core/RoomTypes.h"
 #include "winnav/eval/TaskData.h"
 #include "winnav/graph/GraphSet.h"
 #include "winnav/io/DatasetPaths.h"
 #include "winnav/io/Episodes.h"
 #include "winnav/sim/EpisodeSet.h"
+#include "winnav/sim/ObjectIndex.h"
+#include "winnav/world/House.h"
 #include "winnav/world/Augment.h"
 #include "winnav/world/WorldDataset.h"
 
@@ -71,12 +76,60 @@ void expectValidAugmentation(const fs::path& root, const fs::path& file, int32_t
   EXPECT_NO_THROW(sim::EpisodeSet::resolve(records, io::Task::kR2R, file.string(), graphs));
 }
 
+// What every augmented REVERIE file must satisfy: train scans only, ids "<path_id>_<objId>",
+// paths of 5–7 viewpoints that end at the nearest viewpoint seeing the goal object (no earlier
+// step sees it), none of the split's own (start, object) pairs, and a resolvable episode set.
+void expectValidRemoteObjects(const fs::path& root, const fs::path& file, int32_t instructionsPerItem) {
+  const std::vector<io::EpisodeRecord> records = io::loadReverie(file);
+  ASSERT_FALSE(records.empty());
+  std::set<std::string> train, held;
+  std::set<std::pair<std::string, int64_t>> own;
+  for (const io::EpisodeRecord& r : io::loadReverie(root / "REVERIE" / "REVERIE_train.json")) {
+    train.insert(r.scan);
+    own.insert({r.path.front(), *r.objId});
+  }
+  for (const io::EpisodeRecord& r : io::loadReverie(root / "REVERIE" / "REVERIE_val_unseen.json")) held.insert(r.scan);
+  const io::DatasetPaths paths = io::DatasetPaths::open(root);
+  const std::vector<std::string> scans(train.begin(), train.end());
+  const graph::GraphSet graphs = graph::GraphSet::load(paths, scans);
+  const sim::ObjectIndex objects(graphs, io::loadBBoxDir(paths.bboxDir(), scans));
+  std::set<std::string> ids;
+  for (const io::EpisodeRecord& r : records) {
+    ASSERT_TRUE(r.objId.has_value()) << r.id;
+    EXPECT_EQ(r.id, std::to_string(r.pathId) + "_" + std::to_string(*r.objId));
+    EXPECT_GE(r.pathId, kAugmentPathIdBase);
+    EXPECT_TRUE(ids.insert(r.id).second) << r.id;
+    EXPECT_TRUE(train.count(r.scan)) << r.scan;
+    EXPECT_FALSE(held.count(r.scan)) << r.scan << " is an evaluation scan";
+    EXPECT_FALSE(own.count({r.path.front(), *r.objId})) << r.id << " repeats a REVERIE train item";
+    EXPECT_GE(r.path.size(), 5u);
+    EXPECT_LE(r.path.size(), 7u);
+    ASSERT_EQ(r.instructions.size(), static_cast<size_t>(instructionsPerItem));
+    const int32_t scan = *graphs.find(r.scan);
+    const graph::NavGraph& g = graphs.graph(scan);
+    const std::vector<graph::NodeId>& goals = objects.goalNodes(scan, *r.objId);
+    const graph::NodeId start = *g.find(r.path.front()), end = *g.find(r.path.back());
+    EXPECT_TRUE(std::binary_search(goals.begin(), goals.end(), end)) << r.id << ": the end does not see the object";
+    for (size_t k = 0; k + 1 < r.path.size(); ++k) {
+      EXPECT_FALSE(std::binary_search(goals.begin(), goals.end(), *g.find(r.path[k]))) << r.id << " step " << k;
+    }
+    for (const graph::NodeId n : goals) EXPECT_LE(g.distanceM(start, end), g.distanceM(start, n) + 1e-9) << r.id;
+  }
+  EXPECT_NO_THROW(sim::EpisodeSet::resolve(records, io::Task::kReverie, file.string(), graphs));
+}
+
+// A procedural root of 6 houses at dir/w.
+WorldConfig smallWorld(const test::TempDir& dir, int32_t r2rPerHouse, int32_t reveriePerHouse) {
+  WorldConfig w = WorldConfig::forHouses(6, 4);
+  w.r2rPathsPerHouse = r2rPerHouse;
+  w.reveriePerHouse = reveriePerHouse;
+  generateWorld(dir.path() / "w", w);
+  return w;
+}
+
 TEST(Augment, ProceduralRootDescribesOnlyTrainHousesDeterministically) {
   test::TempDir dir;
-  WorldConfig w = WorldConfig::forHouses(6, 4);
-  w.r2rPathsPerHouse = 6;
-  w.reveriePerHouse = 2;
-  generateWorld(dir.path() / "w", w);
+  const WorldConfig w = smallWorld(dir, 6, 2);
   AugmentConfig c;
   c.paths = 60;
   c.instructions = 2;
@@ -98,6 +151,42 @@ TEST(Augment, ProceduralRootDescribesOnlyTrainHousesDeterministically) {
     r2r.insert({e.path.front(), e.path.back()});
   for (const io::EpisodeRecord& e : io::loadR2R(dir.path() / "a.json"))
     EXPECT_FALSE(r2r.count({e.path.front(), e.path.back()})) << e.pathId;
+}
+
+TEST(Augment, ReverieItemsOnProceduralHousesNameTheirGoalObject) {
+  test::TempDir dir;
+  const WorldConfig w = smallWorld(dir, 2, 4);
+  AugmentConfig c;
+  c.task = io::Task::kReverie;
+  c.paths = 40;
+  c.instructions = 2;
+  const AugmentReport r = writeAugmented(dir.path() / "w", c, dir.path() / "a.json");
+  EXPECT_EQ(r.scans.size(), static_cast<size_t>(w.numTrain));
+  EXPECT_GE(r.paths, 30);
+  EXPECT_EQ(r.instructions, 2 * r.paths);
+  expectValidRemoteObjects(dir.path() / "w", dir.path() / "a.json", 2);
+  // Each instruction names its goal object's room (the floor plan's room of the object).
+  for (const io::EpisodeRecord& e : io::loadReverie(dir.path() / "a.json")) {
+    const House house = readHouse(dir.path() / "w" / "houses" / (e.scan + ".json"));
+    const Object& goal = house.objects.at(static_cast<size_t>(*e.objId));
+    ASSERT_EQ(goal.objId, *e.objId);
+    const std::string room = roomTypeName(house.rooms.at(static_cast<size_t>(goal.room)).type);
+    for (const std::string& text : e.instructions) {
+      std::string lower = text;
+      std::transform(lower.begin(), lower.end(), lower.begin(), [](unsigned char ch) { return std::tolower(ch); });
+      EXPECT_THAT(lower, HasSubstr(room)) << e.id;
+    }
+  }
+  // Deterministic in the seed; the R2R file of the same root is another file.
+  c.threads = 1;
+  writeAugmented(dir.path() / "w", c, dir.path() / "b.json");
+  EXPECT_EQ(readAll(dir.path() / "a.json"), readAll(dir.path() / "b.json"));
+  EXPECT_THAT(test::errorMessage([&] { io::loadR2R(dir.path() / "a.json"); }),
+              HasSubstr("entry 0: field 'objId': an R2R entry has no goal object"));
+  c.task = io::Task::kR2R;
+  writeAugmented(dir.path() / "w", c, dir.path() / "r.json");
+  EXPECT_THAT(test::errorMessage([&] { io::loadReverie(dir.path() / "r.json"); }),
+              HasSubstr("an R2R file? read it as --task r2r"));
 }
 
 TEST(Augment, BadConfigAndRootsAreRefusedByName) {
@@ -194,6 +283,18 @@ TEST(Augment, MatterportTrainScansOnly) {
   EXPECT_EQ(r.scans.size(), 61u);  // R2R train's 61 scans; val_unseen and test use none of them
   EXPECT_EQ(r.paths, 200);
   expectValidAugmentation(root, dir.path() / "aug.json", 1);
+}
+
+TEST(Augment, MatterportReverieItemsOnTrainScansOnly) {
+  WINNAV_REQUIRE_REAL_DATA(root);
+  test::TempDir dir;
+  AugmentConfig c;
+  c.task = io::Task::kReverie;
+  c.paths = 200;
+  const AugmentReport r = writeAugmented(root, c, dir.path() / "aug.json");
+  EXPECT_EQ(r.scans.size(), 60u);  // REVERIE train's 60 scans
+  EXPECT_EQ(r.paths, 200);
+  expectValidRemoteObjects(root, dir.path() / "aug.json", 1);
 }
 
 }  // namespace

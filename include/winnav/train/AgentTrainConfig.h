@@ -114,9 +114,9 @@ struct AgentTrainConfig {
   /// depend on what a predicted map gets wrong. Validation and `agent run` never blank a map.
   double mapDropout = 0;
   int32_t maxTrainEpisodes = 0;  ///< 0: all train instructions, else the first N (whole paths)
-  /// Augmented R2R file (`winnav augment`) over train scans of the root; empty: none. Each
-  /// iteration then takes round(augRatio·batch) of its instructions from it, the rest from
-  /// the train split.
+  /// Augmented file of the run's task (`winnav augment --task`: R2R paths, or REVERIE items with
+  /// their goal objects) over train scans of the root; empty: none. Each iteration then takes
+  /// round(augRatio·batch) of its instructions from it, the rest from the train split.
   std::filesystem::path aug;
   double augRatio = 0.5;
   int32_t maxEvalEpisodes = 0;   ///< 0: all instructions of a validation split
@@ -198,7 +198,7 @@ struct AgentTrainConfig {
               .flag("--max-train")
               .atLeast(0),
           c.maxTrainEpisodes);
-    visit(Field("aug", "augmented R2R file of train scans (winnav augment)").flag("--aug").addedLater(), c.aug);
+    visit(Field("aug", "augmented file of train scans, of the run's task (winnav augment --task)").flag("--aug").addedLater(), c.aug);
     visit(Field("augRatio", "share of each batch taken from --aug").flag("--aug-ratio").in(0, 1).addedLater(),
           c.augRatio);
     visit(Field("maxEvalEpisodes", "validate on the first paths up to N instructions (whole paths)")

@@ -1,14 +1,20 @@
 #pragma once
-/// Augmented R2R instructions without a speaker model (`winnav augment`; what PREVALENT and
-/// ScaleVLN do with a trained speaker, done here with the world's instruction generator,
-/// world/Instructions.h). Shortest paths of 4–7 viewpoints and 5–20 m are drawn in the train
-/// scans of a dataset root and described from what the root knows about each scan:
+/// Augmented instructions without a speaker model (`winnav augment`; what PREVALENT, ScaleVLN
+/// and DUET's REVERIE data do with a trained speaker, done here with the world's instruction
+/// generator, world/Instructions.h), in the train scans of a dataset root:
+///  - R2R (`--task r2r`): shortest paths of 4–7 viewpoints and 5–20 m, described step by step;
+///  - REVERIE (`--task reverie`): a goal object that some viewpoint sees, a start, and the
+///    shortest path (5–7 viewpoints, 5–20 m, REVERIE's shape) to the nearest viewpoint that
+///    sees it, with a remote-object instruction naming its room, floor and object.
+/// What the root knows about each scan:
 ///  - procedural roots: the floor plan in houses/<scan>.json (rooms, doors, furniture);
 ///  - Matterport3D: a House built by describeMatterportScan() from the room labels, the
 ///    navigation graph and the REVERIE objects.
-/// Train scans are the scans of R2R_train.json that no val_unseen or test file uses, so no
-/// evaluation house is ever described. The output is an R2R file (`path_id`, `scan`, `path`,
-/// `heading`, `distance`, `instructions`) that `winnav train --aug` mixes into training.
+/// Train scans are the scans of the task's train file that no val_unseen or test file of
+/// either task uses, so no evaluation house is ever described. The output is a file of the
+/// task's format (R2R: `path_id`, `scan`, `path`, `heading`, `distance`, `instructions`;
+/// REVERIE adds `id` = "<path_id>_<objId>" and `objId`) that `winnav train --aug` mixes into
+/// training of that task.
 #include <cstdint>
 #include <filesystem>
 #include <functional>
@@ -19,6 +25,7 @@
 #include "winnav/core/Fields.h"
 #include "winnav/io/CategoryMapping.h"
 #include "winnav/io/Connectivity.h"
+#include "winnav/io/Episodes.h"
 #include "winnav/io/ReverieObjects.h"
 #include "winnav/io/RoomLabels.h"
 #include "winnav/world/Instructions.h"
@@ -34,12 +41,15 @@ struct AugmentConfig {
   int32_t instructions = 1;    ///< instructions per path
   uint64_t seed = 0;
   int32_t threads = 0;         ///< scans described in parallel (0: default); no effect on the output
+  io::Task task = io::Task::kR2R;  ///< R2R paths or REVERIE items
 
   template <typename Self, typename Visit>
   static void fields(Self& c, Visit&& visit) {
     visit(Field("paths", "augmented paths over all train scans").flag("--paths").in(1, 500000), c.paths);
     visit(Field("instructions", "instructions per path").flag("--instructions").in(1, 5), c.instructions);
     visit(Field("seed", "random seed of the paths and their wording").flag("--seed"), c.seed);
+    visit(Field("task", "r2r | reverie: R2R paths, or REVERIE items (a goal object and the path to it)").flag("--task"),
+          c.task);
   }
   void validate() const { validateFields(*this, "augment"); }
 };
