@@ -31,6 +31,7 @@
 #include "winnav/sim/BatchEnv.h"
 #include "winnav/text/Tokenizer.h"
 #include "winnav/train/AgentTrainer.h"
+#include "winnav/world/Augment.h"
 #include "winnav/world/WorldDataset.h"
 
 namespace winnav::train {
@@ -317,6 +318,57 @@ TEST_F(ReverieAgentFiles, AnR2RModelStartsAReverieOneAndOtherShapesAreRefused) {
   const std::string wrongTask =
       test::errorMessage([&] { runTrainedAgent(root(), run, "val_unseen", taskOverride(io::Task::kR2R)); });
   EXPECT_NE(wrongTask.find("trained on reverie"), std::string::npos) << wrongTask;
+}
+
+// Augmented REVERIE items (winnav augment --task reverie) join the train split as REVERIE
+// episodes with their goal objects; an item without a goal object, or with one no viewpoint
+// sees, and a file of R2R paths are refused by name.
+TEST_F(ReverieAgentFiles, AugmentedItemsJoinTheTrainSplitWithTheirGoalObjects) {
+  const fs::path augFile = dir_->path() / "raug.json";
+  world::AugmentConfig ac;
+  ac.task = io::Task::kReverie;
+  ac.paths = 30;
+  const world::AugmentReport written = world::writeAugmented(root(), ac, augFile);
+  ASSERT_GT(written.paths, 10);
+  AgentTrainConfig c = tiny("tdstp");
+  c.aug = augFile;
+  const detail::AgentContext ctx = detail::loadAgentContext(root(), c, {});
+  const detail::AgentSplit train = detail::loadTrainSplit(ctx);
+  ASSERT_EQ(train.numAugmented(), static_cast<size_t>(written.instructions));
+  ASSERT_EQ(train.ids.size(), train.task.episodes.size());
+  for (size_t i = train.firstAugmented; i < train.task.episodes.size(); ++i) {
+    const sim::Episode& ep = train.task.episodes[i];
+    ASSERT_TRUE(ep.objId.has_value()) << ep.instrId;
+    const auto& goals = train.task.objects->goalNodes(ep.scanIndex, *ep.objId);
+    EXPECT_TRUE(std::binary_search(goals.begin(), goals.end(), ep.goal)) << ep.instrId;
+    EXPECT_FALSE(std::binary_search(goals.begin(), goals.end(), ep.start)) << ep.instrId;
+  }
+  // A short run trains on the mix.
+  c.iterations = 2;
+  c.validateEvery = 2;
+  EXPECT_TRUE(trainAgent(root(), dir_->path() / "raug_run", c, false).finished);
+
+  auto refused = [&](const io::Json& doc, const std::string& name) {
+    std::ofstream(dir_->path() / name) << doc.dump();
+    c.aug = dir_->path() / name;
+    return test::errorMessage([&] { trainAgent(root(), dir_->path() / "raug_bad", c, false); });
+  };
+  const io::Json good = io::readJsonFile(augFile);
+  io::Json noObject = good;
+  noObject[2].erase("objId");
+  EXPECT_NE(refused(noObject, "noobj.json").find("noobj.json: entry 2: no field 'objId'"), std::string::npos);
+  io::Json unseen = good;
+  unseen[1]["objId"] = 987654;
+  unseen[1]["id"] = std::to_string(unseen[1]["path_id"].get<int64_t>()) + "_987654";
+  const std::string m = refused(unseen, "unseen.json");
+  EXPECT_NE(m.find("unseen.json: entry 1: field 'objId': 987654 is seen from no viewpoint"), std::string::npos) << m;
+  world::AugmentConfig r2r;
+  r2r.paths = 10;
+  world::writeAugmented(root(), r2r, dir_->path() / "r2raug.json");
+  c.aug = dir_->path() / "r2raug.json";
+  const std::string wrong = test::errorMessage([&] { trainAgent(root(), dir_->path() / "raug_bad", c, false); });
+  EXPECT_NE(wrong.find("an R2R file? read it as --task r2r"), std::string::npos) << wrong;
+  EXPECT_FALSE(fs::exists(dir_->path() / "raug_bad" / "last.pt"));
 }
 
 }  // namespace
