@@ -18,7 +18,8 @@
 # trainer's default is 0.3) of the main runs and their continuations, in RUNS/<folder>-fd<P>.
 # AUG=N mixes N augmented REVERIE items (`winnav augment --task reverie --paths N`, seed 0, one
 # instruction each, written once to RUNS/aug_reverie_N.json) into the main runs, half of each
-# batch (AUG_RATIO, default 0.5), in RUNS/<folder>-aug<N>.
+# batch (AUG_RATIO, default 0.5), in RUNS/<folder>-aug<N> (RUNS/<folder>-aug<N>-ratio<R> for
+# another AUG_RATIO R).
 # Every run resumes where a kill stopped it. Then adds every finished run under RUNS to
 # docs/results/reverie_mp3d.json (rows of labels not collected again are kept), draws the
 # curves and regenerates the README table.
@@ -49,8 +50,10 @@ fi
 if [ -n "${AUG:-}" ]; then
   aug="$runs/aug_reverie_$AUG.json"
   [ -s "$aug" ] || $W augment --data "$D" --task reverie --paths "$AUG" --seed 0 --out "$aug"
+  ratio="${AUG_RATIO:-0.5}"
   folder="$folder-aug$AUG"
-  main+=(--aug "$aug" --aug-ratio "${AUG_RATIO:-0.5}")
+  if [ "$ratio" != 0.5 ]; then folder="$folder-ratio$ratio"; fi
+  main+=(--aug "$aug" --aug-ratio "$ratio")
 fi
 pair() {  # pair DIR SEED INIT ARGS...: TD-STP and WIN + STP side by side, one core each, in
   # DIR/<agent>/seed<SEED>; INIT (empty: none) names the start model with {agent} for the agent
@@ -106,7 +109,11 @@ for n in $(cd "$runs" && for d in */; do echo "${d%/}"; done | LC_ALL=C sort); d
   elif [[ "$base" == *-r2r* ]]; then how="from R2R, $how"; fi
   if [[ "$base" == *-rl* ]]; then how="$how of IL + RL"; fi
   if [[ "$base" == *-fd* ]]; then fd="${base##*-fd}"; how="$how, feature dropout ${fd%%-*}"; fi
-  if [[ "$base" == *-aug* ]]; then how="$how with ${base##*-aug} augmented items"; fi
+  if [[ "$base" == *-aug* ]]; then
+    rest="${base##*-aug}"
+    how="$how with ${rest%%-*} augmented items"
+    if [[ "$rest" == *-ratio* ]]; then how="$how at ratio ${rest##*-ratio}"; fi
+  fi
   case "$n" in
     *+rl*) how="$how + ${n##*+rl} with RL" ;;
     *+tf*) how="$how + ${n##*+tf} without RL" ;;
@@ -117,7 +124,7 @@ for n in $(cd "$runs" && for d in */; do echo "${d%/}"; done | LC_ALL=C sort); d
   done
 done
 $W results collect --keep --out docs/results/reverie_mp3d.json \
-  --caption "REVERIE on Matterport3D: small profile, semantic features at noise 0, teacher forcing (IL + RL where the label says so) with a cosine lr, feature dropout 0.3 unless the label says otherwise, 8 instructions per iteration (half of them augmented items of winnav augment --task reverie where the label says so), from scratch or (from R2R) from 2000 R2R iterations of the same agent or (after a procedural start) from the best.pt of scripts/mp3d_procedural_init_stp.sh, best.pt by val_unseen SPL, one core per run (scripts/reverie_mp3d.sh); RGS and RGSPL from the grounding head; RGS, biggest box: the same trajectories with the stop viewpoint's largest box" \
+  --caption "REVERIE on Matterport3D: small profile, semantic features at noise 0, teacher forcing (IL + RL where the label says so) with a cosine lr, feature dropout 0.3 unless the label says otherwise, 8 instructions per iteration (half of them, or the label's ratio, augmented items of winnav augment --task reverie where the label says so), from scratch or (from R2R) from 2000 R2R iterations of the same agent or (after a procedural start) from the best.pt of scripts/mp3d_procedural_init_stp.sh, best.pt by val_unseen SPL, one core per run (scripts/reverie_mp3d.sh); RGS and RGSPL from the grounding head; RGS, biggest box: the same trajectories with the stop viewpoint's largest box" \
   "${args[@]}"
 $W results curves --run "$runs/$folder/tdstp/seed0" --out "docs/results/reverie_mp3d_tdstp_$folder.png"
 $W results curves --run "$runs/$folder/win-stp/seed0" --out "docs/results/reverie_mp3d_winstp_$folder.png"
