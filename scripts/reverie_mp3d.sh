@@ -19,7 +19,9 @@
 # AUG=N mixes N augmented REVERIE items (`winnav augment --task reverie --paths N`, seed 0, one
 # instruction each, written once to RUNS/aug_reverie_N.json) into the main runs, half of each
 # batch (AUG_RATIO, default 0.5), in RUNS/<folder>-aug<N> (RUNS/<folder>-aug<N>-ratio<R> for
-# another AUG_RATIO R).
+# another AUG_RATIO R). AUG_PRETRAIN=P with AUG=N instead trains each seed P iterations on the
+# augmented items alone (from the same start; in RUNS/<folder>-aug<N>-pre<P>+pre) and then the
+# main run on REVERIE train alone from its last.pt, in RUNS/<folder>-aug<N>-pre<P>.
 # Every run resumes where a kill stopped it. Then adds every finished run under RUNS to
 # docs/results/reverie_mp3d.json (rows of labels not collected again are kept), draws the
 # curves and regenerates the README table.
@@ -52,8 +54,12 @@ if [ -n "${AUG:-}" ]; then
   [ -s "$aug" ] || $W augment --data "$D" --task reverie --paths "$AUG" --seed 0 --out "$aug"
   ratio="${AUG_RATIO:-0.5}"
   folder="$folder-aug$AUG"
-  if [ "$ratio" != 0.5 ]; then folder="$folder-ratio$ratio"; fi
-  main+=(--aug "$aug" --aug-ratio "$ratio")
+  if [ -n "${AUG_PRETRAIN:-}" ]; then
+    folder="$folder-pre$AUG_PRETRAIN"
+  else
+    if [ "$ratio" != 0.5 ]; then folder="$folder-ratio$ratio"; fi
+    main+=(--aug "$aug" --aug-ratio "$ratio")
+  fi
 fi
 pair() {  # pair DIR SEED INIT ARGS...: TD-STP and WIN + STP side by side, one core each, in
   # DIR/<agent>/seed<SEED>; INIT (empty: none) names the start model with {agent} for the agent
@@ -88,7 +94,14 @@ elif [ "$variant" = r2rproc ]; then
   done
   init="$start/{agent}/best.pt"
 fi
-for s in $seeds; do pair "$runs/$folder" "$s" "$init" "${main[@]}"; done
+for s in $seeds; do
+  start="$init"
+  if [ -n "${AUG_PRETRAIN:-}" ]; then
+    pair "$runs/$folder+pre" "$s" "$init" --iterations "$AUG_PRETRAIN" --aug "$aug" --aug-ratio 1
+    start="$runs/$folder+pre/{agent}/seed$s/last.pt"
+  fi
+  pair "$runs/$folder" "$s" "$start" "${main[@]}"
+done
 more="${RL_ITERATIONS:-0}"
 if [ "$more" -gt 0 ]; then
   for s in $seeds; do
@@ -104,6 +117,7 @@ for n in $(cd "$runs" && for d in */; do echo "${d%/}"; done | LC_ALL=C sort); d
   r="$runs/$n/"
   base="${n%%+*}"
   [ "$base" = r2r ] && continue
+  [[ "$n" == *+pre ]] && continue  # the AUG_PRETRAIN stage: its runs start the main ones
   how="${base%%-*} iterations"  # then the folder's -r2r, -rl, -fd<P> and -aug<N> suffixes
   if [[ "$base" == *-r2rproc* ]]; then how="from R2R after a procedural start, $how"
   elif [[ "$base" == *-r2r* ]]; then how="from R2R, $how"; fi
@@ -111,7 +125,8 @@ for n in $(cd "$runs" && for d in */; do echo "${d%/}"; done | LC_ALL=C sort); d
   if [[ "$base" == *-fd* ]]; then fd="${base##*-fd}"; how="$how, feature dropout ${fd%%-*}"; fi
   if [[ "$base" == *-aug* ]]; then
     rest="${base##*-aug}"
-    how="$how with ${rest%%-*} augmented items"
+    if [[ "$rest" == *-pre* ]]; then how="$how after ${rest##*-pre} iterations on ${rest%%-*} augmented items alone"
+    else how="$how with ${rest%%-*} augmented items"; fi
     if [[ "$rest" == *-ratio* ]]; then how="$how at ratio ${rest##*-ratio}"; fi
   fi
   case "$n" in
@@ -124,7 +139,7 @@ for n in $(cd "$runs" && for d in */; do echo "${d%/}"; done | LC_ALL=C sort); d
   done
 done
 $W results collect --keep --out docs/results/reverie_mp3d.json \
-  --caption "REVERIE on Matterport3D: small profile, semantic features at noise 0, teacher forcing (IL + RL where the label says so) with a cosine lr, feature dropout 0.3 unless the label says otherwise, 8 instructions per iteration (half of them, or the label's ratio, augmented items of winnav augment --task reverie where the label says so), from scratch or (from R2R) from 2000 R2R iterations of the same agent or (after a procedural start) from the best.pt of scripts/mp3d_procedural_init_stp.sh, best.pt by val_unseen SPL, one core per run (scripts/reverie_mp3d.sh); RGS and RGSPL from the grounding head; RGS, biggest box: the same trajectories with the stop viewpoint's largest box" \
+  --caption "REVERIE on Matterport3D: small profile, semantic features at noise 0, teacher forcing (IL + RL where the label says so) with a cosine lr, feature dropout 0.3 unless the label says otherwise, 8 instructions per iteration (half of them, or the label's ratio, augmented items of winnav augment --task reverie where the label says so, or none after a stage on them alone), from scratch or (from R2R) from 2000 R2R iterations of the same agent or (after a procedural start) from the best.pt of scripts/mp3d_procedural_init_stp.sh, best.pt by val_unseen SPL, one core per run (scripts/reverie_mp3d.sh); RGS and RGSPL from the grounding head; RGS, biggest box: the same trajectories with the stop viewpoint's largest box" \
   "${args[@]}"
 $W results curves --run "$runs/$folder/tdstp/seed0" --out "docs/results/reverie_mp3d_tdstp_$folder.png"
 $W results curves --run "$runs/$folder/win-stp/seed0" --out "docs/results/reverie_mp3d_winstp_$folder.png"
