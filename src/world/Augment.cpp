@@ -301,8 +301,9 @@ void sampleRemoteObjects(const DescribedScan& described, const graph::NavGraph& 
     if (used.count({s, objId})) continue;
     graph::NodeId goal = graph::kInvalidNode;
     double best = std::numeric_limits<double>::infinity();
-    for (const graph::NodeId n : seenFrom[objId]) {
-      if (g.distanceM(s, n) < best) best = g.distanceM(s, n), goal = n;
+    for (const graph::NodeId n : seenFrom.at(objId)) {
+      const double d = g.distanceM(s, n);
+      if (d < best) best = d, goal = n;
     }
     if (goal == graph::kInvalidNode || goal == s) continue;
     const std::vector<graph::NodeId> path = g.shortestPath(s, goal);
@@ -313,7 +314,7 @@ void sampleRemoteObjects(const DescribedScan& described, const graph::NavGraph& 
     r.scan = g.scan();
     for (const graph::NodeId node : path) r.path.push_back(g.viewpointId(node));
     r.headingRad = rng.uniform() * kTwoPi;
-    r.distanceM = g.distanceM(s, goal);
+    r.distanceM = best;
     r.objId = objId;
     for (int32_t k = 0; k < instructions; ++k) {
       const Instruction i = describeRemoteObject(described.house, *goals.at(objId), rng);
