@@ -7,6 +7,7 @@ winnav_add_module(graph SOURCES graph/NavGraph.cpp graph/GraphSet.cpp DEPS winna
 winnav_add_module(sim SOURCES sim/Views.cpp sim/Navigation.cpp sim/CandidateTable.cpp
                   sim/EpisodeSet.cpp sim/ObjectIndex.cpp sim/BatchEnv.cpp DEPS winnav_graph)
 winnav_add_module(eval SOURCES eval/Metrics.cpp eval/Submission.cpp eval/Evaluator.cpp eval/TaskData.cpp eval/Reward.cpp
+                  eval/RoomStops.cpp
                   DEPS winnav_sim)
 winnav_add_module(agents SOURCES agents/RuleAgents.cpp agents/ExploredGraph.cpp DEPS winnav_eval)
 target_compile_definitions(winnav_core PRIVATE

@@ -10,6 +10,7 @@
 #include <cstdio>
 #include <fstream>
 #include <future>
+#include <optional>
 #include <iostream>
 #include <nlohmann/json.hpp>
 
@@ -20,6 +21,7 @@
 #include "winnav/core/Paths.h"
 #include "winnav/core/ProgressBar.h"
 #include "winnav/eval/Evaluator.h"
+#include "winnav/eval/RoomStops.h"
 #include "winnav/experiments/Baselines.h"
 #include "winnav/experiments/Table.h"
 #include "winnav/graph/GraphSet.h"
@@ -91,7 +93,7 @@ struct InspectOptions {
 
 struct EvalOptions {
   std::string data, task = "r2r", split = "val_unseen", preds, perEpisode;
-  bool json = false;
+  bool json = false, rooms = false;
 };
 
 struct BaselinesOptions {
@@ -180,6 +182,11 @@ void evaluate(const EvalOptions& o) {
   const auto predictions = submission.get();
   const eval::EvalReport report = eval::evaluate(data.episodes, data.graphs, predictions,
                                                  data.objects ? &*data.objects : nullptr, o.preds);
+  std::optional<eval::RoomStopSummary> rooms;
+  if (o.rooms) {
+    const io::RoomLabels labels = io::loadRoomLabels(io::DatasetPaths::open(root).roomLabels());
+    rooms = eval::summariseRoomStops(report, data.episodes, data.graphs, predictions, labels);
+  }
   if (!o.perEpisode.empty()) {
     std::string lines;
     for (const auto& r : report.episodes) {
@@ -195,6 +202,7 @@ void evaluate(const EvalOptions& o) {
     j["task"] = io::taskName(task);
     j["split"] = o.split;
     j["episodes"] = report.episodes.size();
+    if (rooms) j["rooms"] = summaryJson(rooms->summary());
     std::cout << j.dump() << '\n';
     return;
   }
@@ -205,6 +213,14 @@ void evaluate(const EvalOptions& o) {
     row.push_back(fixed(value));
   }
   printTable(header, {row});
+  if (rooms) {
+    std::cout << "\nwhere the agent stopped, against the room of the reference path's last viewpoint ("
+              << rooms->episodes << " episodes with both rooms labelled, " << rooms->unlabelled
+              << " without):\n";
+    const auto r = rooms->summary();
+    printTable({"split", "same room type %", "same room %", "SR in that room", "SR elsewhere"},
+               {{row[0], fixed(r[1].second), fixed(r[2].second), fixed(r[3].second), fixed(r[4].second)}});
+  }
 }
 
 /// The main job until the procedural world exists: every rule-based agent on R2R and REVERIE.
@@ -310,6 +326,9 @@ void registerSimCommands(CLI::App& app) {
   evalCmd->add_option("--preds", ev->preds, "submission file")->required();
   evalCmd->add_flag("--json", ev->json, "print one JSON object instead of a table");
   evalCmd->add_option("--per-episode", ev->perEpisode, "write per-instruction metrics (JSONL)");
+  evalCmd->add_flag("--rooms", ev->rooms,
+                    "also: how often the last viewpoint lies in the room (and room type) of the reference goal, and SR by that "
+                    "(a diagnosis from regions/vp2room_label.json, not an official metric)");
   evalCmd->callback([ev] { evaluate(*ev); });
 
   auto base = std::make_shared<BaselinesOptions>();

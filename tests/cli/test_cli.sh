@@ -73,6 +73,9 @@ check "eval --json r2r" bash -c "'$W' eval --data '$D' --task r2r --split val_se
 check "r2r json keys" json_keys "$T/r2r_eval.json" tl ne sr osr spl ndtw sdtw cls task split episodes
 check "shortest scores SR 100" python3 -c "import json,sys; m=json.load(open('$T/r2r_eval.json')); sys.exit(0 if m['sr']==100 and m['spl']==100 else 1)"
 check "per-episode jsonl" bash -c "'$W' eval --data '$D' --task r2r --split val_seen --preds '$T/r2r.json' --per-episode '$T/ep.jsonl' >/dev/null && [ \$(wc -l < '$T/ep.jsonl') -eq \$(python3 -c \"import json; print(len(json.load(open('$T/r2r.json'))))\") ]"
+check "eval --rooms: the shortest agent stops in the goal's room" bash -c "'$W' eval --data '$D' --task r2r --split val_seen --preds '$T/r2r.json' --rooms --json | python3 -c \"import json,sys; r=json.load(sys.stdin)['rooms']; sys.exit(0 if r['episodes']==5 and r['same_room']==100 and r['same_type']==100 and r['sr_in_room']==100 else 1)\""
+cp -r "$D" "$T/noregions" && rm -r "$T/noregions/regions"
+check "eval --rooms without room labels: one error naming the file" one_error_line "regions/vp2room_label.json" "$W" eval --data "$T/noregions" --task r2r --split val_seen --preds "$T/r2r.json" --rooms
 split_sum=$(md5sum < "$D/R2R/R2R_val_seen.json")
 check "agent run refuses to overwrite its split" one_error_line "an input of this command" "$W" agent run --agent shortest --data "$D" --split val_seen --out "$D/R2R/R2R_val_seen.json"
 check "eval --per-episode refuses the predictions" one_error_line "an input of this command" "$W" eval --data "$D" --split val_seen --preds "$T/r2r.json" --per-episode "$T/r2r.json"

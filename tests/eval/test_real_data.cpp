@@ -4,6 +4,8 @@
 #include <memory>
 
 #include "TestUtil.h"
+#include "winnav/eval/Evaluator.h"
+#include "winnav/eval/RoomStops.h"
 #include "winnav/eval/TaskData.h"
 #include "winnav/graph/GraphSet.h"
 #include "winnav/io/DatasetPaths.h"
@@ -168,6 +170,54 @@ TEST(RealDataRooms, EveryIncludedViewpointHasALabel) {
       EXPECT_EQ(labels.codes[static_cast<size_t>(label->labelIndex)], label->code);
     }
   }
+}
+
+// Stopping on the reference goal is always in its room and a success; stopping at the start is
+// never a REVERIE success, and it is in the goal's room exactly where the labels put the start
+// and the goal in one region. A mix of the two adds up, and a report of another split is refused.
+TEST(RoomStops, ReverieStopsAtTheGoalAndAtTheStart) {
+  WINNAV_REQUIRE_REAL_DATA(root);
+  const TaskData& d = taskData(root, io::Task::kReverie, "val_unseen");
+  const io::RoomLabels labels = io::loadRoomLabels(io::DatasetPaths::open(root).roomLabels());
+  std::vector<Prediction> atGoal, atStart, mixed;
+  int64_t startInGoalRoom = 0, labelled = 0, mixedInRoom = 0;
+  for (size_t i = 0; i < d.episodes.size(); ++i) {
+    const sim::Episode& e = d.episodes.episodes()[i];
+    const graph::NavGraph& g = d.graphs.graph(e.scanIndex);
+    Prediction goal{e.instrId, {}, e.objId}, start{e.instrId, {}, e.objId};
+    for (const graph::NodeId n : e.path) goal.trajectory.push_back({g.viewpointId(n), 0, 0});
+    start.trajectory.push_back({g.viewpointId(e.start), 0, 0});
+    const io::RoomLabel* a = labels.find(g.scan(), g.viewpointId(e.start));
+    const io::RoomLabel* b = labels.find(g.scan(), g.viewpointId(e.goal));
+    const bool both = a && b && a->regionIndex >= 0 && b->regionIndex >= 0;
+    labelled += both ? 1 : 0;
+    startInGoalRoom += both && a->regionIndex == b->regionIndex ? 1 : 0;
+    if (both) mixedInRoom += i % 2 == 0 ? 1 : (a->regionIndex == b->regionIndex ? 1 : 0);
+    mixed.push_back(i % 2 == 0 ? goal : start);
+    atGoal.push_back(std::move(goal));
+    atStart.push_back(std::move(start));
+  }
+  const sim::ObjectIndex* objects = &*d.objects;
+  const RoomStopSummary g = summariseRoomStops(evaluate(d.episodes, d.graphs, atGoal, objects, "goal"),
+                                               d.episodes, d.graphs, atGoal, labels);
+  EXPECT_GT(g.episodes, 3000);  // of 3433: a few goals have no region
+  EXPECT_EQ(g.sameRoom, g.episodes);
+  EXPECT_EQ(g.sameType, g.episodes);
+  EXPECT_DOUBLE_EQ(g.successInRoom, 100.0);
+  const RoomStopSummary s = summariseRoomStops(evaluate(d.episodes, d.graphs, atStart, objects, "start"),
+                                               d.episodes, d.graphs, atStart, labels);
+  EXPECT_EQ(s.episodes, labelled);
+  EXPECT_EQ(s.sameRoom, startInGoalRoom);
+  EXPECT_GT(s.sameRoom, 0);
+  EXPECT_LT(s.sameRoom, s.episodes / 4);
+  EXPECT_GE(s.sameType, s.sameRoom);
+  EXPECT_DOUBLE_EQ(s.successInRoom, 0.0);  // no REVERIE start sees its goal object
+  EXPECT_DOUBLE_EQ(s.successElsewhere, 0.0);
+  const EvalReport m = evaluate(d.episodes, d.graphs, mixed, objects, "mixed");
+  EXPECT_EQ(summariseRoomStops(m, d.episodes, d.graphs, mixed, labels).sameRoom, mixedInRoom);
+  const TaskData& seen = taskData(root, io::Task::kReverie, "val_seen");
+  EXPECT_THAT(test::errorMessage([&] { summariseRoomStops(m, seen.episodes, seen.graphs, mixed, labels); }),
+              ::testing::HasSubstr("room stops: the report has 3433 episodes"));
 }
 
 }  // namespace
