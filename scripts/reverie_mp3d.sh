@@ -22,7 +22,10 @@
 # another AUG_RATIO R). AUG_PRETRAIN=P with AUG=N instead trains each seed P iterations on the
 # augmented items alone (from the same start; in RUNS/<folder>-aug<N>-pre<P>+pre) and then the
 # main run on REVERIE train alone from its last.pt, in RUNS/<folder>-aug<N>-pre<P>.
-# Every run resumes where a kill stopped it. Then adds every finished run under RUNS to
+# Every finished run of the main folder is also run again with `agent run --stop-needs-mention`
+# (no stop where no object seen has a name the instruction mentions) and scored on val_seen and
+# val_unseen (RUN/stop_gate_<split>.json, kept): the rows "..., stop only where a mentioned
+# object is seen" (not with STOP_GATE=0). Every run resumes where a kill stopped it. Then adds every finished run under RUNS to
 # docs/results/reverie_mp3d.json (rows of labels not collected again are kept), draws the
 # curves and regenerates the README table.
 # Usage: [ITERATIONS=N] [SEEDS="0 1 2"] scripts/reverie_mp3d.sh [RUNS (default
@@ -111,6 +114,23 @@ if [ "$more" -gt 0 ]; then
     fi
   done
 fi
+gate() {  # gate AGENT: the main folder's finished runs of AGENT, decoded with the stop gate
+  local run split
+  for run in "$runs/$folder/$1"/seed*; do
+    [ -f "$run/report.json" ] || continue
+    for split in val_seen val_unseen; do
+      [ -s "$run/stop_gate_$split.json" ] && continue
+      $W agent run --run "$run" --data "$D" --task reverie --split "$split" --stop-needs-mention \
+        --out "$run/stop_gate_$split.preds.json" 2>/dev/null
+      $W eval --data "$D" --task reverie --split "$split" --preds "$run/stop_gate_$split.preds.json" --json \
+        > "$run/stop_gate_$split.tmp" && mv "$run/stop_gate_$split.tmp" "$run/stop_gate_$split.json"
+    done
+  done
+}
+if [ "${STOP_GATE:-1}" = 1 ]; then
+  gate tdstp & gate win-stp &  # one core each
+  wait
+fi
 args=()
 # Folders in byte order without the trailing slash, so that a run comes before its continuations.
 for n in $(cd "$runs" && for d in */; do echo "${d%/}"; done | LC_ALL=C sort); do
@@ -133,13 +153,20 @@ for n in $(cd "$runs" && for d in */; do echo "${d%/}"; done | LC_ALL=C sort); d
     *+rl*) how="$how + ${n##*+rl} with RL" ;;
     *+tf*) how="$how + ${n##*+tf} without RL" ;;
   esac
-  for run in "$r"tdstp/seed*; do if [ -f "$run/report.json" ]; then args+=(--run "TD-STP, $how=$run"); fi; done
-  for run in "$r"win-stp/seed*; do
-    if [ -f "$run/report.json" ]; then args+=(--run "WIN + STP (5x5 predicted map), $how=$run"); fi
+  for agent in tdstp win-stp; do
+    name="TD-STP"
+    if [ "$agent" = win-stp ]; then name="WIN + STP (5x5 predicted map)"; fi
+    for run in "$r$agent"/seed*; do
+      [ -f "$run/report.json" ] || continue
+      args+=(--run "$name, $how=$run")
+      if [ -s "$run/stop_gate_val_seen.json" ] && [ -s "$run/stop_gate_val_unseen.json" ]; then
+        args+=(--rescored "$name, $how, stop only where a mentioned object is seen=$run:$run/stop_gate_val_seen.json:$run/stop_gate_val_unseen.json")
+      fi
+    done
   done
 done
 $W results collect --keep --out docs/results/reverie_mp3d.json \
-  --caption "REVERIE on Matterport3D: small profile, semantic features at noise 0, teacher forcing (IL + RL where the label says so) with a cosine lr, feature dropout 0.3 unless the label says otherwise, 8 instructions per iteration (half of them, or the label's ratio, augmented items of winnav augment --task reverie where the label says so, or none after a stage on them alone), from scratch or (from R2R) from 2000 R2R iterations of the same agent or (after a procedural start) from the best.pt of scripts/mp3d_procedural_init_stp.sh, best.pt by val_unseen SPL, one core per run (scripts/reverie_mp3d.sh); RGS and RGSPL from the grounding head; RGS, biggest box: the same trajectories with the stop viewpoint's largest box" \
+  --caption "REVERIE on Matterport3D: small profile, semantic features at noise 0, teacher forcing (IL + RL where the label says so) with a cosine lr, feature dropout 0.3 unless the label says otherwise, 8 instructions per iteration (half of them, or the label's ratio, augmented items of winnav augment --task reverie where the label says so, or none after a stage on them alone), from scratch or (from R2R) from 2000 R2R iterations of the same agent or (after a procedural start) from the best.pt of scripts/mp3d_procedural_init_stp.sh, best.pt by val_unseen SPL, one core per run (scripts/reverie_mp3d.sh); RGS and RGSPL from the grounding head; RGS, biggest box: the same trajectories with the stop viewpoint's largest box; stop only where a mentioned object is seen: the same best.pt run again with agent run --stop-needs-mention (no RGS, biggest box)" \
   "${args[@]}"
 $W results curves --run "$runs/$folder/tdstp/seed0" --out "docs/results/reverie_mp3d_tdstp_$folder.png"
 $W results curves --run "$runs/$folder/win-stp/seed0" --out "docs/results/reverie_mp3d_winstp_$folder.png"

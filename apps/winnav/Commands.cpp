@@ -160,6 +160,7 @@ void agentRun(const AgentRunOptions& o) {
   } else {
     WINNAV_CHECK(o.locality.empty(), "agent run: --locality needs a trained WIN agent (--run)");
     WINNAV_CHECK(o.roomPriorEps == 0, "agent run: --room-prior-eps needs a trained WIN agent (--run)");
+    WINNAV_CHECK(!o.stopNeedsMention, "agent run: --stop-needs-mention needs a trained REVERIE agent (--run)");
     WINNAV_CHECK(o.instructions == "as-given", "agent run: --instructions ", o.instructions,
                  " needs a trained agent (--run); the rule-based agents read no instructions");
     predictions = agents::runRuleAgent(agents::parseRuleAgent(o.agent), data, o.seed);
@@ -305,6 +306,9 @@ void registerSimCommands(CLI::App& app) {
                      "a WIN agent's epsilon of the action fusion, probabilities x (epsilon + q(a)), instead of its run's "
                      "(tuned on val_seen)")
       ->check(CLI::Range(1e-6, 100.0));
+  runCmd->add_flag("--stop-needs-mention", run->stopNeedsMention,
+                   "REVERIE: no stop where no object seen has a name (or category name) that the instruction "
+                   "mentions; the agent searches on until one is seen or its actions run out");
   runCmd->add_option("--agent", run->agent, "shortest | random | stop")
       ->check(CLI::IsMember({"shortest", "random", "stop"}));
   runCmd->add_option("--instructions", run->instructions,

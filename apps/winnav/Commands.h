@@ -91,6 +91,7 @@ struct AgentRunOptions {
   std::string locality;  ///< another Locality Predictor run for a WIN agent
   std::string instructions = "as-given";  ///< what a trained agent reads
   double roomPriorEps = 0;                ///< > 0: a WIN agent's ε of the action fusion
+  bool stopNeedsMention = false;          ///< REVERIE: stop only where a mentioned object is seen
   uint64_t seed = 0;
 };
 

@@ -36,6 +36,7 @@ std::vector<eval::Prediction> trainedAgentPredictions(const std::string& root, c
   o.task = io::parseTask(a.task);
   o.instructions = train::parseInstructionSource(a.instructions);
   if (a.roomPriorEps > 0) o.roomPriorEps = a.roomPriorEps;
+  o.stopNeedsMention = a.stopNeedsMention;
   return train::runTrainedAgent(root, a.run, a.split, o);
 }
 

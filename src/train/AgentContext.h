@@ -54,6 +54,10 @@ struct AgentContext {
   std::optional<knowledge::LocalityMapTable> table;  ///< gt / random-dir maps
   knowledge::LocalityMapConfig mapConfig;            ///< the predictor's grid
   torch::Device device{torch::kCPU};
+  /// Greedy REVERIE runs only (agent run --stop-needs-mention): the stop is no action at a
+  /// viewpoint where no object seen has a name the instruction mentions (maskStopsWithoutMention).
+  /// A decoding choice, not saved with the run.
+  bool stopNeedsMention = false;
 };
 
 /// Validates `config` and loads what it names; throws Error naming the missing file or field.

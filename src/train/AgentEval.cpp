@@ -105,8 +105,12 @@ LoadedRun loadRun(const fs::path& root, const fs::path& runDir, const std::strin
                  (run.config.locality / "config.json").string(), ")");
     run.config.locality = o.locality;
   }
+  WINNAV_CHECK(!o.stopNeedsMention || run.config.task == io::Task::kReverie, config.string(),
+               ": --stop-needs-mention gates the stop on the objects seen, and this run was trained on ",
+               io::taskName(run.config.task), ", which has none");
   setTorchThreads(run.config.threads);
   LoadedRun r{detail::loadAgentContext(root, run.config, {}), {}, nullptr};
+  r.context.stopNeedsMention = o.stopNeedsMention;
   r.data = detail::loadAgentSplit(r.context, split, o.maxEpisodes);
   detail::replaceInstructions(r.context, r.data, o.instructions);
   r.net = detail::loadAgentModel(r.context, runDir / "best.pt");

@@ -89,6 +89,7 @@ models::NavStepInput Rollout::buildInput(int64_t cmax, const torch::Tensor& ego)
   if (objects_) {
     fillObjectTokens(in, obs, frames_, *split_.task.objects, split_.objectWords, c_.config.maxObjects, instructions_,
                      objIds_);
+    if (c_.stopNeedsMention && mode_ == RolloutMode::kGreedy) maskStopsWithoutMention(in);
     for (torch::Tensor* t : {&in.objFeat, &in.objAngle, &in.objName, &in.objMask}) *t = t->to(c_.device);
   }
   const torch::Tensor egoC = win_ ? ego.contiguous() : ego;

@@ -138,6 +138,31 @@ void fillObjectTokens(models::NavStepInput& in, const sim::BatchObservation& obs
   }
 }
 
+int64_t maskStopsWithoutMention(models::NavStepInput& in, float minShare) {
+  constexpr int64_t kName = models::NavAgentOptions::kObjectCategories + 4, kCategory = kName + 1;
+  const int64_t b = in.obsAction.size(0), o = in.obsAction.size(1), k = in.objMask.defined() ? in.objMask.size(1) : 0;
+  auto act = in.obsAction.accessor<bool, 2>();
+  int64_t gated = 0;
+  for (int64_t i = 0; i < b; ++i) {
+    if (!act[i][0]) continue;
+    bool named = false;
+    if (k > 0) {
+      const auto msk = in.objMask.accessor<bool, 2>();
+      const auto feat = in.objFeat.accessor<float, 3>();
+      for (int64_t j = 0; j < k && !named; ++j) {
+        named = msk[i][j] && (feat[i][j][kName] >= minShare || feat[i][j][kCategory] >= minShare);
+      }
+    }
+    if (named) continue;
+    bool other = false;
+    for (int64_t s = 1; s < o && !other; ++s) other = act[i][s];
+    if (!other) continue;
+    act[i][0] = false;
+    ++gated;
+  }
+  return gated;
+}
+
 EgoSectors::EgoSectors(const EgoGrid& grid) {
   bearingRad_.resize(static_cast<size_t>(grid.cells()));
   rangeM_.resize(static_cast<size_t>(grid.cells()));

@@ -54,6 +54,13 @@ void fillObjectTokens(models::NavStepInput& in, const sim::BatchObservation& obs
                       const std::vector<const std::vector<int64_t>*>& instructions,
                       std::vector<std::vector<int64_t>>& objIds);
 
+/// Greedy REVERIE decoding that searches on: where none of item b's object tokens (in.objFeat
+/// and in.objMask of fillObjectTokens) has at least `minShare` of its name's or of its
+/// category's word pieces in the instruction, the stop slot of in.obsAction is cleared, so the
+/// agent moves on (until the environment's action limit ends the episode). An item with no
+/// other possible observation slot keeps its stop. On the CPU; returns the items gated.
+int64_t maskStopsWithoutMention(models::NavStepInput& in, float minShare = 0.5f);
+
 /// The 60° sectors of an egocentric map: for a direction (bearing from the agent's heading),
 /// the mean class distribution of the cells whose centres lie within 30° of it (the agent's
 /// own cell excluded), and the mean probability of one room type there.

@@ -226,6 +226,8 @@ for e in entries:
     assert isinstance(e["instr_id"], str) and isinstance(e["predObjId"], int) and not isinstance(e["predObjId"], bool)
     assert all(isinstance(p, list) and len(p) == 3 and isinstance(p[0], str) for p in e["trajectory"])
 PY
+check "agent run --stop-needs-mention of a trained REVERIE agent" bash -c "'$W' agent run --run '$T/ragent' --data '$T/world' --task reverie --split val_seen --stop-needs-mention --out '$T/ragent_gate.json' 2>/dev/null && '$W' eval --data '$T/world' --task reverie --split val_seen --preds '$T/ragent_gate.json' --json | python3 -c \"import json,sys; m=json.load(sys.stdin); sys.exit(0 if m['episodes'] > 0 and m['tl'] >= 0 else 1)\""
+check "a rule agent refuses --stop-needs-mention" one_error_line "needs a trained REVERIE agent" "$W" agent run --agent shortest --data "$D" --task reverie --split val_seen --stop-needs-mention --out "$T/gate_rule.json"
 check "eval --task reverie of a trained agent" bash -c "'$W' eval --data '$T/world' --task reverie --split val_seen --preds '$T/ragent.json' --json > '$T/ragent_eval.json'"
 check "reverie eval keys of a trained agent" json_keys "$T/ragent_eval.json" sr osr spl rgs rgspl tl task split episodes
 check "a REVERIE run refuses R2R" one_error_line "trained on reverie" "$W" agent run --run "$T/ragent" --data "$T/world" --task r2r --split val_seen --out "$T/x.json"

@@ -1,8 +1,8 @@
 // REVERIE agents on a small generated world with semantic features: the object tokens list what
 // the viewpoint sees (largest boxes first, their categories and names), a seeded tiny run
 // grounds better than the random agent, a stop where nothing is visible gives predObjId -1 and
-// a clean score, the submission keeps the leaderboard's schema, and an R2R model can start a
-// REVERIE one.
+// a clean score, the submission keeps the leaderboard's schema, an R2R model can start a
+// REVERIE one, and the stop gate of agent run --stop-needs-mention searches on.
 #include <gtest/gtest.h>
 #include <torch/torch.h>
 
@@ -318,6 +318,48 @@ TEST_F(ReverieAgentFiles, AnR2RModelStartsAReverieOneAndOtherShapesAreRefused) {
   const std::string wrongTask =
       test::errorMessage([&] { runTrainedAgent(root(), run, "val_unseen", taskOverride(io::Task::kR2R)); });
   EXPECT_NE(wrongTask.find("trained on reverie"), std::string::npos) << wrongTask;
+}
+
+// --stop-needs-mention (RunOverrides::stopNeedsMention): the gated agent decides as the plain
+// one until the plain one stops, so the plain trajectory begins the gated one; where the stop
+// viewpoint sees no mentioned object the gated agent walks on. An R2R run refuses the gate.
+TEST_F(ReverieAgentFiles, TheStopGateSearchesOnAndAnR2RRunRefusesIt) {
+  AgentTrainConfig c = tiny("tdstp");
+  c.iterations = 6;
+  const fs::path run = dir_->path() / "gate";
+  trainAgent(root(), run, c, false);
+  const auto plain = runTrainedAgent(root(), run, "val_unseen", taskOverride(io::Task::kReverie));
+  RunOverrides gate = taskOverride(io::Task::kReverie);
+  gate.stopNeedsMention = true;
+  const auto gated = runTrainedAgent(root(), run, "val_unseen", gate);
+  ASSERT_EQ(plain.size(), gated.size());
+  size_t prefix = 0, longer = 0;
+  for (size_t i = 0; i < plain.size(); ++i) {
+    ASSERT_EQ(plain[i].instrId, gated[i].instrId);
+    ASSERT_TRUE(gated[i].predObjId.has_value());
+    const auto& p = plain[i].trajectory;
+    const auto& g = gated[i].trajectory;
+    const bool begins = g.size() >= p.size() && std::equal(p.begin(), p.end(), g.begin(), [](const auto& x, const auto& y) {
+                          return x.viewpoint == y.viewpoint;
+                        });
+    prefix += begins ? 1 : 0;
+    longer += begins && g.size() > p.size() ? 1 : 0;
+  }
+  EXPECT_GE(prefix * 10, plain.size() * 9) << "batched float rounding may flip a rare near-tie, no more";
+  EXPECT_GT(longer, 0u);
+  const eval::TaskData val = eval::TaskData::load(root(), io::Task::kReverie, "val_unseen");
+  const eval::EvalReport report = eval::evaluate(val.episodes, val.graphs, gated, &*val.objects, "gated");
+  for (const auto& [key, value] : report.summary()) EXPECT_TRUE(std::isfinite(value)) << key;
+  AgentTrainConfig r2r = tiny("tdstp");
+  r2r.task = io::Task::kR2R;
+  r2r.iterations = 2;
+  const fs::path r2rRun = dir_->path() / "gate_r2r";
+  trainAgent(root(), r2rRun, r2r, false);
+  RunOverrides r2rGate;
+  r2rGate.stopNeedsMention = true;
+  const std::string refused = test::errorMessage([&] { runTrainedAgent(root(), r2rRun, "val_unseen", r2rGate); });
+  EXPECT_NE(refused.find("config.json"), std::string::npos) << refused;
+  EXPECT_NE(refused.find("--stop-needs-mention"), std::string::npos) << refused;
 }
 
 // Augmented REVERIE items (winnav augment --task reverie) join the train split as REVERIE

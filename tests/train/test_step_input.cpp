@@ -1,6 +1,7 @@
 // The step-input adapter of the agent trainer (src/train/StepInput.h): the egocentric map moved
 // onto the scene grid lands where the agent's pose says, and a room straight ahead raises the
-// room prior of the candidate facing it and not of the one behind.
+// room prior of the candidate facing it and not of the one behind; the REVERIE stop gate keeps a
+// stop only where a seen object is mentioned.
 #include <gtest/gtest.h>
 
 #include "../TestUtil.h"
@@ -105,6 +106,40 @@ TEST(ViewRooms, ARoomStraightAheadRaisesThePriorOfTheCandidateFacingIt) {
   // No room named: every prior stays 1.
   const torch::Tensor none = fillViewRooms(viewRoom, obs, frames, ego, EgoSectors(grid), 2, {-1});
   EXPECT_TRUE(torch::all(none == 1.0f).item<bool>());
+}
+
+// The REVERIE stop gate: an item keeps its stop only where a real (unpadded) object token has at
+// least half of its name's or its category's word pieces in the instruction, or where it has
+// no other action.
+TEST(StopGate, ClearsTheStopWhereNoSeenObjectIsMentioned) {
+  constexpr int64_t kName = models::NavAgentOptions::kObjectCategories + 4, kCategory = kName + 1;
+  models::NavStepInput in;
+  in.obsAction = torch::ones({4, 3}, torch::kBool);
+  in.obsAction[3][1] = false;
+  in.obsAction[3][2] = false;
+  in.objFeat = torch::zeros({4, 2, models::NavAgentOptions::objectFeatureDim()});
+  in.objMask = torch::ones({4, 2}, torch::kBool);
+  in.objFeat[0][1][kName] = 1.0f;      // item 0: its name is in the instruction
+  in.objFeat[1][0][kName] = 1.0f;      // item 1: only a padded token is mentioned,
+  in.objMask[1][0] = false;
+  in.objFeat[1][1][kName] = 0.3f;      // and a real one too little
+  in.objFeat[2][1][kCategory] = 0.5f;  // item 2: its category is
+  const int64_t gated = maskStopsWithoutMention(in);  // item 3: nothing, but nothing else to do
+  EXPECT_EQ(gated, 1);
+  const auto act = in.obsAction.accessor<bool, 2>();
+  EXPECT_TRUE(act[0][0]);
+  EXPECT_FALSE(act[1][0]);
+  EXPECT_TRUE(act[2][0]);
+  EXPECT_TRUE(act[3][0]);
+  for (int64_t i = 0; i < 3; ++i) EXPECT_TRUE(act[i][1] && act[i][2]) << "moves stay possible";
+  // No object tokens at all (K = 0): every stop with a move beside it goes.
+  models::NavStepInput none;
+  none.obsAction = torch::ones({2, 2}, torch::kBool);
+  none.objFeat = torch::zeros({2, 0, models::NavAgentOptions::objectFeatureDim()});
+  none.objMask = torch::zeros({2, 0}, torch::kBool);
+  EXPECT_EQ(maskStopsWithoutMention(none), 2);
+  EXPECT_FALSE(none.obsAction[0][0].item<bool>());
+  EXPECT_FALSE(none.obsAction[1][0].item<bool>());
 }
 
 }  // namespace

@@ -129,6 +129,10 @@ struct RunOverrides {
   /// A WIN agent's ε of the action fusion instead of its run's (Error naming the run's
   /// config.json for an agent without a map): ε tuned at test time, on val_seen.
   std::optional<double> roomPriorEps;
+  /// REVERIE: no stop at a viewpoint where no object seen has a name or category name the
+  /// instruction mentions; the agent searches on until it sees one or runs out of actions
+  /// (Error naming the run's config.json for an R2R run).
+  bool stopNeedsMention = false;
 };
 
 /// Runs best.pt of `runDir` greedily on `split` of `root`: one prediction per instruction in
