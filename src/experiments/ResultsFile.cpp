@@ -398,7 +398,14 @@ std::string resultsMarkdown(const Json& results, const std::string& file) {
         io::asString(io::requireField(row, "split", at), at.field("split")),
         std::to_string(io::asInt(io::requireField(row, "iterations", at), at.field("iterations"))),
         std::to_string(io::asArray(io::requireField(row, "seeds", at), at.field("seeds")).size())};
-    for (const std::string& m : metrics) line.push_back(cell(m, m == "ne" || m == "tl" ? 2 : 1));
+    for (const std::string& m : metrics) {
+      // A row rescored under a decoding override has no biggest-box reference: "-", not a number.
+      if (m == "rgs_biggest" && !row.contains(m)) {
+        line.push_back("-");
+        continue;
+      }
+      line.push_back(cell(m, m == "ne" || m == "tl" ? 2 : 1));
+    }
     line.push_back(cores > 0 ? fixed(io::asFiniteNumber(io::requireField(row, "minutes", at), at.field("minutes")), 0)
                              : "-");
     line.push_back(cores > 0 ? std::to_string(cores) : "-");
