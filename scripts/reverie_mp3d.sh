@@ -24,8 +24,9 @@
 # main run on REVERIE train alone from its last.pt, in RUNS/<folder>-aug<N>-pre<P>.
 # Every finished run of the main folder is also run again with `agent run --stop-needs-mention`
 # (no stop where no object seen has a name the instruction mentions) and scored on val_seen and
-# val_unseen (RUN/stop_gate_<split>.json, kept): the rows "..., stop only where a mentioned
-# object is seen" (not with STOP_GATE=0). Every run resumes where a kill stopped it. Then adds every finished run under RUNS to
+# val_unseen (RUN/stop_gate_<split>.json, kept; the run's progress in RUN/stop_gate_<split>.log):
+# the rows "..., stop only where a mentioned object is seen" (not with STOP_GATE=0). Every run
+# resumes where a kill stopped it. Then adds every finished run under RUNS to
 # docs/results/reverie_mp3d.json (rows of labels not collected again are kept), draws the
 # curves and regenerates the README table.
 # Usage: [ITERATIONS=N] [SEEDS="0 1 2"] scripts/reverie_mp3d.sh [RUNS (default
@@ -121,15 +122,17 @@ gate() {  # gate AGENT: the main folder's finished runs of AGENT, decoded with t
     for split in val_seen val_unseen; do
       [ -s "$run/stop_gate_$split.json" ] && continue
       $W agent run --run "$run" --data "$D" --task reverie --split "$split" --stop-needs-mention \
-        --out "$run/stop_gate_$split.preds.json" 2>/dev/null
+        --out "$run/stop_gate_$split.preds.json" 2> "$run/stop_gate_$split.log"
       $W eval --data "$D" --task reverie --split "$split" --preds "$run/stop_gate_$split.preds.json" --json \
         > "$run/stop_gate_$split.tmp" && mv "$run/stop_gate_$split.tmp" "$run/stop_gate_$split.json"
     done
   done
 }
 if [ "${STOP_GATE:-1}" = 1 ]; then
-  gate tdstp & gate win-stp &  # one core each
-  wait
+  gate tdstp & td=$!  # one core each; a failed agent run stops the script (its log says why)
+  gate win-stp & win=$!
+  wait "$td"
+  wait "$win"
 fi
 args=()
 # Folders in byte order without the trailing slash, so that a run comes before its continuations.

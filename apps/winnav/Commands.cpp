@@ -10,8 +10,8 @@
 #include <cstdio>
 #include <fstream>
 #include <future>
-#include <optional>
 #include <iostream>
+#include <optional>
 #include <nlohmann/json.hpp>
 
 #include "winnav/agents/RuleAgents.h"
@@ -218,9 +218,11 @@ void evaluate(const EvalOptions& o) {
     std::cout << "\nwhere the agent stopped, against the room of the reference path's last viewpoint ("
               << rooms->episodes << " episodes with both rooms labelled, " << rooms->unlabelled
               << " without):\n";
-    const auto r = rooms->summary();
-    printTable({"split", "same room type %", "same room %", "SR in that room", "SR elsewhere"},
-               {{row[0], fixed(r[1].second), fixed(r[2].second), fixed(r[3].second), fixed(r[4].second)}});
+    std::vector<std::string> roomsRow{row[0]};
+    for (const auto& [key, value] : rooms->summary()) {
+      if (key != "episodes") roomsRow.push_back(fixed(value));  // same_type, same_room, sr_in_room, sr_elsewhere
+    }
+    printTable({"split", "same room type %", "same room %", "SR in that room", "SR elsewhere"}, {roomsRow});
   }
 }
 

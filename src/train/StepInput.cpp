@@ -124,8 +124,9 @@ void fillObjectTokens(models::NavStepInput& in, const sim::BatchObservation& obs
       feat[i][j][kCategories + 1] = box[2] / 640.0f;
       feat[i][j][kCategories + 2] = box[3] / 480.0f;
       feat[i][j][kCategories + 3] = static_cast<float>(o.views) / kNumViews;
-      feat[i][j][kCategories + 4] = mentioned(w.nameIds, *instructions[static_cast<size_t>(i)]);
-      feat[i][j][kCategories + 5] = mentioned(w.categoryIds, *instructions[static_cast<size_t>(i)]);
+      feat[i][j][models::NavAgentOptions::kObjectNameMention] = mentioned(w.nameIds, *instructions[static_cast<size_t>(i)]);
+      feat[i][j][models::NavAgentOptions::kObjectCategoryMention] =
+          mentioned(w.categoryIds, *instructions[static_cast<size_t>(i)]);
       const double dx = box[0] + box[2] / 2.0 - 320.0, dy = box[1] + box[3] / 2.0 - 240.0;
       const double heading = viewHeadingRad(o.view) + std::atan2(dx, focalPx) - obs.headingRad[i];
       const double elevation = viewElevationRad(o.view) - std::atan2(dy, focalPx) - obs.elevationRad[i];
@@ -139,19 +140,18 @@ void fillObjectTokens(models::NavStepInput& in, const sim::BatchObservation& obs
 }
 
 int64_t maskStopsWithoutMention(models::NavStepInput& in, float minShare) {
-  constexpr int64_t kName = models::NavAgentOptions::kObjectCategories + 4, kCategory = kName + 1;
-  const int64_t b = in.obsAction.size(0), o = in.obsAction.size(1), k = in.objMask.defined() ? in.objMask.size(1) : 0;
+  constexpr int64_t kName = models::NavAgentOptions::kObjectNameMention;
+  constexpr int64_t kCategory = models::NavAgentOptions::kObjectCategoryMention;
+  const int64_t b = in.obsAction.size(0), o = in.obsAction.size(1), k = in.objMask.size(1);
   auto act = in.obsAction.accessor<bool, 2>();
+  const auto msk = in.objMask.accessor<bool, 2>();
+  const auto feat = in.objFeat.accessor<float, 3>();
   int64_t gated = 0;
   for (int64_t i = 0; i < b; ++i) {
     if (!act[i][0]) continue;
     bool named = false;
-    if (k > 0) {
-      const auto msk = in.objMask.accessor<bool, 2>();
-      const auto feat = in.objFeat.accessor<float, 3>();
-      for (int64_t j = 0; j < k && !named; ++j) {
-        named = msk[i][j] && (feat[i][j][kName] >= minShare || feat[i][j][kCategory] >= minShare);
-      }
+    for (int64_t j = 0; j < k && !named; ++j) {
+      named = msk[i][j] && (feat[i][j][kName] >= minShare || feat[i][j][kCategory] >= minShare);
     }
     if (named) continue;
     bool other = false;

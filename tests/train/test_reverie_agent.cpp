@@ -146,7 +146,7 @@ TEST_F(ReverieAgentFiles, ObjectTokensListTheViewpointsObjectsLargestBoxFirst) {
       const auto nameWords = text::basicTokenize(name);
       const size_t inInstruction = static_cast<size_t>(std::count_if(
           nameWords.begin(), nameWords.end(), [&](const std::string& w) { return instructionWords[b].count(w) > 0; }));
-      const double share = row[models::NavAgentOptions::kObjectCategories + 4].item<double>();
+      const double share = row[models::NavAgentOptions::kObjectNameMention].item<double>();
       if (inInstruction == nameWords.size()) EXPECT_DOUBLE_EQ(share, 1.0) << name;
       if (inInstruction == 0) EXPECT_DOUBLE_EQ(share, 0.0) << name;
       mentionedAny += share == 1.0 ? 1 : 0;

@@ -112,7 +112,8 @@ TEST(ViewRooms, ARoomStraightAheadRaisesThePriorOfTheCandidateFacingIt) {
 // least half of its name's or its category's word pieces in the instruction, or where it has
 // no other action.
 TEST(StopGate, ClearsTheStopWhereNoSeenObjectIsMentioned) {
-  constexpr int64_t kName = models::NavAgentOptions::kObjectCategories + 4, kCategory = kName + 1;
+  constexpr int64_t kName = models::NavAgentOptions::kObjectNameMention;
+  constexpr int64_t kCategory = models::NavAgentOptions::kObjectCategoryMention;
   models::NavStepInput in;
   in.obsAction = torch::ones({4, 3}, torch::kBool);
   in.obsAction[3][1] = false;

@@ -102,6 +102,10 @@ struct NavAgentOptions {
   /// (fractions of the view) + the share of the 36 views that see the object + the shares of
   /// its name's and of its category name's word pieces that the instruction contains.
   static constexpr int64_t kObjectCategories = 42;
+  /// objFeat slots of the shares of the name's and of the category name's word pieces that the
+  /// instruction contains.
+  static constexpr int64_t kObjectNameMention = kObjectCategories + 4;
+  static constexpr int64_t kObjectCategoryMention = kObjectCategories + 5;
   static constexpr int64_t objectFeatureDim() { return kObjectCategories + 6; }
   /// Throws Error naming the field.
   void validate() const;
