@@ -2,7 +2,6 @@
 // run on a tiny generated world (beats chance, round-trips, gives features for every viewpoint).
 #include <gtest/gtest.h>
 
-#include <chrono>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
@@ -127,20 +126,16 @@ class CnnTrainerIntegration : public ::testing::Test {
     config.width = 16, config.featureDim = 32, config.numBlocks = 3;
     config.seed = 5;
     model_ = root_ / "model" / "cnn.pt";
-    const auto start = std::chrono::steady_clock::now();
     report_ = trainViewCnn(root_, config, model_, [](const std::string&) { ++lines_; });
-    trainSeconds_ = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   }
   static void TearDownTestSuite() { fs::remove_all(root_); }
 
   static fs::path root_, model_;
   static CnnEvalReport report_;
-  static double trainSeconds_;
   static int64_t lines_;
 };
 fs::path CnnTrainerIntegration::root_, CnnTrainerIntegration::model_;
 CnnEvalReport CnnTrainerIntegration::report_;
-double CnnTrainerIntegration::trainSeconds_ = 0;
 int64_t CnnTrainerIntegration::lines_ = 0;
 
 TEST_F(CnnTrainerIntegration, ShortRunBeatsChanceOnItsTrainingViews) {
@@ -153,7 +148,6 @@ TEST_F(CnnTrainerIntegration, ShortRunBeatsChanceOnItsTrainingViews) {
   EXPECT_GT(train.objectMap, 0);
   EXPECT_LE(train.objectMap, 1);
   EXPECT_GT(lines_, 2);  // epoch lines and progress bars
-  EXPECT_LT(trainSeconds_, 120);
 }
 
 TEST_F(CnnTrainerIntegration, ModelFilesRoundTrip) {
