@@ -77,3 +77,7 @@ set_tests_properties(Report.OpensInABrowser PROPERTIES LABELS "integration" TIME
 add_test(NAME Scripts.LsanTracerOnlyRerunsNothingElse
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/scripts/test_lsan_tracer_only.sh ${CMAKE_SOURCE_DIR})
 set_tests_properties(Scripts.LsanTracerOnlyRerunsNothingElse PROPERTIES LABELS "unit" TIMEOUT 120)
+# scripts/sr_by_length.py (R2R SR by path length, val_seen at val_unseen's lengths) on a hand-made root.
+add_test(NAME Scripts.SrByLengthReweightsValSeen
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/scripts/test_sr_by_length.sh ${CMAKE_SOURCE_DIR})
+set_tests_properties(Scripts.SrByLengthReweightsValSeen PROPERTIES LABELS "unit" TIMEOUT 120)
