@@ -53,9 +53,11 @@ wait "$second"
 finished vlnbert_mp3d vlnbert_rl win_vlnbert_mp3d win_vlnbert_rl
 
 $W results collect --out docs/results/r2r_mp3d_rl_long.json \
-  --caption "A long RL stage on Matterport3D R2R: small profile, seed 0, semantic features at noise 0, one core per run; $proc_iterations teacher-forced iterations on the procedural world (half augmented), then $mp3d_iterations on Matterport3D from that best.pt (cosine lr), then $rl_iterations of that best.pt with RL at lr 1e-4 cosine (scripts/mp3d_rl_long.sh)" \
+  --caption "A long RL stage on Matterport3D R2R: small profile, seed 0, semantic features at noise 0, one core per run; the procedural rows are the starts, scored on the procedural world; $proc_iterations teacher-forced iterations on the procedural world (half augmented), then $mp3d_iterations on Matterport3D from that best.pt (cosine lr), then $rl_iterations of that best.pt with RL at lr 1e-4 cosine (scripts/mp3d_rl_long.sh)" \
+  --run "VLN-BERT on the procedural world + augmented 0.5 (the start)=$runs/vlnbert_proc" \
   --run "VLN-BERT, $mp3d_iterations iterations from the procedural start=$runs/vlnbert_mp3d" \
   --run "VLN-BERT, best.pt + $rl_iterations with RL=$runs/vlnbert_rl" \
+  --run "WIN + VLN-BERT on the procedural world + augmented 0.5 (the start)=$runs/win_vlnbert_proc" \
   --run "WIN + VLN-BERT (5x5 predicted map), $mp3d_iterations iterations from the procedural start=$runs/win_vlnbert_mp3d" \
   --run "WIN + VLN-BERT (5x5 predicted map), best.pt + $rl_iterations with RL=$runs/win_vlnbert_rl"
 for r in vlnbert_mp3d vlnbert_rl win_vlnbert_mp3d win_vlnbert_rl; do
