@@ -81,3 +81,7 @@ set_tests_properties(Scripts.LsanTracerOnlyRerunsNothingElse PROPERTIES LABELS "
 add_test(NAME Scripts.SrByLengthReweightsValSeen
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/scripts/test_sr_by_length.sh ${CMAKE_SOURCE_DIR})
 set_tests_properties(Scripts.SrByLengthReweightsValSeen PROPERTIES LABELS "unit" TIMEOUT 120)
+# scripts/r2r_room_words.py (does the last room word name the goal's room type?) on a hand-made root.
+add_test(NAME Scripts.RoomWordsMatchTheGoalsRegion
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/scripts/test_r2r_room_words.sh ${CMAKE_SOURCE_DIR})
+set_tests_properties(Scripts.RoomWordsMatchTheGoalsRegion PROPERTIES LABELS "unit" TIMEOUT 120)
