@@ -16,8 +16,8 @@
 # map (the procedural world's predictor there, MP3D_RUNS/loc5 on Matterport3D). MAX_MINUTES
 # stops every train call at a checkpoint; rerunning the script continues where it stopped. Logs:
 # RUNS/NAME_{proc,mp3d,rl}.log, appended to by every rerun.
-# Writes docs/results/r2r_mp3d_rl_long.json (PAIR=stp: r2r_mp3d_rl_long_stp.json), the curves and
-# the README table.
+# Writes docs/results/r2r_mp3d_rl_long.json (PAIR=stp: r2r_mp3d_rl_long_stp.json), the curves,
+# the README table and docs/analysis/<that name>_by_length_<agent>.json (SR by path length).
 # Usage: scripts/mp3d_rl_long.sh [RUNS (default ../runs/rl_long)] [MP3D_RUNS (default
 # ../runs/mp3d)] [MP3D_ROOT]; WINNAV names another winnav binary.
 set -euo pipefail
@@ -76,3 +76,17 @@ for r in "${b}_mp3d" "${b}_rl" "${w}_mp3d" "${w}_rl"; do
   $W results curves --run "$runs/$r" --out "docs/results/${results}_$r.png"
 done
 $W results readme
+# SR by path length, val_seen at val_unseen's lengths (scripts/sr_by_length.py), for each RL
+# stage's best.pt; the per-episode files stay in RUN/by_length.
+mkdir -p docs/analysis
+for r in "${b}_rl" "${w}_rl"; do
+  mkdir -p "$runs/$r/by_length"
+  for split in val_seen val_unseen; do
+    e="$runs/$r/by_length/$split"
+    [ -s "$e.jsonl" ] && continue
+    $W agent run --run "$runs/$r" --data "$D" --split "$split" --out "$e.json"
+    $W eval --data "$D" --split "$split" --preds "$e.json" --per-episode "$e.jsonl" > /dev/null
+  done
+  python3 scripts/sr_by_length.py --data "$D" --seen "$runs/$r/by_length/val_seen.jsonl" \
+    --unseen "$runs/$r/by_length/val_unseen.jsonl" --json > "docs/analysis/${results}_by_length_${r%_rl}.json"
+done

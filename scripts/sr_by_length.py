@@ -79,6 +79,10 @@ def by_bucket(root, split, episodes_file):
              "sr": r[1] / r[0] if r[0] else None, "spl": r[2] / r[0] if r[0] else None} for r in rows]
 
 
+def cell(value):
+    return f"{value:6.1f}" if value is not None else f"{'-':>6}"
+
+
 def overall(rows, key):
     total = sum(r["episodes"] for r in rows)
     return sum(r[key] * r["episodes"] for r in rows if r["episodes"]) / total
@@ -105,7 +109,6 @@ def main():
         return
     print(f"{'path length':<12} {'val_seen %':>10} {'SR':>6} {'SPL':>6}   {'val_unseen %':>12} {'SR':>6} {'SPL':>6}")
     for name, s, u in zip(result["buckets"], seen, unseen):
-        cell = lambda v: f"{v:6.1f}" if v is not None else f"{'-':>6}"
         print(f"{name:<12} {s['share']:10.1f} {cell(s['sr'])} {cell(s['spl'])}   {u['share']:12.1f} {cell(u['sr'])} {cell(u['spl'])}")
     print(f"SR: val_seen {result['sr_val_seen']:.1f}, val_unseen {result['sr_val_unseen']:.1f}, "
           f"val_seen at val_unseen's path lengths {matched:.1f}")
