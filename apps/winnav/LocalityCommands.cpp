@@ -47,6 +47,9 @@ struct BenchLocalityOptions {
 void printReport(const train::LocalityEvalReport& r) {
   std::printf("%s\n", experiments::localityCaption(r).c_str());
   std::cout << experiments::localityTable(r).text();
+  if (r.byRing.empty()) return;
+  std::printf("\nby ring (cells from the agent's; known = cells with ground truth; percent)\n");
+  std::cout << experiments::localityRingTable(r).text();
 }
 
 std::vector<int32_t> parseGrids(const std::string& text) {
@@ -121,6 +124,18 @@ void localityEval(const LocalityEvalOptions& o) {
     j["prior_only"] = metrics(r.priorOnly);
     j["visible_only"] = metrics(r.visibleOnly);
     j["prior_only_true_room"] = metrics(r.priorTrueRoom);
+    Ordered rings = Ordered::array();
+    for (const train::LocalityRing& ring : r.byRing) {
+      Ordered k;
+      k["ring"] = ring.ring;
+      k["slots"] = ring.slots;
+      k["known_share"] = ring.knownShare();
+      k["predictor"] = metrics(ring.predictor);
+      k["prior_only"] = metrics(ring.priorOnly);
+      k["visible_only"] = metrics(ring.visibleOnly);
+      rings.push_back(k);
+    }
+    j["by_ring"] = rings;
     std::cout << j.dump() << '\n';
   } else {
     printReport(r);

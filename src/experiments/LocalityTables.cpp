@@ -27,6 +27,20 @@ Table localityTable(const train::LocalityEvalReport& r) {
   return table;
 }
 
+Table localityRingTable(const train::LocalityEvalReport& r) {
+  Table table{{"ring", "known", "predictor acc", "hidden acc", "mIoU", "prior-only acc", "mIoU", "visible-only acc",
+               "mIoU"},
+              {}};
+  for (const train::LocalityRing& k : r.byRing) {
+    table.rows.push_back({std::to_string(k.ring), fixed(100 * k.knownShare(), 1), fixed(100 * k.predictor.accuracy, 1),
+                          k.predictor.hiddenCells > 0 ? fixed(100 * k.predictor.hiddenAccuracy, 1) : "-",
+                          fixed(100 * k.predictor.meanIoU, 1),
+                          fixed(100 * k.priorOnly.accuracy, 1), fixed(100 * k.priorOnly.meanIoU, 1),
+                          fixed(100 * k.visibleOnly.accuracy, 1), fixed(100 * k.visibleOnly.meanIoU, 1)});
+  }
+  return table;
+}
+
 Table localityGridTable(const std::vector<std::pair<int32_t, train::LocalityEvalReport>>& byGrid) {
   Table table{{"grid", "method", "accuracy", "hidden acc", "mIoU"}, {}};
   for (const auto& [g, r] : byGrid) {

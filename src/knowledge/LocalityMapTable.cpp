@@ -150,7 +150,7 @@ std::vector<double> LocalityMapTable::knownByRing() const {
   std::vector<int64_t> known(static_cast<size_t>(half) + 1, 0), all(static_cast<size_t>(half) + 1, 0);
   for (size_t i = 0; i < cells_.size(); ++i) {
     const auto cell = static_cast<int32_t>(i % (static_cast<size_t>(g) * g));
-    const auto ring = static_cast<size_t>(std::max(std::abs(cell / g - half), std::abs(cell % g - half)));
+    const auto ring = static_cast<size_t>(cellRing(cell, g));
     ++all[ring];
     if (cells_[i] != kCellUnknown) ++known[ring];
   }

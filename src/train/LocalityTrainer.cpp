@@ -30,6 +30,19 @@ io::Json metricsJson(const LocalityMetrics& m) {
                   {"cells", m.cells}, {"hidden_cells", m.hiddenCells}};
 }
 
+io::Json ringsJson(const std::vector<LocalityRing>& rings) {
+  io::Json out = io::Json::array();
+  for (const LocalityRing& r : rings) {
+    out.push_back(io::Json{{"ring", r.ring},
+                           {"slots", r.slots},
+                           {"known_share", r.knownShare()},
+                           {"predictor", metricsJson(r.predictor)},
+                           {"prior_only", metricsJson(r.priorOnly)},
+                           {"visible_only", metricsJson(r.visibleOnly)}});
+  }
+  return out;
+}
+
 
 }  // namespace
 
@@ -40,7 +53,8 @@ io::Json LocalityEvalReport::toJson() const {
                   {"predictor", metricsJson(predictor)},
                   {"prior_only", metricsJson(priorOnly)},
                   {"visible_only", metricsJson(visibleOnly)},
-                  {"prior_only_true_room", metricsJson(priorTrueRoom)}};
+                  {"prior_only_true_room", metricsJson(priorTrueRoom)},
+                  {"by_ring", ringsJson(byRing)}};
 }
 
 

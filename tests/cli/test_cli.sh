@@ -167,7 +167,9 @@ check "knowledge score without a model" one_error_line "train-cnn" "$W" knowledg
 # The Locality Predictor: a two-epoch run, its evaluation as JSON, a picture, bad arguments.
 check "locality train" bash -c "'$W' locality train --data '$T/world' --features sem --epochs 2 --max-train-paths 8 --hidden 32 --out '$T/loc' > '$T/loc.txt' 2>&1 && grep -q 'prior-only' '$T/loc.txt' && test -s '$T/loc/best.pt'"
 check "locality eval --json" bash -c "'$W' locality eval --data '$T/world' --run '$T/loc' --split val_seen --json > '$T/loc.json'"
-check "locality eval keys" json_keys "$T/loc.json" run data labels split trajectories steps predictor prior_only visible_only prior_only_true_room
+check "locality eval keys" json_keys "$T/loc.json" run data labels split trajectories steps predictor prior_only visible_only prior_only_true_room by_ring
+check "locality eval by_ring: one entry per ring of the 5x5 map, every ring known on floor plans" python3 -c "import json,sys; r=json.load(open('$T/loc.json'))['by_ring']; sys.exit(0 if [k['ring'] for k in r] == [0, 1, 2] and all(k['known_share'] == 1 for k in r) and sum(k['predictor']['cells'] for k in r) == json.load(open('$T/loc.json'))['predictor']['cells'] else 1)"
+check "locality eval prints the ring table" bash -c "'$W' locality eval --data '$T/world' --run '$T/loc' --split val_seen | grep -q '^by ring'"
 check "locality eval --labels (no effect on floor plans)" bash -c "'$W' locality eval --data '$T/world' --run '$T/loc' --split val_seen --labels extent --json > '$T/loc_extent.json'"
 check "locality eval --labels: the same scores, the rule named" same_but_labels "$T/loc.json" "$T/loc_extent.json" nearest extent
 check "locality eval bad --labels" one_error_line "walls" "$W" locality eval --data "$T/world" --run "$T/loc" --labels walls

@@ -307,6 +307,21 @@ TEST(LocalityMapTableFiles, VersionOneFilesReadAsTheNearestRule) {
               ::testing::HasSubstr("version 9"));
 }
 
+TEST(LocalityMap, CellRingsAreSquaresAroundTheAgentsCell) {
+  // A 5 x 5 map: the agent's cell 12, its 8 neighbours, then the 16 cells of the border.
+  std::vector<int32_t> perRing(3, 0);
+  for (int32_t c = 0; c < 25; ++c) ++perRing[static_cast<size_t>(cellRing(c, 5))];
+  EXPECT_EQ(perRing, (std::vector<int32_t>{1, 8, 16}));
+  EXPECT_EQ(cellRing(12, 5), 0);
+  EXPECT_EQ(cellRing(6, 5), 1);   // row 1, col 1
+  EXPECT_EQ(cellRing(13, 5), 1);  // row 2, col 3
+  EXPECT_EQ(cellRing(4, 5), 2);   // a corner
+  EXPECT_EQ(cellRing(22, 5), 2);  // row 4, col 2
+  EXPECT_EQ(cellRing(40, 9), 0);
+  EXPECT_EQ(cellRing(0, 9), 4);
+  EXPECT_EQ(cellRing(0, 1), 0);
+}
+
 TEST(LocalityMapTableRealData, ExtentsKnowMoreCellsAndKeepEachViewpointsOwnRoom) {
   WINNAV_REQUIRE_REAL_DATA(root);
   LocalityMapConfig cfg;

@@ -78,6 +78,31 @@ TEST_F(LocalityTrainerFiles, TinyRunBeatsThePriorOnItsTrainingData) {
   EXPECT_GT(train.predictor.hiddenAccuracy, train.priorOnly.hiddenAccuracy);
   EXPECT_GT(train.predictor.accuracy, train.priorOnly.accuracy);
   EXPECT_GT(train.predictor.hiddenCells, 0);
+  // Ring by ring (locality eval's second table): the rings partition the scored cells, so
+  // their counts add up and their accuracies average, weighted, to the whole map's. Every
+  // cell of a procedural map is known (outside every room is "none"), and the agent's own
+  // cell is predicted better than the outermost ring.
+  const int32_t grid = tiny().grid;
+  ASSERT_EQ(train.byRing.size(), static_cast<size_t>(grid / 2 + 1));
+  int64_t cells = 0, hidden = 0;
+  double correct = 0, priorCorrect = 0;
+  for (const LocalityRing& r : train.byRing) {
+    EXPECT_EQ(r.slots, train.steps * (r.ring == 0 ? 1 : 8 * r.ring)) << "ring " << r.ring;
+    EXPECT_DOUBLE_EQ(r.knownShare(), 1.0) << "ring " << r.ring;
+    EXPECT_EQ(r.priorOnly.cells, r.predictor.cells);
+    cells += r.predictor.cells;
+    hidden += r.predictor.hiddenCells;
+    correct += r.predictor.accuracy * static_cast<double>(r.predictor.cells);
+    priorCorrect += r.priorOnly.accuracy * static_cast<double>(r.priorOnly.cells);
+  }
+  EXPECT_EQ(cells, train.predictor.cells);
+  EXPECT_EQ(hidden, train.predictor.hiddenCells);
+  EXPECT_NEAR(correct / static_cast<double>(cells), train.predictor.accuracy, 1e-9);
+  EXPECT_NEAR(priorCorrect / static_cast<double>(cells), train.priorOnly.accuracy, 1e-9);
+  EXPECT_GT(train.byRing.front().predictor.accuracy, train.byRing.back().predictor.accuracy);
+  const io::Json ringJson = train.toJson().at("by_ring");
+  ASSERT_EQ(ringJson.size(), train.byRing.size());
+  EXPECT_EQ(ringJson.back().at("predictor").at("cells").get<int64_t>(), train.byRing.back().predictor.cells);
   const io::Json cfg = io::readJsonFile(run / "config.json");
   EXPECT_EQ(cfg.at("feature_dim").get<int64_t>(), features::semanticDim());
   // The picture of one prediction is written.

@@ -18,6 +18,9 @@ std::string localityCaption(const train::LocalityEvalReport& report);
 /// visible-only and prior-only given the true room.
 Table localityTable(const train::LocalityEvalReport& report);
 
+/// One row per ring of report.byRing: the known share, the predictor's accuracy, hidden-cell
+/// accuracy and mIoU, and the accuracy and mIoU of the prior-only and visible-only references.
+Table localityRingTable(const train::LocalityEvalReport& report);
 /// localityTable's rows for each (grid size, report), with a first column "GxG".
 Table localityGridTable(const std::vector<std::pair<int32_t, train::LocalityEvalReport>>& byGrid);
 

@@ -3,6 +3,7 @@
 /// egocentric g×g grid of cells of side s around the agent (the cell geometry is
 /// core/EgoGrid.h). Each cell holds a room-type index (0..29, core/RoomTypes.h),
 /// kCellNone (wall or outside the house) or kCellUnknown (no information; ignored by losses).
+#include <algorithm>
 #include <cstdint>
 #include <string>
 #include <vector>
@@ -57,6 +58,13 @@ struct LocalityMapConfig {
 inline void cellCentre(const LocalityMapConfig& config, double x, double y, double headingRad,
                        int32_t row, int32_t col, double& cx, double& cy) {
   config.egoGrid().cellCentre(x, y, headingRad, row, col, cx, cy);
+}
+
+/// The ring of cell `cell` (row-major in a grid × grid map, grid odd): its Chebyshev distance
+/// in cells from the centre cell, where the agent stands. Rings run 0..grid / 2.
+inline int32_t cellRing(int32_t cell, int32_t grid) {
+  const int32_t half = grid / 2, dr = cell / grid - half, dc = cell % grid - half;
+  return std::max(dr < 0 ? -dr : dr, dc < 0 ? -dc : dc);
 }
 
 /// Procedural ground truth from the floor plan: the type of the room containing each cell

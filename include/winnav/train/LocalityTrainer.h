@@ -47,11 +47,24 @@ struct LocalityMetrics {
   int64_t cells = 0, hiddenCells = 0;
 };
 
+/// The scores of the cells at one Chebyshev distance `ring` from the agent's own cell (ring 0:
+/// that cell; ring k lies k cells away, k · cell size metres). `slots` counts every cell of
+/// the ring at every step scored, known or not; metrics.cells the known ones among them.
+struct LocalityRing {
+  int32_t ring = 0;
+  int64_t slots = 0;
+  LocalityMetrics predictor, priorOnly, visibleOnly;
+  double knownShare() const { return slots > 0 ? static_cast<double>(predictor.cells) / static_cast<double>(slots) : 0.0; }
+};
+
 struct LocalityEvalReport {
   std::string split;
   int64_t trajectories = 0, steps = 0;
   LocalityMetrics predictor, priorOnly, visibleOnly;
   LocalityMetrics priorTrueRoom;  ///< prior-only given the true current room type
+  /// The predictor and the two references ring by ring, nearest first (grid / 2 + 1 rings):
+  /// where the map is known and how the predictor's quality falls with distance.
+  std::vector<LocalityRing> byRing;
   /// The ground-truth rule scored against (evaluateLocalityPredictor); not in toJson().
   knowledge::LabelRule labels = knowledge::LabelRule::kNearest;
   io::Json toJson() const;
