@@ -12,6 +12,9 @@
 #     best.pt, cosine lr, validated every 1500 (as scripts/mp3d_procedural_init.sh);
 #  3. RL_ITERATIONS (default 4500) of that best.pt with the sampled pass (--rl-weight 1), lr 1e-4
 #     cosine, validated every 750.
+# PROC_INIT_FROM=DIR starts each agent's procedural stage from DIR/NAME_proc/best.pt (an earlier
+# chain's RUNS: a second procedural stage, warm-restarted at the full lr) and TAG=T names the
+# results <name>_T.json, so that chain and this one keep their own tables.
 # Small profile, semantic features at noise 0, seed 0; the WIN agent reads the 5x5 predicted
 # map (the procedural world's predictor there, MP3D_RUNS/loc5 on Matterport3D). MAX_MINUTES
 # stops every train call at a checkpoint; rerunning the script continues where it stopped. Logs:
@@ -29,6 +32,14 @@ case "${PAIR:-vlnbert}" in
   *) echo "$(basename "$0"): PAIR must be vlnbert or stp, not '$PAIR'" >&2; exit 1 ;;
 esac
 b="$base" w="${win//-/_}"  # run-folder names
+results="$results${TAG:+_$TAG}"
+start_note="the start"
+if [ -n "${PROC_INIT_FROM:-}" ]; then
+  for r in "$b" "$w"; do
+    [ -f "$PROC_INIT_FROM/${r}_proc/best.pt" ] || { echo "$(basename "$0"): PROC_INIT_FROM: $PROC_INIT_FROM/${r}_proc/best.pt does not exist" >&2; exit 1; }
+  done
+  start_note="the start, from $PROC_INIT_FROM's procedural best.pt"
+fi
 # shellcheck source=scripts/mp3d_runs_lib.sh
 source scripts/mp3d_runs_lib.sh
 # shellcheck source=scripts/procedural_world_lib.sh
@@ -40,9 +51,10 @@ mp3d_iterations="${MP3D_ITERATIONS:-9000}"
 rl_iterations="${RL_ITERATIONS:-4500}"
 
 chain() {  # chain AGENT NAME PROC_MAP MP3D_MAP: the three stages of one agent, one core
-  local agent="$1" name="$2" proc_map="$3" mp3d_map="$4"
+  local agent="$1" name="$2" proc_map="$3" mp3d_map="$4" proc_init=""
+  [ -z "${PROC_INIT_FROM:-}" ] || proc_init="--init $PROC_INIT_FROM/${name}_proc/best.pt"
   # shellcheck disable=SC2086
-  train "$runs/${name}_proc" --data "$P/world" --features sem --agent "$agent" $proc_map \
+  train "$runs/${name}_proc" --data "$P/world" --features sem --agent "$agent" $proc_map $proc_init \
     --aug "$P/aug.json" --aug-ratio 0.5 --iterations "$proc_iterations" --validate-every 1500 \
     --lr-schedule cosine --threads 1 --seed 0 >> "$runs/${name}_proc.log" 2>&1
   [ -f "$runs/${name}_proc/report.json" ] || return 0  # stopped by MAX_MINUTES: rerun to continue
@@ -65,11 +77,11 @@ wait "$second"
 finished "${b}_mp3d" "${b}_rl" "${w}_mp3d" "${w}_rl"
 
 $W results collect --out "docs/results/$results.json" \
-  --caption "A long RL stage on Matterport3D R2R: small profile, seed 0, semantic features at noise 0, one core per run; the procedural rows are the starts, scored on the procedural world; $proc_iterations teacher-forced iterations on the procedural world (half augmented), then $mp3d_iterations on Matterport3D from that best.pt (cosine lr), then $rl_iterations of that best.pt with RL at lr 1e-4 cosine (scripts/mp3d_rl_long.sh)" \
-  --run "$base_label on the procedural world + augmented 0.5 (the start)=$runs/${b}_proc" \
+  --caption "A long RL stage on Matterport3D R2R: small profile, seed 0, semantic features at noise 0, one core per run; the procedural rows are the starts, scored on the procedural world; $proc_iterations teacher-forced iterations on the procedural world (half augmented${PROC_INIT_FROM:+, from the best.pt of an earlier such stage}), then $mp3d_iterations on Matterport3D from that best.pt (cosine lr), then $rl_iterations of that best.pt with RL at lr 1e-4 cosine (scripts/mp3d_rl_long.sh)" \
+  --run "$base_label on the procedural world + augmented 0.5 ($start_note)=$runs/${b}_proc" \
   --run "$base_label, $mp3d_iterations iterations from the procedural start=$runs/${b}_mp3d" \
   --run "$base_label, best.pt + $rl_iterations with RL=$runs/${b}_rl" \
-  --run "$win_label on the procedural world + augmented 0.5 (the start)=$runs/${w}_proc" \
+  --run "$win_label on the procedural world + augmented 0.5 ($start_note)=$runs/${w}_proc" \
   --run "$win_label (5x5 predicted map), $mp3d_iterations iterations from the procedural start=$runs/${w}_mp3d" \
   --run "$win_label (5x5 predicted map), best.pt + $rl_iterations with RL=$runs/${w}_rl"
 for r in "${b}_mp3d" "${b}_rl" "${w}_mp3d" "${w}_rl"; do
