@@ -53,7 +53,7 @@ mp3d_iterations="${MP3D_ITERATIONS:-9000}"
 rl_iterations="${RL_ITERATIONS:-4500}"
 rl2_iterations="${RL2_ITERATIONS:-0}"
 
-chain() {  # chain AGENT NAME PROC_MAP MP3D_MAP: the three stages of one agent, one core
+chain() {  # chain AGENT NAME PROC_MAP MP3D_MAP: the stages of one agent, one core
   local agent="$1" name="$2" proc_map="$3" mp3d_map="$4" proc_init=""
   [ -z "${PROC_INIT_FROM:-}" ] || proc_init="--init $PROC_INIT_FROM/${name}_proc/best.pt"
   # shellcheck disable=SC2086

@@ -124,18 +124,7 @@ void localityEval(const LocalityEvalOptions& o) {
     j["prior_only"] = metrics(r.priorOnly);
     j["visible_only"] = metrics(r.visibleOnly);
     j["prior_only_true_room"] = metrics(r.priorTrueRoom);
-    Ordered rings = Ordered::array();
-    for (const train::LocalityRing& ring : r.byRing) {
-      Ordered k;
-      k["ring"] = ring.ring;
-      k["slots"] = ring.slots;
-      k["known_share"] = ring.knownShare();
-      k["predictor"] = metrics(ring.predictor);
-      k["prior_only"] = metrics(ring.priorOnly);
-      k["visible_only"] = metrics(ring.visibleOnly);
-      rings.push_back(k);
-    }
-    j["by_ring"] = rings;
+    j["by_ring"] = Ordered(r.toJson().at("by_ring"));  // LocalityEvalReport::toJson's rings
     std::cout << j.dump() << '\n';
   } else {
     printReport(r);

@@ -1,10 +1,8 @@
 #include "LocalityScoring.h"
 
 #include <algorithm>
-#include <cmath>
 #include <set>
 
-#include "winnav/core/Error.h"
 #include "winnav/knowledge/Adjacency.h"
 #include "winnav/knowledge/LabelKnowledge.h"
 #include "winnav/knowledge/LocalityMap.h"
@@ -115,14 +113,10 @@ LocalityEvalReport evaluatePredictor(models::LocalityPredictor& net, const Local
   report.split = splitName;
   report.trajectories = static_cast<int64_t>(trajectories.size());
   const int64_t cells = w.data.cells;
-  const auto grid = static_cast<int32_t>(std::lround(std::sqrt(static_cast<double>(cells))));
-  WINNAV_CHECK(static_cast<int64_t>(grid) * grid == cells && grid % 2 == 1, "locality eval: ", cells,
-               " cells per map is not an odd square grid");
+  const int32_t grid = w.table.config().grid, rings = grid / 2 + 1;
   std::vector<int32_t> ringOf(static_cast<size_t>(cells));
   for (int64_t c = 0; c < cells; ++c) ringOf[static_cast<size_t>(c)] = knowledge::cellRing(static_cast<int32_t>(c), grid);
-  const int32_t rings = grid / 2 + 1;
   std::vector<Confusion> ringPred(rings), ringPri(rings), ringVis(rings);
-  std::vector<int64_t> ringSlots(rings, 0);
   for (const auto& batch : trajectoryBatches(trajectories, 64, 0, false)) {
     models::LocalityState state = net->initialState(static_cast<int64_t>(batch.size()));
     for (size_t t = 0; t < longest(batch); ++t) {
@@ -146,20 +140,19 @@ LocalityEvalReport evaluatePredictor(models::LocalityPredictor& net, const Local
         if (!rows[i]) continue;
         ++report.steps;
         for (int64_t c = 0; c < cells; ++c) {
-          const int32_t ring = ringOf[static_cast<size_t>(c)];
-          ++ringSlots[ring];
           const int64_t truth = tg[i * cells + c];
           if (truth == kIgnore) continue;
           const bool seen = vv[i * cells + c];
-          const int64_t predicted = pp[i * cells + c], prior1 = prior.predict(room[i], c);
-          const int64_t visible1 = seen ? qq[i * cells + c] : room[i];
+          const int64_t predicted = pp[i * cells + c], fromPrior = prior.predict(room[i], c);
+          const int64_t fromVisible = seen ? qq[i * cells + c] : room[i];
           pred.add(truth, predicted, !seen);
-          pri.add(truth, prior1, !seen);
-          vis.add(truth, visible1, !seen);
+          pri.add(truth, fromPrior, !seen);
+          vis.add(truth, fromVisible, !seen);
           priTrue.add(truth, prior.predict(centre[i], c), !seen);
+          const int32_t ring = ringOf[static_cast<size_t>(c)];
           ringPred[ring].add(truth, predicted, !seen);
-          ringPri[ring].add(truth, prior1, !seen);
-          ringVis[ring].add(truth, visible1, !seen);
+          ringPri[ring].add(truth, fromPrior, !seen);
+          ringVis[ring].add(truth, fromVisible, !seen);
         }
       }
     }
@@ -169,7 +162,9 @@ LocalityEvalReport evaluatePredictor(models::LocalityPredictor& net, const Local
   report.visibleOnly = vis.metrics();
   report.priorTrueRoom = priTrue.metrics();
   for (int32_t r = 0; r < rings; ++r) {
-    report.byRing.push_back({r, ringSlots[r], ringPred[r].metrics(), ringPri[r].metrics(), ringVis[r].metrics()});
+    const int64_t ringCells = r == 0 ? 1 : 8 * r;  // the square of side 2r + 1 less the one inside it
+    report.byRing.push_back(
+        {r, report.steps * ringCells, ringPred[r].metrics(), ringPri[r].metrics(), ringVis[r].metrics()});
   }
   return report;
 }
