@@ -18,13 +18,18 @@ mkdir -p "$runs" "$mp3d"
 limit=()  # --max-minutes for every train call: MAX_MINUTES minutes per call, if set
 if [ -n "${MAX_MINUTES:-}" ]; then limit=(--max-minutes "$MAX_MINUTES"); fi
 train() {  # train RUN ARGS...: a fresh `winnav train ARGS` run, or the rest of an interrupted one
-  # (a resume reads the run's own config.json; its --data is the one in ARGS, else MP3D_ROOT)
+  # (a resume reads the run's own config.json; its --data is the one in ARGS, else MP3D_ROOT, and
+  # its --nproc the one in ARGS)
   local run="$1"; shift
   if [ -f "$run/report.json" ]; then return; fi
   if [ -f "$run/last.json" ]; then
-    local data="$D" previous=""
-    for a in "$@"; do [ "$previous" = --data ] && data="$a"; previous="$a"; done
-    $W train --data "$data" --out "$run" --resume "${limit[@]}"
+    local data="$D" previous="" ranks=()  # a resume needs the run's --nproc again
+    for a in "$@"; do
+      [ "$previous" = --data ] && data="$a"
+      [ "$previous" = --nproc ] && ranks=(--nproc "$a")
+      previous="$a"
+    done
+    $W train --data "$data" --out "$run" --resume "${ranks[@]}" "${limit[@]}"
   else
     $W train "$@" "${limit[@]}" --out "$run"
   fi

@@ -1,0 +1,62 @@
+#!/usr/bin/env bash
+# How much of the VLN-BERT pair's RL result is the seed (issue 17: the best agent; issue 18:
+# WIN + VLN-BERT against VLN-BERT): stage 3 of scripts/mp3d_rl_long.sh's second-procedural-stage
+# chain (TAG=restart) again from the same Matterport3D best.pt, with seeds 1..SEEDS-1 (default
+# SEEDS=3); seed 0 is the chain's own RL stage. The seed draws the episodes, the dropout masks
+# and the sampled pass's actions; the recipe is the chain's: 3000 iterations, --rl-weight 1,
+# lr 1e-4 cosine, validated every 750, one core per run, two at a time. Then, with RANKS2=1
+# (default), each agent's stage once more at seed 0 as two data-parallel ranks of 8 (--nproc 2,
+# both cores, one agent after the other): 16 instructions per iteration instead of 8, a less
+# noisy sampled-pass gradient at the same lr and number of updates. Writes
+# docs/results/r2r_mp3d_rl_seeds.json (rows sharing a label are seeds: mean ± std), the curves
+# and the README table.
+# Usage: scripts/rl_stage_seeds.sh [CHAIN (default ../runs/rl_restart)] [OUT (default
+# ../runs/rl_seeds)] [MP3D_RUNS (default ../runs/mp3d)] [MP3D_ROOT]; WINNAV names another winnav
+# binary; MAX_MINUTES stops every run at a checkpoint and a rerun continues it.
+set -euo pipefail
+cd "$(dirname "$0")/.."
+chain="${1:-../runs/rl_restart}"
+runs="${2:-../runs/rl_seeds}"
+seeds="${SEEDS:-3}"
+# shellcheck source=scripts/mp3d_runs_lib.sh
+source scripts/mp3d_runs_lib.sh "$runs" "${3:-../runs/mp3d}" "${4:-../shared/data/mp3d}"
+for r in vlnbert win_vlnbert; do
+  for stage in mp3d rl; do
+    [ -f "$chain/${r}_$stage/report.json" ] || { echo "rl_stage_seeds.sh: $chain/${r}_$stage/report.json: missing (run PROC_INIT_FROM=../runs/rl_long TAG=restart RL_ITERATIONS=3000 bash scripts/mp3d_rl_long.sh $chain first)" >&2; exit 1; }
+  done
+done
+rl() {  # rl AGENT NAME RUN SEED [ARGS...]: the chain's RL stage of NAME's Matterport3D best.pt into RUNS/RUN
+  local agent="$1" name="$2" run="$3" seed="$4"; shift 4
+  train "$runs/$run" --data "$D" --features "$F" --task r2r --agent "$agent" "$@" \
+    --init "$chain/${name}_mp3d/best.pt" --iterations 3000 --validate-every 750 \
+    --lr 1e-4 --lr-schedule cosine --rl-weight 1 --threads 1 --seed "$seed" >> "$runs/$run.log" 2>&1
+}
+win_map=(--locality "$mp3d/loc5")
+labels=("VLN-BERT, Matterport3D best.pt + 3000 with RL" "WIN + VLN-BERT (5x5 predicted map), Matterport3D best.pt + 3000 with RL")
+rows=(--run "${labels[0]}=$chain/vlnbert_rl" --run "${labels[1]}=$chain/win_vlnbert_rl")
+done_runs=()
+for ((s = 1; s < seeds; s++)); do
+  rl vlnbert vlnbert "vlnbert_rl_seed$s" "$s" &
+  first=$!
+  rl win-vlnbert win_vlnbert "win_vlnbert_rl_seed$s" "$s" "${win_map[@]}" &
+  second=$!
+  wait "$first"
+  wait "$second"
+  rows+=(--run "${labels[0]}=$runs/vlnbert_rl_seed$s" --run "${labels[1]}=$runs/win_vlnbert_rl_seed$s")
+  done_runs+=("vlnbert_rl_seed$s" "win_vlnbert_rl_seed$s")
+done
+if [ "${RANKS2:-1}" = 1 ]; then
+  rl vlnbert vlnbert vlnbert_rl_2ranks 0 --nproc 2
+  rl win-vlnbert win_vlnbert win_vlnbert_rl_2ranks 0 --nproc 2 "${win_map[@]}"
+  rows+=(--run "${labels[0]}, 2 ranks x 8 (16 per iteration)=$runs/vlnbert_rl_2ranks"
+         --run "${labels[1]}, 2 ranks x 8 (16 per iteration)=$runs/win_vlnbert_rl_2ranks")
+  done_runs+=(vlnbert_rl_2ranks win_vlnbert_rl_2ranks)
+fi
+finished "${done_runs[@]}"
+$W results collect --out docs/results/r2r_mp3d_rl_seeds.json \
+  --caption "The RL stage of the second-procedural-stage chain with $seeds seeds: 3000 iterations of each agent's Matterport3D best.pt (val_unseen SR 42.4 VLN-BERT, 41.3 WIN + VLN-BERT), --rl-weight 1, lr 1e-4 cosine, batch 8 (or 2 ranks of 8 where the label says so), small profile, semantic features at noise 0, one core per rank; seed 0 is the chain's own stage (scripts/rl_stage_seeds.sh)" \
+  "${rows[@]}"
+for r in "${done_runs[@]}"; do
+  $W results curves --run "$runs/$r" --out "docs/results/r2r_mp3d_rl_seeds_$r.png"
+done
+$W results readme
