@@ -19,17 +19,16 @@ shift 2
 [ "$#" -gt 0 ] || { echo "$usage" >&2; exit 2; }
 read -r -a eps <<< "${EPS:-0.03 0.1 0.3 1 3 100}"
 mkdir -p "$out"
+# shellcheck source=scripts/rescore_lib.sh
+source scripts/rescore_lib.sh
 rescored=()
 for spec in "$@"; do
   name="${spec%%=*}" run="${spec#*=}"
   [ -f "$run/config.json" ] || { echo "win_fusion_eps.sh: $run/config.json: missing (not a winnav train run)" >&2; exit 1; }
   for e in "${eps[@]}"; do
     for split in val_seen val_unseen; do
-      f="$out/eval_${name}_eps${e}_$split.json"
-      [ -s "$f" ] && continue
-      $W agent run --run "$run" --data "$D" --split "$split" --room-prior-eps "$e" --out "$out/preds_${name}_eps${e}_$split.json"
-      $W eval --data "$D" --split "$split" --preds "$out/preds_${name}_eps${e}_$split.json" --json > "$f.tmp"
-      mv "$f.tmp" "$f"
+      rescore "$run" "$split" "$out/preds_${name}_eps${e}_$split.json" "$out/eval_${name}_eps${e}_$split.json" \
+        --room-prior-eps "$e"
     done
     rescored+=(--rescored "$name, ε $e=$run:$out/eval_${name}_eps${e}_val_seen.json:$out/eval_${name}_eps${e}_val_unseen.json")
   done

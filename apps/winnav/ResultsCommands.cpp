@@ -1,9 +1,11 @@
 // `winnav results`: the results files under docs/results/ (experiments/ResultsFile.h) collected
 // from run folders, printed as tables, written into the README, and drawn as learning curves.
 #include <CLI/CLI.hpp>
+#include <algorithm>
 #include <cstdio>
 #include <iostream>
 #include <utility>
+#include <vector>
 
 #include "Commands.h"
 #include "winnav/core/AtomicFile.h"
@@ -45,12 +47,20 @@ void collect(const CollectOptions& o) {
       records.push_back(experiments::readRunRecord(dir, label));
     }
     for (const std::string& spec : o.rescored) {
-      const auto [label, value] = labelled(spec, "--rescored", "RUN_DIR:VAL_SEEN_EVAL:VAL_UNSEEN_EVAL");
-      const size_t a = value.find(':'), b = value.rfind(':');
-      WINNAV_CHECK(a != std::string::npos && a != b && a > 0 && b + 1 < value.size() && b > a + 1,
-                   "results collect: --rescored '", spec, "' is not LABEL=RUN_DIR:VAL_SEEN_EVAL:VAL_UNSEEN_EVAL");
-      records.push_back(experiments::rescoredRunRecord(experiments::readRunRecord(value.substr(0, a), label),
-                                                       value.substr(a + 1, b - a - 1), value.substr(b + 1)));
+      const char* form = "RUN_DIR:VAL_SEEN_EVAL:VAL_UNSEEN_EVAL[:MAP]";
+      const auto [label, value] = labelled(spec, "--rescored", form);
+      std::vector<std::string> parts;
+      for (size_t from = 0;;) {
+        const size_t colon = value.find(':', from);
+        parts.push_back(value.substr(from, colon == std::string::npos ? std::string::npos : colon - from));
+        if (colon == std::string::npos) break;
+        from = colon + 1;
+      }
+      const bool empty = std::any_of(parts.begin(), parts.end(), [](const std::string& p) { return p.empty(); });
+      WINNAV_CHECK((parts.size() == 3 || parts.size() == 4) && !empty, "results collect: --rescored '", spec,
+                   "' is not LABEL=", form);
+      records.push_back(experiments::rescoredRunRecord(experiments::readRunRecord(parts[0], label), parts[1], parts[2],
+                                                       parts.size() == 4 ? parts[3] : ""));
     }
     results = experiments::resultsJson(experiment, o.caption, records);
   } else {
@@ -97,8 +107,9 @@ void registerResultsCommands(CLI::App& app) {
   collectCmd->add_option("--out", c->out, "results JSON to write (e.g. docs/results/r2r_main.json)")->required();
   collectCmd->add_option("--run", c->runs, "LABEL=RUN_DIR, once per agent run (runs sharing a label are seeds)");
   collectCmd->add_option("--rescored", c->rescored,
-                         "LABEL=RUN_DIR:VAL_SEEN_EVAL:VAL_UNSEEN_EVAL, once per run whose best.pt was run again under "
-                         "overrides (agent run --map, --locality, --room-prior-eps; then winnav eval --json per split)");
+                         "LABEL=RUN_DIR:VAL_SEEN_EVAL:VAL_UNSEEN_EVAL[:MAP], once per run whose best.pt was run again "
+                         "under overrides (agent run --map, --locality, --room-prior-eps; then winnav eval --json per "
+                         "split); MAP: the --map it was run with, for the row's map field");
   collectCmd->add_option("--locality", c->locality,
                          "LABEL=EVAL_JSON, once per scored predictor (the output of winnav locality eval --json; "
                          "predictors sharing a label are seeds)");

@@ -230,7 +230,8 @@ Json localityResultsJson(const std::string& experiment, const std::string& capti
   return Json{{"experiment", experiment}, {"caption", caption}, {"rows", rows}};
 }
 
-RunRecord rescoredRunRecord(RunRecord record, const fs::path& valSeenEval, const fs::path& valUnseenEval) {
+RunRecord rescoredRunRecord(RunRecord record, const fs::path& valSeenEval, const fs::path& valUnseenEval,
+                            const std::string& map) {
   auto read = [&](const fs::path& file, const char* split) {
     train::AgentScores s = scoresFromJson(io::readJsonFile(file), file.string());
     WINNAV_CHECK(s.split == split, file.string(), ": field 'split' is '", s.split, "', but it stands for ", split);
@@ -241,6 +242,11 @@ RunRecord rescoredRunRecord(RunRecord record, const fs::path& valSeenEval, const
   record.valSeen = read(valSeenEval, "val_seen");
   record.valUnseen = read(valUnseenEval, "val_unseen");
   record.scoresFrom = valSeenEval.string() + "," + valUnseenEval.string();
+  if (!map.empty()) {
+    WINNAV_CHECK(record.map != "none", "results collect: --rescored map '", map, "' for ", record.dir.string(),
+                 ", a ", record.agent, " run, which reads no locality map");
+    record.map = enumName(train::parseMapSource(map));
+  }
   return record;
 }
 

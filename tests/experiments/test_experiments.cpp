@@ -225,6 +225,29 @@ TEST(ResultsFile, RescoredRunsTakeTheirScoresFromEvalFiles) {
   std::ofstream(dir.path() / "short.json") << io::Json{{"split", "val_unseen"}, {"episodes", 3}}.dump();
   EXPECT_THAT(test::errorMessage([&] { rescoredRunRecord(own, seen, dir.path() / "short.json"); }),
               test::HasSubstr("short.json"));
+
+  // A map ablation: the map `agent run --map` was given becomes the row's map, so a WIN run's
+  // rows on other maps are rows of their own; an agent that reads no map takes none.
+  EXPECT_EQ(again.map, "none");
+  EXPECT_THAT(test::errorMessage([&] { rescoredRunRecord(own, seen, unseen, "gt"); }),
+              test::HasSubstr("a tdstp run, which reads no locality map"));
+  writeRun(dir.path() / "w", dir.path() / "mp3d", 0, 41.0, true);
+  train::AgentTrainConfig c;
+  c.agent = models::AgentKind::kWinStp;
+  std::ofstream(dir.path() / "w" / "config.json")
+      << io::Json{{"train", c.toJson()}, {"data", (dir.path() / "mp3d").string()}}.dump(1);
+  const RunRecord win = readRunRecord(dir.path() / "w", "WIN");
+  EXPECT_EQ(win.map, "predicted");
+  EXPECT_EQ(rescoredRunRecord(win, seen, unseen).map, "predicted");
+  const RunRecord shuffled = rescoredRunRecord(win, seen, unseen, "random-dir");
+  EXPECT_EQ(shuffled.map, "random-dir");
+  EXPECT_THAT(test::errorMessage([&] { rescoredRunRecord(win, seen, unseen, "shuffled"); }),
+              test::HasSubstr("unknown map source 'shuffled'"));
+  const io::Json ablation = resultsJson("ablation", "c", {win, shuffled});
+  ASSERT_EQ(ablation.at("rows").size(), 4u);
+  EXPECT_EQ(ablation.at("rows")[0].at("map"), "predicted");
+  EXPECT_EQ(ablation.at("rows")[3].at("map"), "random-dir");
+  EXPECT_DOUBLE_EQ(ablation.at("rows")[3].at("sr").at("mean").get<double>(), 33.0);
 }
 
 // A predictor run folder as `locality train` leaves it (config.json, one log line per epoch)

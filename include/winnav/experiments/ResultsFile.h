@@ -86,10 +86,12 @@ RunRecord readRunRecord(const std::filesystem::path& run, const std::string& lab
 
 /// `record` with its scores taken from one `winnav eval --json` file per split instead: the
 /// run's best.pt navigated again under overrides (another map, predictor or fusion ε, with
-/// `agent run`). scoresFrom names the two files. Throws Error naming a file that is malformed
-/// or scores another split or task.
+/// `agent run`). scoresFrom names the two files. A non-empty `map` (predicted, gt, random or
+/// random-dir: what `agent run --map` was given) becomes the record's map, so that a map
+/// ablation's rows say which map they scored. Throws Error naming a file that is malformed or
+/// scores another split or task, an unknown map, or a map given for an agent that reads none.
 RunRecord rescoredRunRecord(RunRecord record, const std::filesystem::path& valSeenEval,
-                            const std::filesystem::path& valUnseenEval);
+                            const std::filesystem::path& valUnseenEval, const std::string& map = "");
 
 /// The results file of `runs` (rows in first-appearance order, val_seen before val_unseen).
 io::Json resultsJson(const std::string& experiment, const std::string& caption, const std::vector<RunRecord>& runs);
