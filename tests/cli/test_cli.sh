@@ -265,8 +265,8 @@ check "results readme --check on a stale table" one_error_line "differ" "$W" res
 check "results readme" bash -c "'$W' results readme --readme '$T/README.md' --results '$T/res' > /dev/null && '$W' results readme --readme '$T/README.md' --results '$T/res' --check > /dev/null"
 check "results curves" bash -c "'$W' results curves --run '$T/agent' --out '$T/curves.png' > /dev/null && test -s '$T/curves.png'"
 check "results collect bad --run" one_error_line "LABEL=RUN_DIR" "$W" results collect --out "$T/x.json" --run "$T/agent"
-check "results collect --rescored of two parts" one_error_line "VAL_UNSEEN_EVAL[:MAP]" "$W" results collect --out "$T/x.json" --rescored "L=$T/agent:$T/x.json"
-check "results collect --rescored of five parts" one_error_line "VAL_UNSEEN_EVAL[:MAP]" "$W" results collect --out "$T/x.json" --rescored "L=$T/agent:a:b:gt:more"
+check "results collect --rescored of two parts" one_error_line "is not LABEL=RUN_DIR:VAL_SEEN_EVAL:VAL_UNSEEN_EVAL" "$W" results collect --out "$T/x.json" --rescored "L=$T/agent:$T/x.json"
+check "results collect --rescored of five parts" one_error_line "is not LABEL=RUN_DIR:VAL_SEEN_EVAL:VAL_UNSEEN_EVAL" "$W" results collect --out "$T/x.json" --rescored "L=$T/agent:a:b:gt:more"
 # The demo checks earlier runs in --out before any work; the error also shows its default
 # budget: 3000 iterations with --data, 600 on the procedural world.
 mkdir -p "$T/demo/runs/tdstp/seed0" "$T/demop/runs/tdstp/seed0"
