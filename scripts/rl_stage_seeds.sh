@@ -7,9 +7,10 @@
 # lr 1e-4 cosine, validated every 750, one core per run, two at a time. Then, with RANKS2=1
 # (default), each agent's stage once more at seed 0 as two data-parallel ranks of 8 (--nproc 2,
 # both cores, one agent after the other): 16 instructions per iteration instead of 8, a less
-# noisy sampled-pass gradient at the same lr and number of updates. Writes
+# noisy sampled-pass gradient at the same lr and number of updates. Last, each agent's seeds
+# averaged into one model (winnav average, a model soup), scored on both splits. Writes
 # docs/results/r2r_mp3d_rl_seeds.json (rows sharing a label are seeds: mean ± std), the curves
-# and the README table.
+# and the README table, and docs/analysis/r2r_mp3d_rl_seeds_soup.json.
 # Usage: scripts/rl_stage_seeds.sh [CHAIN (default ../runs/rl_restart)] [OUT (default
 # ../runs/rl_seeds)] [MP3D_RUNS (default ../runs/mp3d)] [MP3D_ROOT]; WINNAV names another winnav
 # binary; MAX_MINUTES stops every run at a checkpoint and a rerun continues it.
@@ -60,3 +61,26 @@ for r in "${done_runs[@]}"; do
   $W results curves --run "$runs/$r" --out "docs/results/r2r_mp3d_rl_seeds_$r.png"
 done
 $W results readme
+# A model soup: each agent's seeds averaged into one model (winnav average), scored on both
+# splits into docs/analysis/r2r_mp3d_rl_seeds_soup.json.
+# shellcheck source=scripts/rescore_lib.sh
+source scripts/rescore_lib.sh
+for r in vlnbert win_vlnbert; do
+  soup="$runs/${r}_rl_soup" members=(--run "$chain/${r}_rl")
+  for ((s = 1; s < seeds; s++)); do members+=(--run "$runs/${r}_rl_seed$s"); done
+  [ -f "$soup/best.pt" ] || $W average "${members[@]}" --out "$soup"
+  for split in val_seen val_unseen; do rescore "$soup" "$split" "$soup/$split.preds.json" "$soup/eval_$split.json"; done
+done
+mkdir -p docs/analysis
+python3 - "$runs" > docs/analysis/r2r_mp3d_rl_seeds_soup.json <<'PY'
+import json, sys
+runs = sys.argv[1]
+out = {"caption": "Each agent's RL seeds averaged element-wise into one model (winnav average), best.pt of each "
+                  "seed; Matterport3D R2R (scripts/rl_stage_seeds.sh)"}
+for r in ("vlnbert", "win_vlnbert"):
+    soup = "%s/%s_rl_soup" % (runs, r)
+    out[r] = {"averaged_from": json.load(open(soup + "/average.json"))["averaged_from"]}
+    for split in ("val_seen", "val_unseen"):
+        out[r][split] = json.load(open("%s/eval_%s.json" % (soup, split)))
+print(json.dumps(out, indent=1))
+PY

@@ -2,6 +2,7 @@
 // (train/Interop.h).
 #include <CLI/CLI.hpp>
 #include <cstdio>
+#include <vector>
 
 #include "Commands.h"
 #include "winnav/train/Interop.h"
@@ -16,6 +17,11 @@ struct ExportOptions {
 
 struct ImportOptions {
   std::filesystem::path stateDict, run, out;
+};
+
+struct AverageOptions {
+  std::vector<std::filesystem::path> runs;
+  std::filesystem::path out;
 };
 
 }  // namespace
@@ -49,6 +55,18 @@ void registerInteropCommands(CLI::App& app) {
       std::printf("; ignored %zu the agent has no parameter for (first: %s)", r.ignored.size(), r.ignored[0].c_str());
     }
     std::printf("\n");
+  });
+
+  auto a = std::make_shared<AverageOptions>();
+  auto* averageCmd = app.add_subcommand(
+      "average", "Average the best.pt of agent runs of one start (seeds of a stage) into a new run folder");
+  averageCmd->add_option("--run", a->runs, "agent run folder, once per run (two or more)")->required();
+  averageCmd->add_option("--out", a->out, "new run folder (config.json of the first run, best.pt, average.json)")
+      ->required();
+  averageCmd->callback([a] {
+    const auto r = train::averageAgents(a->runs, a->out);
+    std::printf("averaged %lld tensors of %zu runs into %s/best.pt (%lld integer tensors, equal in all, copied)\n",
+                static_cast<long long>(r.tensors), a->runs.size(), a->out.c_str(), static_cast<long long>(r.constant));
   });
 }
 

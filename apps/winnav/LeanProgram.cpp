@@ -47,6 +47,7 @@ constexpr HandedCommand kHandedCommands[] = {
     {"", "report", "Write an HTML page (and Markdown) of run folders: tables, curves, maps, episodes on the plans", 2},
     {"", "export", "Write a trained agent as a PyTorch state dict (torch.load reads it; BERT under Hugging Face names)", 2},
     {"", "import", "Read a PyTorch state dict (winnav export's, changed in Python) into a new agent run folder", 2},
+    {"", "average", "Average the best.pt of agent runs of one start (seeds of a stage) into a new run folder", 2},
     {"bench", "features", "Feature store lookup latency and CNN extraction views/s", 2},
     {"bench", "train", "Real training iterations on a dataset root, timed by phase (default 20 iterations)", 2},
     {"bench", "agent", "Agent step latency (batch 1) and training episodes/s (batch 8)", 2},
@@ -125,7 +126,7 @@ void registerWorldBench(CLI::App& bench) { addStub(bench, "bench", "world"); }
 #endif
 void registerFeatureCommands(CLI::App& app) { addStub(app, "", "features"); }
 void registerModelGroups(CLI::App& app) {
-  for (const char* name : {"locality", "train", "demo", "results", "report", "export", "import"}) addStub(app, "", name);
+  for (const char* name : {"locality", "train", "demo", "results", "report", "export", "import", "average"}) addStub(app, "", name);
 }
 void registerFeatureBench(CLI::App& bench) { addStub(bench, "bench", "features"); }
 void registerModelBenches(CLI::App& bench) {

@@ -113,4 +113,61 @@ ImportReport importAgentStateDict(const fs::path& stateDict, const fs::path& run
   return report;
 }
 
+AverageReport averageAgents(const std::vector<fs::path>& runs, const fs::path& outDir) {
+  WINNAV_CHECK(runs.size() >= 2, "average: give two or more --run folders (got ", runs.size(), ")");
+  std::error_code ec;
+  WINNAV_CHECK(!fs::exists(outDir, ec) || fs::is_empty(outDir, ec), "--out ", outDir.string(),
+               ": exists and is not empty; average writes a new run folder");
+  const std::string config = readConfig(runs[0]);
+  const auto agentOf = [](const std::string& text, const fs::path& run) {
+    const io::Json c = io::parseJson(text, (run / "config.json").string());
+    const io::JsonWhere where((run / "config.json").string());
+    const io::Json& t = io::requireField(c, "train", where);
+    return io::asString(io::requireField(t, "agent", where.field("train")), where.field("train").field("agent"));
+  };
+  const std::string agent = agentOf(config, runs[0]);
+  models::NamedTensors mean = models::readModuleArchive(runs[0] / "best.pt");
+  for (auto& entry : mean) entry.second = entry.second.clone();
+  AverageReport report;
+  for (size_t k = 1; k < runs.size(); ++k) {
+    const fs::path& run = runs[k];
+    const std::string other = agentOf(readConfig(run), run);
+    WINNAV_CHECK(other == agent, run.string(), "/config.json: field 'train.agent' is '", other, "', but ",
+                 runs[0].string(), " is a ", agent, " run");
+    std::map<std::string, torch::Tensor> byName;
+    for (const auto& [name, t] : models::readModuleArchive(run / "best.pt")) byName[name] = t;
+    WINNAV_CHECK(byName.size() == mean.size(), (run / "best.pt").string(), ": has ", byName.size(), " tensors, ",
+                 (runs[0] / "best.pt").string(), " has ", mean.size());
+    for (auto& [name, sum] : mean) {
+      const auto it = byName.find(name);
+      WINNAV_CHECK(it != byName.end(), (run / "best.pt").string(), ": has no tensor '", name, "'");
+      WINNAV_CHECK(it->second.sizes() == sum.sizes(), (run / "best.pt").string(), ": '", name, "' has shape ",
+                   it->second.sizes(), ", ", (runs[0] / "best.pt").string(), " has ", sum.sizes());
+      if (sum.is_floating_point()) {
+        sum.add_(it->second.to(sum.scalar_type()));
+      } else {
+        WINNAV_CHECK(torch::equal(sum, it->second), (run / "best.pt").string(), ": integer tensor '", name,
+                     "' differs from ", (runs[0] / "best.pt").string(), "'s (only floating-point tensors are averaged)");
+      }
+    }
+  }
+  for (auto& [name, sum] : mean) {
+    if (sum.is_floating_point()) {
+      sum.div_(static_cast<double>(runs.size()));
+      ++report.tensors;
+    } else {
+      ++report.constant;
+    }
+  }
+  fs::create_directories(outDir, ec);
+  WINNAV_CHECK(!ec, outDir.string(), ": cannot create the run folder: ", ec.message());
+  writeFileAtomically(outDir / "config.json", config);
+  models::writeModuleArchiveLike(runs[0] / "best.pt", mean, outDir / "best.pt");
+  io::Json from = io::Json::array();
+  for (const fs::path& run : runs) from.push_back(fs::absolute(run).string());
+  writeFileAtomically(outDir / "average.json",
+                      io::Json{{"averaged_from", from}, {"tensors", report.tensors}}.dump(2) + "\n");
+  return report;
+}
+
 }  // namespace winnav::train

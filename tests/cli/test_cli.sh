@@ -42,7 +42,7 @@ for cmd in "" "sim" "sim inspect" "agent" "agent run" "eval" "baselines" "bench"
            "knowledge" "knowledge build" "knowledge adjacency" "knowledge map" "knowledge score" \
            "locality" "locality train" "locality eval" "locality show" "bench locality" "tokenize" \
            "train" "demo" "bench agent" "bench train" "augment" "results" "results collect" "results table" \
-           "results readme" "results curves" "report" "export" "import"; do
+           "results readme" "results curves" "report" "export" "import" "average"; do
   # shellcheck disable=SC2086
   check "--help for '$cmd'" "$W" $cmd --help >/dev/null
 done
@@ -212,6 +212,11 @@ check "import" bash -c "'$W' import --state-dict '$T/agent_sd.pt.py.pt' --run '$
 check "the imported agent takes the same trajectories" bash -c "'$W' agent run --run '$T/agent2' --data '$T/world' --split val_seen --out '$T/agent2.json' 2>/dev/null && cmp -s '$T/agent.json' '$T/agent2.json'"
 check "import over a run refused" one_error_line "not empty" "$W" import --state-dict "$T/agent_sd.pt" --run "$T/agent" --out "$T/agent2"
 check "import into a run of another model" one_error_line "has no tensor" "$W" import --state-dict "$T/agent_sd.pt" --run "$T/loc" --out "$T/agent3"
+# average: the mean of a run and its imported copy is the same agent, which takes the same paths.
+check "average" bash -c "'$W' average --run '$T/agent' --run '$T/agent2' --out '$T/soup' | grep -q 'averaged' && test -s '$T/soup/average.json'"
+check "the average of equal agents takes the same trajectories" bash -c "'$W' agent run --run '$T/soup' --data '$T/world' --split val_seen --out '$T/soup.json' 2>/dev/null && cmp -s '$T/agent.json' '$T/soup.json'"
+check "average of one run" one_error_line "two or more" "$W" average --run "$T/agent" --out "$T/soup1"
+check "average with a predictor run" one_error_line "config.json" "$W" average --run "$T/agent" --run "$T/loc" --out "$T/soup2"
 check "eval keys of a trained agent" json_keys "$T/agent_eval.json" tl ne sr osr spl ndtw sdtw cls task split episodes
 check "train --nproc 2" bash -c "'$W' train --data '$T/world' --features sem --agent tdstp --iterations 2 --validate-every 2 --max-eval 6 --vocab '$T/agentvocab.txt' --nproc 2 --out '$T/agent2' > '$T/train2.txt' 2>&1 && grep -q '2 ranks of 8' '$T/train2.txt' && grep -q 'best model' '$T/train2.txt' && test -f '$T/agent2/rank1.log' && grep -q '\"iteration\": *2' '$T/agent2/last.json'"
 check "bench train phase table" bash -c "'$W' bench train --data '$T/world' --features sem --iterations 2 --max-eval 4 --vocab '$T/agentvocab.txt' 2>/dev/null | grep -q 'model: cross-modal layers'"

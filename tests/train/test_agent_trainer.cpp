@@ -34,9 +34,11 @@
 #include "AgentLosses.h"
 #include "Rollout.h"
 #include "RunFolder.h"
+#include "winnav/models/StateDict.h"
 #include "winnav/train/AgentProfile.h"
 #include "winnav/train/AgentTrainer.h"
 #include "winnav/train/Distributed.h"
+#include "winnav/train/Interop.h"
 #include "winnav/train/LocalityTrainer.h"
 #include "winnav/world/Augment.h"
 #include "winnav/world/WorldDataset.h"
@@ -1007,6 +1009,57 @@ TEST(HistoryTeacher, OffThePathTakesTheNodeNearestTheGoalAndStopOnTies) {
   EXPECT_EQ(historyTeacherTarget({{5, 50}, {6, 51}, {7, 52}}, path, distance), 6);
   EXPECT_EQ(historyTeacherTarget({{5, 50}, {6, 53}}, path, distance), 5);  // equal: stop
   EXPECT_THROW(historyTeacherTarget({}, path, distance), Error);
+}
+
+// `winnav average`: runs of one start averaged element-wise into a new run folder (a model
+// soup of seeds), refusing what cannot be averaged by name.
+TEST(AverageAgents, BestPtIsTheElementwiseMeanOfTheRuns) {
+  test::TempDir dir;
+  auto run = [&](const std::string& name, const std::string& agent, uint64_t seed) {
+    const fs::path d = dir.path() / name;
+    fs::create_directories(d);
+    torch::manual_seed(seed);
+    torch::nn::Sequential net(torch::nn::Linear(3, 2), torch::nn::LayerNorm(torch::nn::LayerNormOptions({2})));
+    for (auto& p : net->parameters()) p.data().uniform_(-1, 1);  // LayerNorm's start is equal in all runs
+    torch::save(net, (d / "best.pt").string());
+    std::ofstream(d / "config.json") << io::Json{{"train", {{"agent", agent}, {"seed", seed}}}}.dump();
+    return d;
+  };
+  const fs::path a = run("a", "tdstp", 1), b = run("b", "tdstp", 2), c = run("c", "tdstp", 3);
+  const AverageReport r = averageAgents({a, b, c}, dir.path() / "soup");
+  EXPECT_EQ(r.tensors, 4);
+  const models::NamedTensors soup = models::readModuleArchive(dir.path() / "soup" / "best.pt");
+  std::map<std::string, torch::Tensor> sum;
+  for (const fs::path& d : {a, b, c}) {
+    for (const auto& [name, t] : models::readModuleArchive(d / "best.pt")) {
+      sum[name] = sum.count(name) ? sum[name] + t : t;
+    }
+  }
+  std::map<std::string, torch::Tensor> first;
+  for (const auto& [name, t] : models::readModuleArchive(a / "best.pt")) first[name] = t;
+  ASSERT_EQ(soup.size(), 4u);
+  for (const auto& [name, t] : soup) {
+    EXPECT_TRUE(torch::allclose(t, sum[name] / 3, 1e-6, 1e-7)) << name;
+    EXPECT_FALSE(torch::equal(t, first[name])) << name;
+  }
+  // config.json is the first run's, and average.json names the runs.
+  EXPECT_EQ(io::readJsonFile(dir.path() / "soup" / "config.json").at("train").at("seed"), 1);
+  EXPECT_EQ(io::readJsonFile(dir.path() / "soup" / "average.json").at("averaged_from").size(), 3u);
+
+  EXPECT_THAT(test::errorMessage([&] { averageAgents({a}, dir.path() / "one"); }), test::HasSubstr("two or more"));
+  EXPECT_THAT(test::errorMessage([&] { averageAgents({a, b}, dir.path() / "soup"); }), test::HasSubstr("not empty"));
+  const fs::path v = run("v", "vlnbert", 4);
+  EXPECT_THAT(test::errorMessage([&] { averageAgents({a, v}, dir.path() / "x"); }),
+              test::HasSubstr("field 'train.agent' is 'vlnbert'"));
+  // Another architecture: a tensor of another shape is named with its file.
+  const fs::path w = dir.path() / "w";
+  fs::create_directories(w);
+  torch::nn::Sequential wide(torch::nn::Linear(3, 4), torch::nn::LayerNorm(torch::nn::LayerNormOptions({4})));
+  torch::save(wide, (w / "best.pt").string());
+  fs::copy_file(a / "config.json", w / "config.json");
+  EXPECT_THAT(test::errorMessage([&] { averageAgents({a, w}, dir.path() / "y"); }),
+              test::HasSubstr((w / "best.pt").string() + ": '0.weight' has shape"));
+  EXPECT_FALSE(fs::exists(dir.path() / "one") || fs::exists(dir.path() / "x") || fs::exists(dir.path() / "y"));
 }
 
 }  // namespace

@@ -36,4 +36,17 @@ struct ImportReport {
 ImportReport importAgentStateDict(const std::filesystem::path& stateDict, const std::filesystem::path& runDir,
                                   const std::filesystem::path& outDir);
 
+struct AverageReport {
+  int64_t tensors = 0;   ///< averaged (floating point)
+  int64_t constant = 0;  ///< integer tensors, equal in every run and copied
+};
+
+/// A new run folder `outDir` whose best.pt is the element-wise mean of the best.pt of `runs`
+/// (a "model soup": runs fine-tuned from one start, e.g. seeds of one stage) and whose
+/// config.json is the first run's; average.json names the runs. Throws Error naming the run
+/// and the tensor for fewer than two runs, runs of another agent, a tensor missing or of
+/// another shape, or integer tensors that differ; refuses an `outDir` that exists and is not
+/// empty (nothing is lost).
+AverageReport averageAgents(const std::vector<std::filesystem::path>& runs, const std::filesystem::path& outDir);
+
 }  // namespace winnav::train
