@@ -32,7 +32,7 @@ for spec in "$@"; do
   [ -z "${folder[$f]:-}" ] || { echo "win_map_ablation.sh: $run and ${folder[$f]} have the same folder name; give runs of distinct names" >&2; exit 1; }
   folder[$f]="$run"
   for map in "${maps[@]}"; do
-    e="$out/eval_$(basename "$run")_$map"
+    e="$out/eval_${f}_$map"
     for split in val_seen val_unseen; do
       while [ "$(jobs -rp | wc -l)" -ge "$jobs" ]; do wait -n; done
       rescore "$run" "$split" "${e}_$split.preds.json" "${e}_$split.json" --map "$map" &
@@ -43,7 +43,8 @@ while [ "$(jobs -rp | wc -l)" -gt 0 ]; do wait -n; done
 rows=()  # the paper's order: random, ground truth at random positions, predicted, ground truth
 for map in random random-dir predicted gt; do
   for spec in "$@"; do
-    name="${spec%%=*}" run="${spec#*=}" e="$out/eval_$(basename "${spec#*=}")_$map"
+    name="${spec%%=*}" run="${spec#*=}"
+    e="$out/eval_$(basename "$run")_$map"
     if [ "$map" = predicted ]; then
       rows+=(--run "$name, its own predicted map=$run")
     else
