@@ -514,13 +514,18 @@ ReportResult writeReport(const ReportConfig& config, const std::function<void(co
     for (const auto& r : found.agents) inputOf.emplace(r, input);
     for (const auto& r : found.localities) inputOf.emplace(r, input);
   }
-  // The worlds the runs were trained on, for the adjacency heat maps.
-  std::vector<fs::path> roots = found.roots;
+  // The worlds given and those the runs were trained on, for the adjacency heat maps: each once,
+  // however its path is spelled (`../data/mp3d` and `/abs/data/mp3d` are one world).
+  std::vector<fs::path> roots;
+  const auto addRoot = [&roots](const fs::path& root) {
+    std::error_code ec;
+    const bool known = std::any_of(roots.begin(), roots.end(),
+                                   [&](const fs::path& r) { return fs::equivalent(r, root, ec); });
+    if (!known && isDatasetRoot(root)) roots.push_back(root);
+  };
+  for (const auto& root : found.roots) addRoot(root);
   for (const auto* runs : {&found.agents, &found.localities}) {
-    for (const auto& r : *runs) {
-      const fs::path root = dataRootOf(r);
-      if (std::find(roots.begin(), roots.end(), root) == roots.end() && isDatasetRoot(root)) roots.push_back(root);
-    }
+    for (const auto& r : *runs) addRoot(dataRootOf(r));
   }
   Page page(config.out);
   std::time_t now = std::time(nullptr);

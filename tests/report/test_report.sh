@@ -25,6 +25,9 @@ test -s "$T/report/index.html" -a -s "$T/report/report.md"
 # The Markdown names what the page shows.
 grep -q '^| runs/win\|^| win' "$T/report/report.md"
 grep -q 'img/.*\.png' "$T/report/report.md"
+# A world given as well as read from the runs' configs is one world, however its path is spelled.
+run "$W" report --runs "$T/runs" "$T/world/../world" --out "$T/report2" --episodes 1 --locality-views 1
+[ "$(grep -c 'report: adjacency of' "$T/log.txt")" = 1 ] || { cat "$T/log.txt"; echo "FAIL: one world shown twice"; exit 1; }
 
 if [ -z "$CHROMIUM" ]; then
   echo "skipped: no chromium (apt-get install chromium; scripts/setup.sh installs it)"
