@@ -28,12 +28,9 @@
 set -euo pipefail
 cd "$(dirname "$0")/.."
 runs="${1:-../runs/rl_long}"
-case "${PAIR:-vlnbert}" in
-  vlnbert) base=vlnbert win=win-vlnbert base_label=VLN-BERT win_label="WIN + VLN-BERT" results=r2r_mp3d_rl_long ;;
-  stp) base=tdstp win=win-stp base_label=TD-STP win_label="WIN + STP" results=r2r_mp3d_rl_long_stp ;;
-  *) echo "$(basename "$0"): PAIR must be vlnbert or stp, not '$PAIR'" >&2; exit 1 ;;
-esac
-b="$base" w="${win//-/_}"  # run-folder names
+# shellcheck source=scripts/pair_lib.sh
+source scripts/pair_lib.sh
+pair r2r_mp3d_rl_long
 results="$results${TAG:+_$TAG}"
 start_note="the start"
 if [ -n "${PROC_INIT_FROM:-}" ]; then

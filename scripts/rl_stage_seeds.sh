@@ -19,12 +19,9 @@
 # and a rerun continues it.
 set -euo pipefail
 cd "$(dirname "$0")/.."
-case "${PAIR:-vlnbert}" in
-  vlnbert) base=vlnbert win=win-vlnbert base_label=VLN-BERT win_label="WIN + VLN-BERT" results=r2r_mp3d_rl_seeds chain_pair="" ;;
-  stp) base=tdstp win=win-stp base_label=TD-STP win_label="WIN + STP" results=r2r_mp3d_rl_seeds_stp chain_pair="PAIR=stp " ;;
-  *) echo "$(basename "$0"): PAIR must be vlnbert or stp, not '$PAIR'" >&2; exit 1 ;;
-esac
-b="$base" w="${win//-/_}"  # run-folder names
+# shellcheck source=scripts/pair_lib.sh
+source scripts/pair_lib.sh
+pair r2r_mp3d_rl_seeds
 chain="${1:-../runs/rl_restart${chain_pair:+_stp}}"
 runs="${2:-../runs/rl_seeds}"
 seeds="${SEEDS:-3}"
