@@ -105,14 +105,10 @@ $W results readme
 # SR by path length, val_seen at val_unseen's lengths (scripts/sr_by_length.py), for each stage 3
 # best.pt; the per-episode files stay in RUN/by_length.
 mkdir -p docs/analysis
+# shellcheck source=scripts/rescore_lib.sh
+source scripts/rescore_lib.sh
 for r in "${b}_rl" "${w}_rl"; do
-  mkdir -p "$runs/$r/by_length"
-  for split in val_seen val_unseen; do
-    e="$runs/$r/by_length/$split"
-    [ -s "$e.jsonl" ] && continue
-    $W agent run --run "$runs/$r" --data "$D" --split "$split" --out "$e.json"
-    $W eval --data "$D" --split "$split" --preds "$e.json" --per-episode "$e.jsonl" > /dev/null
-  done
+  for split in val_seen val_unseen; do per_episode "$runs/$r" "$split" "$runs/$r/by_length/$split"; done
   python3 scripts/sr_by_length.py --data "$D" --seen "$runs/$r/by_length/val_seen.jsonl" \
     --unseen "$runs/$r/by_length/val_unseen.jsonl" --json > "docs/analysis/${results}_by_length_${r%_rl}.json"
 done
