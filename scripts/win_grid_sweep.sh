@@ -14,7 +14,7 @@
 # continues it. Writes docs/results/r2r_mp3d_win_grid_sweep.json (PAIR=stp: ..._stp.json; one
 # row per grid, mean ± std over the seeds, with the baseline's seeds for reference), the
 # predictors' scores on Matterport3D val_unseen into ..._predictors.json, the README tables and
-# an HTML report of the runs (OUT/report/index.html).
+# an HTML report of both files and the runs (OUT/report/index.html).
 # Usage: scripts/win_grid_sweep.sh [CHAIN (default ../runs/rl_restart, PAIR=stp:
 # ../runs/rl_restart_stp)] [SEEDS_RUNS (scripts/rl_stage_seeds.sh's OUT, default ../runs/rl_seeds)]
 # [OUT (default ../runs/grid_sweep)] [MP3D_RUNS (default ../runs/mp3d)] [MP3D_ROOT];
@@ -123,4 +123,5 @@ $W results collect --out "docs/results/${results}_predictors.json" \
 $W results readme
 report_runs=("$chain/${b}_rl")
 for g in "${grids[@]}"; do report_runs+=("$(rl_run "$g" 0)"); done
-$W report --runs "${report_runs[@]}" "$D" --out "$runs/report" > /dev/null
+$W report --runs "docs/results/$results.json" "docs/results/${results}_predictors.json" "${report_runs[@]}" "$D" \
+  --out "$runs/report" > /dev/null

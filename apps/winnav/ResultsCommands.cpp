@@ -146,7 +146,8 @@ void registerResultsCommands(CLI::App& app) {
   auto rep = std::make_shared<experiments::ReportConfig>();
   auto* reportCmd = app.add_subcommand(
       "report", "Write an HTML page (and Markdown) of run folders: tables, curves, maps, episodes on the plans");
-  reportCmd->add_option("--runs", rep->inputs, "run folders, folders of runs (a demo's --out) or dataset roots")
+  reportCmd->add_option("--runs", rep->inputs,
+                        "run folders, folders of runs (a demo's --out), dataset roots or results files (docs/results/*.json)")
       ->required()
       ->expected(1, -1);
   reportCmd->add_option("--out", rep->out, "folder for index.html, report.md and img/")->required();
@@ -154,9 +155,11 @@ void registerResultsCommands(CLI::App& app) {
   reportCmd->add_option("--locality-views", rep->localityViews, "viewpoints drawn per predictor")->check(CLI::Range(0, 50));
   reportCmd->callback([rep] {
     const experiments::ReportResult page = experiments::writeReport(*rep, logLine);
-    std::printf("report: %s (%d tables, %d pictures and charts; %d agent runs, %d predictor runs, %d worlds) and %s\n",
-                page.html.c_str(), page.tables, page.images, page.agentRuns, page.localityRuns, page.worlds,
-                page.markdown.c_str());
+    std::printf(
+        "report: %s (%d tables, %d pictures and charts; %d agent runs, %d predictor runs, %d worlds, %d results files) "
+        "and %s\n",
+        page.html.c_str(), page.tables, page.images, page.agentRuns, page.localityRuns, page.worlds, page.resultsFiles,
+        page.markdown.c_str());
   });
 }
 

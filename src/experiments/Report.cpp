@@ -31,7 +31,8 @@ namespace {
 // ---- what the inputs hold -----------------------------------------------------------------
 
 struct Found {
-  std::vector<fs::path> agents, localities, roots;
+  std::vector<fs::path> agents, localities, roots, results;
+  size_t size() const { return agents.size() + localities.size() + roots.size() + results.size(); }
 };
 
 bool isDatasetRoot(const fs::path& dir) { return fs::is_regular_file(dir / "connectivity" / "scans.txt"); }
@@ -220,6 +221,79 @@ std::vector<double> smoothed(const std::vector<double>& v) {
     out[i] = sum / static_cast<double>(std::min(i + 1, window));
   }
   return out;
+}
+
+/// One bar group of svgBarChart: a label and, per series, a mean and a std (none: no bar).
+struct BarGroup {
+  std::string label;
+  std::vector<std::optional<std::pair<double, double>>> values;
+};
+
+/// A horizontal bar chart as inline SVG: one group of bars per label (labels on the left, a long
+/// one cut in the middle, the whole label as the bars' tooltip), one bar per series with a
+/// whisker of ± std, an x axis from 0 with round ticks, a legend.
+std::string svgBarChart(const std::string& title, const std::string& xLabel, const std::vector<Series>& series,
+                        const std::vector<BarGroup>& groups) {
+  constexpr double W = 960, L = 400, R = 24, T = 46, B = 40, bar = 11, gap = 8;
+  const double groupH = bar * static_cast<double>(series.size()) + gap;
+  const double H = T + B + groupH * static_cast<double>(groups.size());
+  double x1 = 0;
+  for (const auto& g : groups) {
+    for (const auto& v : g.values) {
+      if (v) x1 = std::max(x1, v->first + v->second);
+    }
+  }
+  // Ticks at a round step (1, 2 or 5 times a power of ten), about five of them.
+  const double raw = std::max(x1, 1e-9) / 5, power = std::pow(10.0, std::floor(std::log10(raw)));
+  const double step = power * (raw <= power ? 1 : raw <= 2 * power ? 2 : raw <= 5 * power ? 5 : 10);
+  const int ticks = std::max(1, static_cast<int>(std::ceil(std::max(x1, 1e-9) / step - 1e-9)));
+  x1 = step * ticks;
+  auto px = [&](double v) { return L + v / x1 * (W - L - R); };
+  std::ostringstream svg;
+  char buf[64];
+  svg << "<svg xmlns=\"http://www.w3.org/2000/svg\" class=\"chart\" width=\"" << W << "\" height=\"" << H
+      << "\" viewBox=\"0 0 " << W << " " << H << "\" role=\"img\" aria-label=\"" << escape(title) << "\">"
+      << "<rect width=\"100%\" height=\"100%\" fill=\"#fff\"/>"
+      << "<text x=\"" << W / 2 << "\" y=\"18\" text-anchor=\"middle\" font-size=\"14\">" << escape(title) << "</text>";
+  for (int k = 0; k <= ticks; ++k) {
+    const double xv = step * k;
+    std::snprintf(buf, sizeof buf, "%g", xv);
+    svg << "<line x1=\"" << px(xv) << "\" x2=\"" << px(xv) << "\" y1=\"" << T - 4 << "\" y2=\"" << H - B
+        << "\" stroke=\"#e4e4e4\"/><text x=\"" << px(xv) << "\" y=\"" << H - B + 14
+        << "\" text-anchor=\"middle\" font-size=\"11\">" << buf << "</text>";
+  }
+  svg << "<line x1=\"" << L << "\" y1=\"" << T - 4 << "\" x2=\"" << L << "\" y2=\"" << H - B << "\" stroke=\"#333\"/>"
+      << "<text x=\"" << (L + W - R) / 2 << "\" y=\"" << H - 8 << "\" text-anchor=\"middle\" font-size=\"12\">"
+      << escape(xLabel) << "</text>";
+  double legendX = L;
+  for (const auto& s : series) {
+    svg << "<rect x=\"" << legendX << "\" y=\"26\" width=\"10\" height=\"10\" fill=\"" << s.colour << "\"/><text x=\""
+        << legendX + 14 << "\" y=\"35\" font-size=\"11\">" << escape(s.name) << "</text>";
+    legendX += 22 + 6.2 * static_cast<double>(s.name.size());
+  }
+  for (size_t g = 0; g < groups.size(); ++g) {
+    const double y = T + groupH * static_cast<double>(g);
+    const std::string& label = groups[g].label;
+    // Labels of one file often differ only at the end: keep both ends of a long one.
+    const std::string shown = label.size() > 64 ? label.substr(0, 30) + "..." + label.substr(label.size() - 31) : label;
+    svg << "<text x=\"" << L - 6 << "\" y=\"" << y + groupH / 2 + 2 << "\" text-anchor=\"end\" font-size=\"11\"><title>"
+        << escape(label) << "</title>" << escape(shown) << "</text>";
+    for (size_t k = 0; k < series.size() && k < groups[g].values.size(); ++k) {
+      const auto& v = groups[g].values[k];
+      if (!v) continue;
+      const double top = y + bar * static_cast<double>(k), mid = top + (bar - 1) / 2;
+      std::snprintf(buf, sizeof buf, "%.1f ± %.1f", v->first, v->second);
+      svg << "<rect x=\"" << L << "\" y=\"" << top << "\" width=\"" << px(v->first) - L << "\" height=\"" << bar - 1
+          << "\" fill=\"" << series[k].colour << "\"><title>" << escape(label) << ", " << escape(series[k].name) << ": " << buf
+          << "</title></rect>";
+      if (v->second > 0) {
+        svg << "<line x1=\"" << px(v->first - v->second) << "\" x2=\"" << px(v->first + v->second) << "\" y1=\"" << mid
+            << "\" y2=\"" << mid << "\" stroke=\"#222\"/>";
+      }
+    }
+  }
+  svg << "</svg>";
+  return svg.str();
 }
 
 /// The report as it is assembled: HTML and Markdown side by side, images under OUT/img/.
@@ -498,6 +572,44 @@ void episodesSection(Page& page, const fs::path& run, const std::string& label, 
   }
 }
 
+/// A results file (docs/results/*.json): its caption and table, as the README shows them, and a
+/// bar chart of SR (predictor files: mIoU) per row, mean ± std over the seeds, one bar per split.
+void resultsSection(Page& page, const fs::path& file) {
+  const io::Json results = io::readJsonFile(file);
+  page.heading(3, file.filename().string());
+  page.table(resultsMarkdown(results, file.string()));  // checks every row and field
+  const io::Json& rows = results["rows"];
+  if (rows.empty()) return;
+  const bool locality = rows[0].value("task", std::string()) == "locality";
+  const std::string metric = locality ? "miou" : "sr";
+  const std::vector<std::string> colours{"#1f77b4", "#d62728", "#2ca02c", "#9467bd"};
+  std::vector<Series> series;
+  std::vector<BarGroup> groups;
+  for (const io::Json& row : rows) {
+    const std::string split = row["split"].get<std::string>();
+    // Predictor files hold several grids under one label.
+    const std::string label = row["label"].get<std::string>() +
+                              (locality ? ", " + std::to_string(row["grid"].get<int>()) + "x" +
+                                              std::to_string(row["grid"].get<int>())
+                                        : "");
+    size_t k = 0;
+    while (k < series.size() && series[k].name != split) ++k;
+    if (k == series.size()) series.push_back({split, colours[k % colours.size()], {}, {}});
+    // A label's rows form one group, until a split comes again (the same label at another grid).
+    if (groups.empty() || groups.back().label != label ||
+        (groups.back().values.size() > k && groups.back().values[k])) {
+      groups.push_back({label, {}});
+    }
+    auto& values = groups.back().values;
+    if (values.size() <= k) values.resize(k + 1);
+    const io::Json& m = row[metric];
+    values[k] = std::pair{m["mean"].get<double>(), m.value("std", 0.0)};
+  }
+  page.chart(slug(file.stem().string()) + "_" + metric,
+             svgBarChart(file.stem().string() + ": " + (locality ? "mIoU" : "SR") + " per row (mean ± std over seeds)",
+                         locality ? "mIoU (%)" : "success rate (%)", series, groups));
+}
+
 }  // namespace
 
 ReportResult writeReport(const ReportConfig& config, const std::function<void(const std::string&)>& progress) {
@@ -506,11 +618,16 @@ ReportResult writeReport(const ReportConfig& config, const std::function<void(co
   std::map<fs::path, fs::path> inputOf;
   for (const fs::path& input : config.inputs) {
     std::error_code ec;
-    WINNAV_CHECK(fs::is_directory(input, ec), "--runs ", input.string(), ": no such folder");
-    const size_t before = found.agents.size() + found.localities.size() + found.roots.size();
+    if (fs::is_regular_file(input, ec)) {
+      WINNAV_CHECK(input.extension() == ".json", "--runs ", input.string(),
+                   ": a file, and not a results file (docs/results/NAME.json)");
+      found.results.push_back(input);
+      continue;
+    }
+    WINNAV_CHECK(fs::is_directory(input, ec), "--runs ", input.string(), ": no such folder or results file");
+    const size_t before = found.size();
     discover(input, 0, found);
-    WINNAV_CHECK(found.agents.size() + found.localities.size() + found.roots.size() > before, "--runs ",
-                 input.string(), ": holds no agent run, predictor run or dataset root");
+    WINNAV_CHECK(found.size() > before, "--runs ", input.string(), ": holds no agent run, predictor run or dataset root");
     for (const auto& r : found.agents) inputOf.emplace(r, input);
     for (const auto& r : found.localities) inputOf.emplace(r, input);
   }
@@ -536,8 +653,14 @@ ReportResult writeReport(const ReportConfig& config, const std::function<void(co
   for (const auto& i : config.inputs) inputs += (inputs.empty() ? "" : ", ") + i.string();
   page.paragraph("Written " + std::string(when) + " from " + inputs + ": " + std::to_string(found.agents.size()) +
                  " agent run(s), " + std::to_string(found.localities.size()) + " predictor run(s), " +
-                 std::to_string(roots.size()) + " world(s).");
+                 std::to_string(roots.size()) + " world(s), " + std::to_string(found.results.size()) +
+                 " results file(s).");
   ReportResult result;
+  if (!found.results.empty()) page.heading(2, "Results files");
+  for (const auto& file : found.results) {
+    progress("report: results file " + file.string());
+    resultsSection(page, file);
+  }
   if (!found.agents.empty()) {
     page.heading(2, "Navigation agents");
     std::vector<RunRecord> records;
@@ -579,6 +702,7 @@ ReportResult writeReport(const ReportConfig& config, const std::function<void(co
   result.agentRuns = static_cast<int32_t>(found.agents.size());
   result.localityRuns = static_cast<int32_t>(found.localities.size());
   result.worlds = static_cast<int32_t>(roots.size());
+  result.resultsFiles = static_cast<int32_t>(found.results.size());
   result.tables = page.tables();
   result.images = page.images();
   std::tie(result.html, result.markdown) = page.write("winnav report");

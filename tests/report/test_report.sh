@@ -1,8 +1,8 @@
 #!/usr/bin/env bash
-# The HTML report of a tiny run, opened by headless Chromium (Debian's chromium): the DOM has
-# every table, chart and picture, every image decodes with a non-zero size, the page logs no
-# console message, and a screenshot is kept (BUILD_DIR/report_screenshot.png, a person looks at
-# it). Without chromium it says so and passes. Usage: test_report.sh WINNAV_BINARY SOURCE_DIR BUILD_DIR
+# The HTML report of a tiny run and of a results file made from it, opened by headless Chromium
+# (Debian's chromium): the DOM has every table, chart (the results file's bar chart too) and
+# picture, every image decodes with a non-zero size, the page logs no console message, and a
+# screenshot is kept (BUILD_DIR/report_screenshot.png, a person looks at it). Without chromium it says so and passes. Usage: test_report.sh WINNAV_BINARY SOURCE_DIR BUILD_DIR
 set -euo pipefail
 trap 'echo "FAIL: line $LINENO: $BASH_COMMAND"' ERR
 W="$1"
@@ -19,7 +19,22 @@ run "$W" locality train --data "$T/world" --features sem --epochs 2 --max-train-
 printf '[PAD]\n[UNK]\n[CLS]\n[SEP]\nwalk\nthe\n' > "$T/vocab.txt"
 run "$W" train --data "$T/world" --features sem --agent win-vlnbert --locality "$T/runs/loc" --iterations 2 \
     --validate-every 1 --max-eval 6 --vocab "$T/vocab.txt" --out "$T/runs/win"
-run "$W" report --runs "$T/runs" --out "$T/report" --episodes 2 --locality-views 2
+# A results file of the run, as docs/results holds them: its table and bar chart join the page.
+run "$W" results collect --out "$T/tiny_results.json" --caption "the tiny results" --run "tiny WIN=$T/runs/win"
+run "$W" report --runs "$T/runs" "$T/tiny_results.json" --out "$T/report" --episodes 2 --locality-views 2
+grep -q 'the tiny results' "$T/report/report.md"
+grep -q 'img/tiny_results_sr.svg' "$T/report/report.md"
+grep -q '1 results files' "$T/log.txt"
+# A file that is not a results file, and a results file with a malformed row: one error line
+# naming the file (and the field), exit 1.
+report_fails() {  # report_fails INPUT MESSAGE
+  if "$W" report --runs "$1" --out "$T/bad_report" > "$T/bad.txt" 2>&1; then echo "FAIL: $1 was accepted"; exit 1; fi
+  grep -qF "$2" "$T/bad.txt" || { cat "$T/bad.txt"; echo "FAIL: expected '$2'"; exit 1; }
+}
+report_fails "$T/vocab.txt" "vocab.txt: a file, and not a results file"
+python3 -c "import json, sys; r = json.load(open(sys.argv[1])); del r['rows'][0]['sr']; json.dump(r, open(sys.argv[2], 'w'))" \
+  "$T/tiny_results.json" "$T/broken_results.json"
+report_fails "$T/broken_results.json" "broken_results.json: field 'rows'[0]"
 grep -q 'report: .*index.html' "$T/log.txt"
 test -s "$T/report/index.html" -a -s "$T/report/report.md"
 # The Markdown names what the page shows.
@@ -65,10 +80,12 @@ from html.parser import HTMLParser
 class Page(HTMLParser):
     def __init__(self):
         super().__init__()
-        self.tags, self.body, self.imgs = {}, {}, []
+        self.tags, self.body, self.imgs, self.svg_labels = {}, {}, [], []
     def handle_starttag(self, tag, attrs):
         self.tags[tag] = self.tags.get(tag, 0) + 1
         a = dict(attrs)
+        if tag == "svg":
+            self.svg_labels.append(a.get("aria-label", ""))
         if tag == "body":
             self.body = a
         if tag == "img":
@@ -79,8 +96,10 @@ p.feed(open(sys.argv[1]).read())
 problems = []
 # The agents' table and the predictor's; the loss, success and mIoU charts and an episode graph
 # or plan per episode; pictures: 2 locality maps, 2 plans, 2 believed maps, 1 adjacency map.
-if p.tags.get("table", 0) < 2: problems.append("tables: %d, want >= 2" % p.tags.get("table", 0))
-if p.tags.get("svg", 0) < 3: problems.append("charts: %d, want >= 3" % p.tags.get("svg", 0))
+# The results file adds a table and a bar chart.
+if p.tags.get("table", 0) < 3: problems.append("tables: %d, want >= 3" % p.tags.get("table", 0))
+if p.tags.get("svg", 0) < 4: problems.append("charts: %d, want >= 4" % p.tags.get("svg", 0))
+if not any("SR per row" in l for l in p.svg_labels): problems.append("no bar chart of the results file")
 if len(p.imgs) < 7: problems.append("images: %d, want >= 7" % len(p.imgs))
 if any(not i.get("src", "").startswith("data:image/png;base64,") for i in p.imgs): problems.append("an image is not embedded")
 decoded = p.body.get("data-images-decoded", "")

@@ -16,7 +16,8 @@ namespace winnav::experiments {
 
 struct ReportConfig {
   /// Run folders (winnav train, winnav locality train), folders holding them (a demo's output,
-  /// a folder of runs) and dataset roots (their Locality Knowledge: adjacency heat maps).
+  /// a folder of runs), dataset roots (their Locality Knowledge: adjacency heat maps) and
+  /// results files (docs/results/NAME.json: their tables and a bar chart of each).
   std::vector<std::filesystem::path> inputs;
   std::filesystem::path out;  ///< OUT/index.html, OUT/report.md
   int32_t episodes = 3;       ///< val_unseen episodes drawn per agent (0: none)
@@ -25,12 +26,13 @@ struct ReportConfig {
 
 struct ReportResult {
   std::filesystem::path html, markdown;
-  int32_t agentRuns = 0, localityRuns = 0, worlds = 0;
+  int32_t agentRuns = 0, localityRuns = 0, worlds = 0, resultsFiles = 0;
   int32_t tables = 0, images = 0;  ///< what the page holds (images: pictures and charts)
 };
 
 /// Writes the report. Throws Error naming the input that does not exist or holds no run and no
-/// dataset root, or a run folder's malformed file.
+/// dataset root, a file that is not a results file, or a run folder's or results file's
+/// malformed file and field.
 ReportResult writeReport(const ReportConfig& config, const std::function<void(const std::string&)>& progress);
 
 }  // namespace winnav::experiments
