@@ -47,6 +47,9 @@ mkdir -p docs/analysis
 python3 - "$D" "${args[@]}" > "docs/analysis/$results.json.tmp" <<'PY'
 import json, statistics, subprocess, sys
 
+sys.path.insert(0, "scripts")
+import sr_by_length  # noqa: E402  (its neighbour counts: one definition of branching)
+
 root, rest = sys.argv[1], sys.argv[2:]
 out = {"caption": "val_seen against val_unseen on Matterport3D R2R for each agent's RL seeds (pooled): val_seen's SR "
                   "reweighted to val_unseen's mix of path lengths, of branching (mean navigable neighbours of the "
@@ -80,11 +83,7 @@ for split in ("train", "val_seen", "val_unseen"):
     paths = json.load(open(f"{root}/R2R/R2R_{split}.json"))
     graphs, branching, sizes = {}, [], []
     for p in paths:
-        if p["scan"] not in graphs:
-            nodes = json.load(open(f"{root}/connectivity/{p['scan']}_connectivity.json"))
-            graphs[p["scan"]] = {n["image_id"]: sum(1 for j, u in enumerate(n["unobstructed"]) if u and nodes[j]["included"])
-                                 for n in nodes if n["included"]}
-        g = graphs[p["scan"]]
+        g = sr_by_length.neighbours(root, p["scan"], graphs)
         branching.append(statistics.mean(g[v] for v in p["path"][:-1]))
         sizes.append(len(g))
     out["splits"][split] = {"paths": len(paths), "scans": len(graphs),
