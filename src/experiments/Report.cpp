@@ -296,10 +296,22 @@ std::string svgBarChart(const std::string& title, const std::string& xLabel, con
   return svg.str();
 }
 
-/// The report as it is assembled: HTML and Markdown side by side, images under OUT/img/.
+/// The report as it is assembled: HTML and Markdown side by side, images under img/. It is
+/// written into a staging folder beside OUT (.NAME.partial) and moved into OUT only by write(),
+/// so that a report that fails half way leaves OUT, and an earlier report there, as they were.
 class Page {
  public:
-  explicit Page(fs::path out) : out_(std::move(out)) { fs::create_directories(out_ / "img"); }
+  explicit Page(const fs::path& out) : final_(out.filename().empty() ? out.parent_path() : out) {
+    out_ = final_.parent_path() / ("." + final_.filename().string() + ".partial");
+    fs::remove_all(out_);  // left by a report that was killed
+    fs::create_directories(out_ / "img");
+  }
+  Page(const Page&) = delete;
+  Page& operator=(const Page&) = delete;
+  ~Page() {
+    std::error_code ec;
+    fs::remove_all(out_, ec);
+  }
 
   void heading(int level, const std::string& text) {
     html_ << "<h" << level << ">" << escape(text) << "</h" << level << ">\n";
@@ -354,13 +366,19 @@ class Page {
          << "</body></html>\n";
     writeFileAtomically(out_ / "index.html", page.str());
     writeFileAtomically(out_ / "report.md", "# " + title + "\n\n" + md_.str());
-    return {out_ / "index.html", out_ / "report.md"};
+    // Into OUT: each image and then the two pages, each one rename replacing the file it meets.
+    fs::create_directories(final_ / "img");
+    for (const auto& image : fs::directory_iterator(out_ / "img")) {
+      fs::rename(image.path(), final_ / "img" / image.path().filename());
+    }
+    for (const char* file : {"index.html", "report.md"}) fs::rename(out_ / file, final_ / file);
+    return {final_ / "index.html", final_ / "report.md"};
   }
   int32_t tables() const { return tables_; }
   int32_t images() const { return images_; }
 
  private:
-  fs::path out_;
+  fs::path final_, out_;  // OUT, and the staging folder the page is written into
   std::ostringstream html_, md_;
   int32_t tables_ = 0, images_ = 0;
 };

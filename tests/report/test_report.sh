@@ -26,15 +26,22 @@ grep -q 'the tiny results' "$T/report/report.md"
 grep -q 'img/tiny_results_sr.svg' "$T/report/report.md"
 grep -q '1 results files' "$T/log.txt"
 # A file that is not a results file, and a results file with a malformed row: one error line
-# naming the file (and the field), exit 1.
-report_fails() {  # report_fails INPUT MESSAGE
-  if "$W" report --runs "$1" --out "$T/bad_report" > "$T/bad.txt" 2>&1; then echo "FAIL: $1 was accepted"; exit 1; fi
-  grep -qF "$2" "$T/bad.txt" || { cat "$T/bad.txt"; echo "FAIL: expected '$2'"; exit 1; }
+# naming the file (and the field), exit 1, and no OUT folder (nor its staging folder) left behind.
+report_fails() {  # report_fails OUT MESSAGE INPUT...
+  local out="$1" message="$2"; shift 2
+  if "$W" report --runs "$@" --out "$out" > "$T/bad.txt" 2>&1; then echo "FAIL: $* was accepted"; exit 1; fi
+  grep -qF "$message" "$T/bad.txt" || { cat "$T/bad.txt"; echo "FAIL: expected '$message'"; exit 1; }
+  [ ! -e "$(dirname "$out")/.$(basename "$out").partial" ] || { echo "FAIL: a staging folder was left"; exit 1; }
 }
-report_fails "$T/vocab.txt" "vocab.txt: a file, and not a results file"
+report_fails "$T/bad_report" "vocab.txt: a file, and not a results file" "$T/vocab.txt"
 python3 -c "import json, sys; r = json.load(open(sys.argv[1])); del r['rows'][0]['sr']; json.dump(r, open(sys.argv[2], 'w'))" \
   "$T/tiny_results.json" "$T/broken_results.json"
-report_fails "$T/broken_results.json" "broken_results.json: field 'rows'[0]"
+report_fails "$T/bad_report" "broken_results.json: field 'rows'[0]" "$T/broken_results.json"
+[ ! -e "$T/bad_report" ] || { ls -R "$T/bad_report"; echo "FAIL: a failed report left $T/bad_report"; exit 1; }
+# A report that fails over an earlier one leaves that one as it was.
+before=$(cd "$T/report" && find . -type f -exec md5sum {} + | sort)
+report_fails "$T/report" "broken_results.json: field 'rows'[0]" "$T/runs" "$T/broken_results.json"
+[ "$(cd "$T/report" && find . -type f -exec md5sum {} + | sort)" = "$before" ] || { echo "FAIL: a failed report changed the earlier one"; exit 1; }
 grep -q 'report: .*index.html' "$T/log.txt"
 test -s "$T/report/index.html" -a -s "$T/report/report.md"
 # The Markdown names what the page shows.
