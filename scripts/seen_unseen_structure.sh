@@ -22,15 +22,7 @@ D="${3:-../shared/data/mp3d}"
 seeds="${SEEDS:-3}"
 # shellcheck source=scripts/rescore_lib.sh
 source scripts/rescore_lib.sh
-seed_run() {  # seed_run NAME SEED: the RL stage of NAME with that seed
-  if [ "$2" = 0 ]; then echo "$chain/${1}_rl"; else echo "$seeds_runs/${1}_rl_seed$2"; fi
-}
-for r in "$b" "$w"; do
-  for ((s = 0; s < seeds; s++)); do
-    run="$(seed_run "$r" "$s")"
-    [ -f "$run/report.json" ] || { echo "seen_unseen_structure.sh: $run/report.json: missing (run ${chain_pair}bash scripts/rl_stage_seeds.sh $chain $seeds_runs first)" >&2; exit 1; }
-  done
-done
+require_seeds "$seeds"
 args=()  # per agent: NAME LABEL TRAIN.jsonl, then its seeds' val_seen and val_unseen files
 for r in "$b" "$w"; do
   label="$base_label"

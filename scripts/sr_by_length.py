@@ -20,6 +20,7 @@ Usage: scripts/sr_by_length.py [--data ROOT] [--by length|branching|both] --seen
 """
 import argparse
 import json
+import os
 import sys
 
 EDGES = [8.0, 10.0, 12.0]  # metres: buckets < 8, 8-10, 10-12, >= 12
@@ -50,8 +51,22 @@ def bucket_names(by="length"):
 
 
 def fail(message):
-    print(f"sr_by_length: {message}", file=sys.stderr)
+    print(f"{os.path.basename(sys.argv[0]).removesuffix('.py')}: {message}", file=sys.stderr)
     sys.exit(1)
+
+
+def read_episodes(episodes_file):
+    """(line number, instr_id, path_id, sr, spl) of each line of a `winnav eval --per-episode` file."""
+    try:
+        lines = open(episodes_file).read().splitlines()
+    except OSError as e:
+        fail(f"{episodes_file}: {e}")
+    for n, line in enumerate(lines, 1):
+        try:
+            e = json.loads(line)
+            yield n, e["instr_id"], e["instr_id"].rsplit("_", 1)[0], float(e["sr"]), float(e["spl"])
+        except (ValueError, KeyError, AttributeError, TypeError) as err:
+            fail(f"{episodes_file}: line {n}: not an episode line of `winnav eval --per-episode` ({err})")
 
 
 def neighbours(root, scan, cache):
@@ -97,19 +112,9 @@ def by_bucket(root, split, episodes_files, by="length"):
     buckets = path_buckets(root, split, by)
     rows = [[0, 0.0, 0.0] for _ in bucket_names(by)]  # episodes, sum sr, sum spl
     for episodes_file in episodes_files:
-        try:
-            lines = open(episodes_file).read().splitlines()
-        except OSError as e:
-            fail(f"{episodes_file}: {e}")
-        for n, line in enumerate(lines, 1):
-            try:
-                e = json.loads(line)
-                path_id = e["instr_id"].rsplit("_", 1)[0]
-                sr, spl = float(e["sr"]), float(e["spl"])
-            except (ValueError, KeyError, AttributeError) as err:
-                fail(f"{episodes_file}: line {n}: not an episode line of `winnav eval --per-episode` ({err})")
+        for n, instr_id, path_id, sr, spl in read_episodes(episodes_file):
             if path_id not in buckets:
-                fail(f"{episodes_file}: line {n}: instr_id '{e['instr_id']}' is not in R2R_{split}.json")
+                fail(f"{episodes_file}: line {n}: instr_id '{instr_id}' is not in R2R_{split}.json")
             row = rows[buckets[path_id]]
             row[0] += 1
             row[1] += sr

@@ -38,17 +38,11 @@ source scripts/mp3d_runs_lib.sh "$runs" "${4:-../runs/mp3d}" "${5:-../shared/dat
 for r in "${b}_rl" "${w}_proc" "${w}_mp3d" "${w}_rl"; do
   [ -f "$chain/$r/report.json" ] || { echo "win_grid_sweep.sh: $chain/$r/report.json: missing (run ${chain_pair}PROC_INIT_FROM=../runs/rl_long TAG=restart RL_ITERATIONS=3000 bash scripts/mp3d_rl_long.sh $chain first)" >&2; exit 1; }
 done
-for ((s = 1; s < seeds; s++)); do
-  for r in "$b" "$w"; do
-    [ -f "$seeds_runs/${r}_rl_seed$s/report.json" ] || { echo "win_grid_sweep.sh: $seeds_runs/${r}_rl_seed$s/report.json: missing (run ${chain_pair}bash scripts/rl_stage_seeds.sh $chain $seeds_runs first)" >&2; exit 1; }
-  done
-done
+require_seeds "$seeds"
 
 mp3d_run() { if [ "$1" = 5 ]; then echo "$chain/${w}_mp3d"; else echo "$runs/${w}_g$1_mp3d"; fi; }
 rl_run() {  # rl_run GRID SEED
-  if [ "$1" != 5 ]; then echo "$runs/${w}_g$1_rl_seed$2"
-  elif [ "$2" = 0 ]; then echo "$chain/${w}_rl"
-  else echo "$seeds_runs/${w}_rl_seed$2"; fi
+  if [ "$1" != 5 ]; then echo "$runs/${w}_g$1_rl_seed$2"; else seed_run "$w" "$2"; fi
 }
 for g in "${grids[@]}"; do
   [ -f "$mp3d/loc$g/best.pt" ] || $W locality train --data "$D" --features "$F" --grid "$g" --epochs 2 --threads 1 --out "$mp3d/loc$g" >> "$runs/loc$g.log" 2>&1
@@ -103,8 +97,8 @@ for r in "${done_runs[@]}"; do
   [ -f "$r/report.json" ] || { echo "win_grid_sweep.sh: $r has not finished (see $r.log); run the script again to continue it" >&2; exit 1; }
 done
 
-rows=(--run "$base_label (no map), Matterport3D best.pt + 3000 with RL=$chain/${b}_rl")
-for ((s = 1; s < seeds; s++)); do rows+=(--run "$base_label (no map), Matterport3D best.pt + 3000 with RL=$seeds_runs/${b}_rl_seed$s"); done
+rows=()
+for ((s = 0; s < seeds; s++)); do rows+=(--run "$base_label (no map), Matterport3D best.pt + 3000 with RL=$(seed_run "$b" "$s")"); done
 predictors=()
 for g in "${grids[@]}"; do
   for ((s = 0; s < seeds; s++)); do

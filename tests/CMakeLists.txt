@@ -81,6 +81,10 @@ set_tests_properties(Scripts.LsanTracerOnlyRerunsNothingElse PROPERTIES LABELS "
 add_test(NAME Scripts.SrByLengthReweightsValSeen
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/scripts/test_sr_by_length.sh ${CMAKE_SOURCE_DIR})
 set_tests_properties(Scripts.SrByLengthReweightsValSeen PROPERTIES LABELS "unit" TIMEOUT 120)
+# scripts/sr_by_map_quality.py (R2R SR by the predictor's accuracy along the path, per agent) on hand-made files.
+add_test(NAME Scripts.SrByMapQualityGroupsPaths
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/scripts/test_sr_by_map_quality.sh ${CMAKE_SOURCE_DIR})
+set_tests_properties(Scripts.SrByMapQualityGroupsPaths PROPERTIES LABELS "unit" TIMEOUT 120)
 # scripts/r2r_room_words.py (does the last room word name the goal's room type?) on a hand-made root.
 add_test(NAME Scripts.RoomWordsMatchTheGoalsRegion
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/scripts/test_r2r_room_words.sh ${CMAKE_SOURCE_DIR})

@@ -11,6 +11,7 @@
 #include "Commands.h"
 #include "ConfigFlags.h"
 #include "winnav/bench/ModelBenchmarks.h"
+#include "winnav/core/AtomicFile.h"
 #include "winnav/core/Error.h"
 #include "winnav/core/Timer.h"
 #include "winnav/experiments/BenchTables.h"
@@ -30,9 +31,31 @@ struct LocalityTrainOptions {
 };
 
 struct LocalityEvalOptions {
-  std::string data, run, split = "val_unseen", features, labels;
+  std::string data, run, split = "val_unseen", features, labels, perPath;
   bool json = false;
 };
+
+/// `--per-path FILE`: one JSON line per path of the split, what scripts/sr_by_map_quality.py
+/// joins to the agents' episodes by path id.
+void writePerPath(const train::LocalityEvalReport& r, const std::string& file) {
+  const auto share = [](int64_t part, int64_t whole) {
+    return whole > 0 ? nlohmann::json(static_cast<double>(part) / static_cast<double>(whole)) : nlohmann::json();
+  };
+  writeFileAtomically(file, [&](std::ostream& out) {
+    for (const auto& p : r.byPath) {
+      nlohmann::ordered_json j;
+      j["ids"] = p.ids;
+      j["scan"] = p.scan;
+      j["steps"] = p.steps;
+      j["cells"] = p.cells;
+      j["accuracy"] = share(p.correct, p.cells);
+      j["hidden_cells"] = p.hiddenCells;
+      j["hidden_accuracy"] = share(p.hiddenCorrect, p.hiddenCells);
+      out << j.dump() << '\n';
+    }
+  });
+  std::cerr << "wrote " << r.byPath.size() << " paths of " << r.split << " to " << file << '\n';
+}
 
 struct LocalityShowOptions {
   std::string data, run, scan, viewpoint, out, features;
@@ -100,6 +123,7 @@ void localityEval(const LocalityEvalOptions& o) {
   if (!o.labels.empty()) labels = parseEnum<knowledge::LabelRule>(o.labels, "locality eval", "--labels");
   const auto r =
       train::evaluateLocalityPredictor(o.data, o.run, o.split, resolveFeatures(o.data, o.features), labels);
+  if (!o.perPath.empty()) writePerPath(r, o.perPath);
   if (o.json) {
     using Ordered = nlohmann::ordered_json;  // keys in the documented order
     auto metrics = [](const train::LocalityMetrics& m) {
@@ -171,6 +195,9 @@ void registerLocalityCommands(CLI::App& app) {
   leCmd->add_option("--labels", le->labels, "Matterport3D ground truth: nearest or extent (default: the run's)")
       ->check(CLI::IsMember(enumNames<knowledge::LabelRule>()));
   leCmd->add_flag("--json", le->json, "one JSON object");
+  leCmd->add_option("--per-path", le->perPath,
+                    "also write FILE: per path of the split, one JSON line (ids, scan, steps, known cells, accuracy, "
+                    "hidden accuracy), the predictor's score along that path");
   leCmd->callback([le] { localityEval(*le); });
   auto ls = std::make_shared<LocalityShowOptions>();
   auto* lsCmd = loc->add_subcommand("show", "Draw a predicted locality map next to its ground truth");

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <map>
 #include <numeric>
 #include <set>
 
@@ -82,9 +83,14 @@ LocalityWorld loadLocalityWorld(const fs::path& root, const fs::path& featuresFi
 
 PathSplit loadPathSplit(const LocalityWorld& w, const std::string& split, int32_t maxPaths) {
   PathSplit out;
-  std::set<std::pair<std::string, std::vector<std::string>>> seen;
+  std::map<std::pair<std::string, std::vector<std::string>>, int32_t> seen;  // path -> index, -1: unusable
   for (const io::EpisodeRecord& e : io::loadR2R(w.paths.episodes(io::Task::kR2R, split))) {
-    if (e.path.size() < 2 || !seen.insert({e.scan, e.path}).second) continue;
+    if (e.path.size() < 2) continue;
+    const auto [it, fresh] = seen.emplace(std::pair{e.scan, e.path}, -1);
+    if (!fresh) {
+      if (it->second >= 0) out.ids[static_cast<size_t>(it->second)].push_back(e.id);
+      continue;
+    }
     const auto scan = w.graphs.find(e.scan);
     if (!scan) continue;
     const graph::NavGraph& g = w.graphs.graph(*scan);
@@ -98,6 +104,8 @@ PathSplit loadPathSplit(const LocalityWorld& w, const std::string& split, int32_
     out.paths.push_back(nodes);
     out.startHeading.push_back(headingStep(e.headingRad));
     out.scanOfPath.push_back(*scan);
+    out.ids.push_back({e.id});
+    it->second = static_cast<int32_t>(out.paths.size()) - 1;
     if (maxPaths > 0 && static_cast<int32_t>(out.paths.size()) >= maxPaths) break;
   }
   WINNAV_CHECK(!out.paths.empty(), w.paths.episodes(io::Task::kR2R, split).string(),
@@ -157,20 +165,23 @@ std::vector<int32_t> perturb(const graph::NavGraph& g, const std::vector<int32_t
 }
 
 std::vector<Trajectory> makeTrajectories(const LocalityWorld& w, const PathSplit& split, int32_t headings, double perturbP,
-                                         uint64_t seed, bool train) {
+                                         uint64_t seed, bool train, std::vector<int32_t>* pathOf) {
   std::vector<Trajectory> out;
+  if (pathOf) pathOf->clear();
+  const auto keep = [&](Trajectory t, size_t p) {
+    if (t.empty()) return;
+    out.push_back(std::move(t));
+    if (pathOf) pathOf->push_back(static_cast<int32_t>(p));
+  };
   for (size_t p = 0; p < split.paths.size(); ++p) {
     Rng rng = Rng::forItem(seed, p);
     const int32_t scan = split.scanOfPath[p];
     for (int32_t k = 0; k < headings; ++k) {
       const int32_t h0 = k == 0 ? split.startHeading[p] : static_cast<int32_t>(rng.uniformInt(0, kHeadingCount - 1));
-      out.push_back(walk(w, scan, split.paths[p], h0));
-      if (train && perturbP > 0) {
-        out.push_back(walk(w, scan, perturb(w.graphs.graph(scan), split.paths[p], perturbP, rng), h0));
-      }
+      keep(walk(w, scan, split.paths[p], h0), p);
+      if (train && perturbP > 0) keep(walk(w, scan, perturb(w.graphs.graph(scan), split.paths[p], perturbP, rng), h0), p);
     }
   }
-  out.erase(std::remove_if(out.begin(), out.end(), [](const Trajectory& t) { return t.empty(); }), out.end());
   return out;
 }
 

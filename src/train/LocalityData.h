@@ -44,6 +44,7 @@ struct PathSplit {
   std::vector<std::vector<int32_t>> paths;  // rows along each unique R2R path
   std::vector<int32_t> startHeading;        // R2R start heading index of each path
   std::vector<int32_t> scanOfPath;          // GraphSet index
+  std::vector<std::vector<std::string>> ids;  // ids of the episodes on each path (EpisodeRecord::id)
 };
 
 struct LocalityWorld {
@@ -74,9 +75,11 @@ Trajectory walk(const LocalityWorld& w, int32_t scan, const std::vector<int32_t>
 /// the path's next node, then the shortest way on to the goal (at most path length + 4 steps).
 std::vector<int32_t> perturb(const graph::NavGraph& g, const std::vector<int32_t>& path, double p, Rng& rng);
 /// `headings` trajectories per path (the first from R2R's start heading, the others random),
-/// each with a perturbed twin when `train` and perturbP > 0; empty ones dropped.
+/// each with a perturbed twin when `train` and perturbP > 0; empty ones dropped. `pathOf`, when
+/// given, receives each trajectory's path index.
 std::vector<Trajectory> makeTrajectories(const LocalityWorld& w, const PathSplit& split, int32_t headings,
-                                         double perturbP, uint64_t seed, bool train);
+                                         double perturbP, uint64_t seed, bool train,
+                                         std::vector<int32_t>* pathOf = nullptr);
 
 /// Tensors of step t of a batch of trajectories (rows past a trajectory's end are padding).
 struct StepBatch {

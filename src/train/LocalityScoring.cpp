@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <set>
 
+#include "winnav/core/Error.h"
 #include "winnav/knowledge/Adjacency.h"
 #include "winnav/knowledge/LabelKnowledge.h"
 #include "winnav/knowledge/LocalityMap.h"
@@ -105,7 +106,8 @@ struct Confusion {
 }  // namespace
 
 LocalityEvalReport evaluatePredictor(models::LocalityPredictor& net, const LocalityWorld& w, const Prior& prior,
-                            const std::vector<Trajectory>& trajectories, const std::string& splitName) {
+                            const std::vector<Trajectory>& trajectories, const std::string& splitName,
+                            const std::vector<int32_t>& pathOf) {
   torch::NoGradGuard noGrad;
   net->eval();
   Confusion pred, pri, vis, priTrue;
@@ -117,6 +119,9 @@ LocalityEvalReport evaluatePredictor(models::LocalityPredictor& net, const Local
   std::vector<int32_t> ringOf(static_cast<size_t>(cells));
   for (int64_t c = 0; c < cells; ++c) ringOf[static_cast<size_t>(c)] = knowledge::cellRing(static_cast<int32_t>(c), grid);
   std::vector<Confusion> ringPred(rings), ringPri(rings), ringVis(rings);
+  WINNAV_CHECK(pathOf.empty() || pathOf.size() == trajectories.size(), "evaluatePredictor: ", pathOf.size(),
+               " path indices for ", trajectories.size(), " trajectories");
+  if (!pathOf.empty()) report.byPath.resize(static_cast<size_t>(*std::max_element(pathOf.begin(), pathOf.end())) + 1);
   for (const auto& batch : trajectoryBatches(trajectories, 64, 0, false)) {
     models::LocalityState state = net->initialState(static_cast<int64_t>(batch.size()));
     for (size_t t = 0; t < longest(batch); ++t) {
@@ -139,11 +144,20 @@ LocalityEvalReport evaluatePredictor(models::LocalityPredictor& net, const Local
       for (int64_t i = 0; i < static_cast<int64_t>(batch.size()); ++i) {
         if (!rows[i]) continue;
         ++report.steps;
+        LocalityPathScore* path =
+            pathOf.empty() ? nullptr : &report.byPath[static_cast<size_t>(pathOf[static_cast<size_t>(batch[i] - trajectories.data())])];
+        if (path) ++path->steps;
         for (int64_t c = 0; c < cells; ++c) {
           const int64_t truth = tg[i * cells + c];
           if (truth == kIgnore) continue;
           const bool seen = vv[i * cells + c];
           const int64_t predicted = pp[i * cells + c], fromPrior = prior.predict(room[i], c);
+          if (path) {
+            ++path->cells;
+            path->correct += predicted == truth;
+            path->hiddenCells += !seen;
+            path->hiddenCorrect += !seen && predicted == truth;
+          }
           const int64_t fromVisible = seen ? qq[i * cells + c] : room[i];
           pred.add(truth, predicted, !seen);
           pri.add(truth, fromPrior, !seen);

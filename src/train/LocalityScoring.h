@@ -29,8 +29,11 @@ struct Prior {
 /// The prior of the train paths' maps and the connected adjacency of the train scans.
 Prior buildPrior(const std::filesystem::path& root, const LocalityWorld& w, const PathSplit& train);
 
-/// The predictor and the three references on `trajectories` (greedy, no gradients).
+/// The predictor and the three references on `trajectories` (greedy, no gradients). With
+/// `pathOf` (each trajectory's path index, makeTrajectories), byPath holds the predictor's counts
+/// per path; its ids and scans are the caller's to fill.
 LocalityEvalReport evaluatePredictor(models::LocalityPredictor& net, const LocalityWorld& w, const Prior& prior,
-                                     const std::vector<Trajectory>& trajectories, const std::string& splitName);
+                                     const std::vector<Trajectory>& trajectories, const std::string& splitName,
+                                     const std::vector<int32_t>& pathOf = {});
 
 }  // namespace winnav::train::detail

@@ -203,8 +203,14 @@ LocalityEvalReport evaluateLocalityPredictor(const fs::path& root, const fs::pat
   const PathSplit s = loadPathSplit(w, split, run.config.maxEvalPaths);
   const Prior prior = buildPrior(root, w, train);
   models::LocalityPredictor net = loadBestPredictor(runDir, run);
-  LocalityEvalReport r =
-      evaluatePredictor(net, w, prior, makeTrajectories(w, s, 2, 0.0, run.config.seed + 7919, false), split);
+  std::vector<int32_t> pathOf;
+  const std::vector<Trajectory> trajectories = makeTrajectories(w, s, 2, 0.0, run.config.seed + 7919, false, &pathOf);
+  LocalityEvalReport r = evaluatePredictor(net, w, prior, trajectories, split, pathOf);
+  r.byPath.resize(s.paths.size());  // a path whose every trajectory was empty keeps zero counts
+  for (size_t p = 0; p < s.paths.size(); ++p) {
+    r.byPath[p].ids = s.ids[p];
+    r.byPath[p].scan = w.graphs.graph(s.scanOfPath[p]).scan();
+  }
   r.labels = maps.labels;
   return r;
 }

@@ -169,6 +169,17 @@ check "locality train" bash -c "'$W' locality train --data '$T/world' --features
 check "locality eval --json" bash -c "'$W' locality eval --data '$T/world' --run '$T/loc' --split val_seen --json > '$T/loc.json'"
 check "locality eval keys" json_keys "$T/loc.json" run data labels split trajectories steps predictor prior_only visible_only prior_only_true_room by_ring
 check "locality eval by_ring: one entry per ring of the 5x5 map, every ring known on floor plans" python3 -c "import json,sys; r=json.load(open('$T/loc.json'))['by_ring']; sys.exit(0 if [k['ring'] for k in r] == [0, 1, 2] and all(k['known_share'] == 1 for k in r) and sum(k['predictor']['cells'] for k in r) == json.load(open('$T/loc.json'))['predictor']['cells'] else 1)"
+check "locality eval --per-path: one line per path of the split, together the whole score" bash -c "'$W' locality eval --data '$T/world' --run '$T/loc' --split val_seen --json --per-path '$T/loc_paths.jsonl' > '$T/loc_pp.json' && python3 -c \"
+import json, sys
+r = json.load(open(sys.argv[1]))['predictor']
+ps = [json.loads(l) for l in open(sys.argv[2])]
+ids = [i for p in ps for i in p['ids']]
+episodes = json.load(open(sys.argv[3]))
+assert len(ids) == len(set(ids)) and set(ids) == {str(e['path_id']) for e in episodes}, (ids, len(episodes))
+assert sum(p['cells'] for p in ps) == r['cells'] and sum(p['hidden_cells'] for p in ps) == r['hidden_cells'], r
+assert abs(sum(p['accuracy'] * p['cells'] for p in ps) / r['cells'] - r['accuracy']) < 1e-9, r
+assert all(p['scan'] and p['steps'] >= 2 and 0 <= p['accuracy'] <= 1 for p in ps), ps
+\" '$T/loc_pp.json' '$T/loc_paths.jsonl' '$T/world/R2R/R2R_val_seen.json'"
 check "locality eval prints the ring table" bash -c "'$W' locality eval --data '$T/world' --run '$T/loc' --split val_seen | grep -q '^by ring'"
 check "locality eval --labels (no effect on floor plans)" bash -c "'$W' locality eval --data '$T/world' --run '$T/loc' --split val_seen --labels extent --json > '$T/loc_extent.json'"
 check "locality eval --labels: the same scores, the rule named" same_but_labels "$T/loc.json" "$T/loc_extent.json" nearest extent

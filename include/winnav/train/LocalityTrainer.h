@@ -57,6 +57,16 @@ struct LocalityRing {
   double knownShare() const { return slots > 0 ? static_cast<double>(predictor.cells) / static_cast<double>(slots) : 0.0; }
 };
 
+/// The predictor along one path of the split, both start headings pooled: the ids of the
+/// episodes that share the path (R2R path_id; an instruction id is "<id>_<k>"), its scan, and
+/// its known cells (hidden ones: not visible from where the agent stands) and how many of them
+/// the predictor got right.
+struct LocalityPathScore {
+  std::vector<std::string> ids;
+  std::string scan;
+  int64_t steps = 0, cells = 0, correct = 0, hiddenCells = 0, hiddenCorrect = 0;
+};
+
 struct LocalityEvalReport {
   std::string split;
   int64_t trajectories = 0, steps = 0;
@@ -65,6 +75,9 @@ struct LocalityEvalReport {
   /// The predictor and the two references ring by ring, nearest first (grid / 2 + 1 rings):
   /// where the map is known and how the predictor's quality falls with distance.
   std::vector<LocalityRing> byRing;
+  /// Per path of the split, in the episodes file's order (evaluateLocalityPredictor only; not in
+  /// toJson()): which episodes get a good map and which a poor one.
+  std::vector<LocalityPathScore> byPath;
   /// The ground-truth rule scored against (evaluateLocalityPredictor); not in toJson().
   knowledge::LabelRule labels = knowledge::LabelRule::kNearest;
   io::Json toJson() const;
