@@ -28,7 +28,8 @@ require_seeds "$seeds"
 source scripts/rescore_lib.sh
 mkdir -p docs/analysis
 out="docs/analysis/$results.json"
-echo "{\"caption\": \"$base_label and $win_label after the RL stage ($seeds seeds pooled) on Matterport3D R2R, SR per quartile of paths by the 5x5 Locality Predictor's accuracy along the path (all known cells, and hidden cells only: those the agent cannot see); sr_minus_first is $win_label minus $base_label (scripts/sr_by_map_quality.sh, scripts/sr_by_map_quality.py)\"" > "$out.tmp"
+parts="$(mktemp -d)"
+trap 'rm -rf "$parts"' EXIT
 for split in val_seen val_unseen; do
   paths="$loc/per_path_$split.jsonl"
   [ -s "$paths" ] || $W locality eval --data "$D" --run "$loc" --split "$split" --per-path "$paths" > /dev/null
@@ -43,12 +44,20 @@ for split in val_seen val_unseen; do
     done
   done
   for field in accuracy hidden_accuracy; do
-    echo ", \"${split}_$field\":" >> "$out.tmp"
-    python3 scripts/sr_by_map_quality.py --paths "$paths" --field "$field" "${runs[@]}" --json >> "$out.tmp"
+    python3 scripts/sr_by_map_quality.py --paths "$paths" --field "$field" "${runs[@]}" --json > "$parts/${split}_$field.json"
     python3 scripts/sr_by_map_quality.py --paths "$paths" --field "$field" "${runs[@]}"
   done
 done
-echo "}" >> "$out.tmp"
-python3 -c 'import json, sys; json.dump(json.load(open(sys.argv[1])), open(sys.argv[2], "w"), indent=1); print(file=open(sys.argv[2], "a"))' "$out.tmp" "$out"
-rm "$out.tmp"
+python3 - "$out" "$parts" "$base_label and $win_label after the RL stage ($seeds seeds pooled) on Matterport3D R2R, SR per quartile of paths by the 5x5 Locality Predictor's accuracy along the path (all known cells, and hidden cells only: those the agent cannot see); sr_minus_first is $win_label minus $base_label (scripts/sr_by_map_quality.sh, scripts/sr_by_map_quality.py)" <<'PY'
+import json, os, sys
+out, parts, caption = sys.argv[1:]
+doc = {"caption": caption}
+for split in ("val_seen", "val_unseen"):
+    for field in ("accuracy", "hidden_accuracy"):
+        doc[f"{split}_{field}"] = json.load(open(f"{parts}/{split}_{field}.json"))
+with open(out + ".tmp", "w") as f:
+    json.dump(doc, f, indent=1)
+    f.write("\n")
+os.replace(out + ".tmp", out)
+PY
 echo "wrote $out"
