@@ -6,7 +6,7 @@
 # results (RESULTS, with _stp appended for PAIR=stp), or exits naming a PAIR it does not know.
 # For the scripts that read the pair's RL seeds (scripts/rl_stage_seeds.sh), after they set chain
 # and seeds_runs: `seed_run NAME SEED` names a seed's run and `require_seeds SEEDS` exits naming
-# the first seed run without report.json.
+# the first seed run without report.json. `label_of NAME` prints the label of b or w.
 # shellcheck shell=bash disable=SC2034  # the sourcing script reads what pair() sets
 pair() {
   results="$1"
@@ -16,6 +16,9 @@ pair() {
     *) echo "$(basename "$0"): PAIR must be vlnbert or stp, not '$PAIR'" >&2; exit 1 ;;
   esac
   b="$base" w="${win//-/_}"
+}
+label_of() {  # label_of NAME: base_label for b, win_label for w
+  if [ "$1" = "$b" ]; then echo "$base_label"; else echo "$win_label"; fi
 }
 seed_run() {  # seed_run NAME SEED: NAME's RL stage with that seed; seed 0 is the chain's own
   : "${chain:?set chain before seed_run}" "${seeds_runs:?set seeds_runs before seed_run}"

@@ -25,8 +25,7 @@ source scripts/rescore_lib.sh
 require_seeds "$seeds"
 args=()  # per agent: NAME LABEL TRAIN.jsonl, then its seeds' val_seen and val_unseen files
 for r in "$b" "$w"; do
-  label="$base_label"
-  [ "$r" = "$b" ] || label="$win_label"
+  label="$(label_of "$r")"
   per_episode "$(seed_run "$r" 0)" train "$(seed_run "$r" 0)/by_length/train"
   args+=("$r" "$label" "$(seed_run "$r" 0)/by_length/train.jsonl" "$seeds")
   for ((s = 0; s < seeds; s++)); do

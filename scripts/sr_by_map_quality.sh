@@ -35,8 +35,7 @@ for split in val_seen val_unseen; do
   [ -s "$paths" ] || $W locality eval --data "$D" --run "$loc" --split "$split" --per-path "$paths" > /dev/null
   runs=()
   for r in "$b" "$w"; do
-    label="$base_label"
-    [ "$r" = "$b" ] || label="$win_label"
+    label="$(label_of "$r")"
     for ((s = 0; s < seeds; s++)); do
       run="$(seed_run "$r" "$s")"
       per_episode "$run" "$split" "$run/by_length/$split"

@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <cstdio>
 #include <iostream>
+#include <tuple>
 #include <utility>
 #include <vector>
 
@@ -20,6 +21,7 @@ struct CollectOptions {
   std::filesystem::path out;
   std::string experiment, caption;
   std::vector<std::string> runs;      ///< LABEL=RUN_DIR
+  std::vector<std::string> runsValSeen, runsLast;  ///< LABEL=RUN_DIR, scored at another validation
   std::vector<std::string> rescored;  ///< LABEL=RUN_DIR:VAL_SEEN_EVAL:VAL_UNSEEN_EVAL
   std::vector<std::string> locality;  ///< LABEL=EVAL_JSON
   bool keep = false;
@@ -35,16 +37,21 @@ std::pair<std::string, std::string> labelled(const std::string& spec, const std:
 }
 
 void collect(const CollectOptions& o) {
-  const bool agents = !o.runs.empty() || !o.rescored.empty();
+  const bool agents = !o.runs.empty() || !o.runsValSeen.empty() || !o.runsLast.empty() || !o.rescored.empty();
   WINNAV_CHECK(agents != !o.locality.empty(),
                "results collect: give --run or --rescored (agent runs) or --locality (scored predictors), not both");
   const std::string experiment = o.experiment.empty() ? o.out.stem().string() : o.experiment;
   io::Json results;
   if (agents) {
     std::vector<experiments::RunRecord> records;
-    for (const std::string& spec : o.runs) {
-      const auto [label, dir] = labelled(spec, "--run", "RUN_DIR");
-      records.push_back(experiments::readRunRecord(dir, label));
+    using experiments::RunScores;
+    for (const auto& [flag, specs, scores] : {std::tuple{"--run", &o.runs, RunScores::kBest},
+                                              std::tuple{"--run-val-seen", &o.runsValSeen, RunScores::kBestValSeen},
+                                              std::tuple{"--run-last", &o.runsLast, RunScores::kLast}}) {
+      for (const std::string& spec : *specs) {
+        const auto [label, dir] = labelled(spec, flag, "RUN_DIR");
+        records.push_back(experiments::readRunRecord(dir, label, scores));
+      }
     }
     for (const std::string& spec : o.rescored) {
       const char* form = "RUN_DIR:VAL_SEEN_EVAL:VAL_UNSEEN_EVAL[:MAP]";
@@ -106,6 +113,10 @@ void registerResultsCommands(CLI::App& app) {
   auto* collectCmd = group->add_subcommand("collect", "Write a results file from agent run folders or scored predictors");
   collectCmd->add_option("--out", c->out, "results JSON to write (e.g. docs/results/r2r_main.json)")->required();
   collectCmd->add_option("--run", c->runs, "LABEL=RUN_DIR, once per agent run (runs sharing a label are seeds)");
+  collectCmd->add_option("--run-val-seen", c->runsValSeen,
+                         "LABEL=RUN_DIR, scored at the validation of its best val_seen SPL (log.jsonl) instead of "
+                         "best.pt: the run as if val_unseen had played no part in choosing it");
+  collectCmd->add_option("--run-last", c->runsLast, "LABEL=RUN_DIR, scored at its last validation (log.jsonl)");
   collectCmd->add_option("--rescored", c->rescored,
                          "LABEL=RUN_DIR:VAL_SEEN_EVAL:VAL_UNSEEN_EVAL[:MAP], once per run whose best.pt was run again "
                          "under overrides (agent run --map, --locality, --room-prior-eps; then winnav eval --json per "

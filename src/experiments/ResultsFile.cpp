@@ -47,7 +47,7 @@ std::vector<Json> jsonLines(const fs::path& file) {
   return out;
 }
 
-RunRecord readRunRecord(const fs::path& run, const std::string& label) {
+RunRecord readRunRecord(const fs::path& run, const std::string& label, RunScores scores) {
   RunRecord r;
   r.dir = run;
   r.label = label;
@@ -102,29 +102,39 @@ RunRecord readRunRecord(const fs::path& run, const std::string& label) {
     r.minutes = seconds / 60;
   }
   const fs::path reportFile = run / "report.json";
-  if (fs::exists(reportFile)) {
+  r.scores = scores;
+  if (scores == RunScores::kBest && fs::exists(reportFile)) {
     const Json report = io::readJsonFile(reportFile);
     const io::JsonWhere at(reportFile.string());
     r.valSeen = scoresFromJson(io::requireField(report, "val_seen", at), reportFile.string());
     r.valUnseen = scoresFromJson(io::requireField(report, "val_unseen", at), reportFile.string());
     r.scoresFrom = "report.json";
-    if (!fs::exists(sessions)) {
-      r.minutes = io::asFiniteNumber(io::requireField(report, "seconds", at), at.field("seconds")) / 60;
-      r.cores = c.threads;
-    }
   } else {
-    // Not finished: the best validation so far (the rule best.pt follows).
+    // A validation of log.jsonl: the best so far by the run's own rule (a run that has not
+    // finished), the best by val_seen SPL, or the last.
     const fs::path log = run / "log.jsonl";
-    const Json* best = nullptr;
+    const std::string rule = scores == RunScores::kBestValSeen ? "val_seen" : enumName(c.select);
+    const Json* chosen = nullptr;
     std::vector<Json> lines = jsonLines(log);
     for (const Json& line : lines) {
       if (!line.contains("val_unseen")) continue;
-      if (best == nullptr || line["val_unseen"].value("spl", -1.0) > (*best)["val_unseen"].value("spl", -1.0)) best = &line;
+      if (chosen == nullptr || scores == RunScores::kLast ||
+          line[rule].value("spl", -1.0) > (*chosen)[rule].value("spl", -1.0)) {
+        chosen = &line;
+      }
     }
-    WINNAV_CHECK(best != nullptr, log.string(), ": no validation yet (nothing to report)");
-    r.valSeen = scoresFromJson((*best)["val_seen"], log.string());
-    r.valUnseen = scoresFromJson((*best)["val_unseen"], log.string());
-    r.scoresFrom = "log.jsonl@" + std::to_string((*best)["iteration"].get<int64_t>());
+    WINNAV_CHECK(chosen != nullptr, log.string(), ": no validation yet (nothing to report)");
+    r.valSeen = scoresFromJson((*chosen)["val_seen"], log.string());
+    r.valUnseen = scoresFromJson((*chosen)["val_unseen"], log.string());
+    r.scoresFrom = "log.jsonl@" + std::to_string((*chosen)["iteration"].get<int64_t>());
+    if (scores == RunScores::kBestValSeen) r.scoresFrom += " (best val_seen SPL)";
+    if (scores == RunScores::kLast) r.scoresFrom += " (last validation)";
+  }
+  if (!fs::exists(sessions) && fs::exists(reportFile)) {
+    const Json report = io::readJsonFile(reportFile);
+    const io::JsonWhere at(reportFile.string());
+    r.minutes = io::asFiniteNumber(io::requireField(report, "seconds", at), at.field("seconds")) / 60;
+    r.cores = c.threads;
   }
   r.recipe = Json{{"il_weight", c.ilWeight},
                   {"rl_weight", c.rlWeight},
@@ -288,6 +298,12 @@ Json resultsJson(const std::string& experiment, const std::string& caption, cons
   Json rows = Json::array();
   for (const Key& key : order) {
     const auto& group = groups[key];
+    for (const RunRecord* r : group) {
+      WINNAV_CHECK(r->scores == group.front()->scores, "results: the seeds of '", std::get<0>(key),
+                   "' are scored at different validations (", group.front()->dir.string(), ": ",
+                   group.front()->scoresFrom, "; ", r->dir.string(), ": ", r->scoresFrom,
+                   "): give each choice its own label");
+    }
     for (const std::string& split : kSplits) {
       const io::Task task = std::get<6>(key);
       Json row{{"label", std::get<0>(key)}, {"world", std::get<4>(key)}, {"task", io::taskName(task)}, {"split", split},

@@ -26,7 +26,9 @@ namespace fs = std::filesystem;
 
 namespace {
 
-const char* const kSelectionRule = "best val_unseen SPL over validations (ties: the earlier)";
+std::string selectionRule(SelectSplit split) {
+  return std::string("best ") + enumName(split) + " SPL over validations (ties: the earlier)";
+}
 
 // The RNG stream of (iteration, rank): rank 0's is the single process's.
 uint64_t streamOf(int32_t iteration, const RankSpec& ranks) {
@@ -107,7 +109,7 @@ AgentTrainReport trainAgent(const fs::path& root, const fs::path& runDir, const 
     run.start(io::Json{{"train", config.toJson()},
                        {"data", fs::absolute(root).string()},
                        {"feature_dim", c.store->dim()},
-                       {"selection", kSelectionRule}});
+                       {"selection", selectionRule(config.select)}});
   }
   const std::vector<torch::Tensor> parameters = net->parameters();
   int64_t params = 0;
@@ -251,7 +253,7 @@ AgentTrainReport trainAgent(const fs::path& root, const fs::path& runDir, const 
     if (validate && lead) {
       const AgentScores seen = detail::scoreSplit(c, net, valSeen);
       const AgentScores unseen = detail::scoreSplit(c, net, valUnseen);
-      const double spl = unseen.get("spl");
+      const double spl = (config.select == SelectSplit::kValSeen ? seen : unseen).get("spl");
       const bool better = spl > start.bestSpl;
       if (better) {
         start.bestSpl = spl;

@@ -280,6 +280,10 @@ printf '# r\n<!-- results:main -->\nstale\n<!-- /results:main -->\n' > "$T/READM
 check "results readme --check on a stale table" one_error_line "differ" "$W" results readme --readme "$T/README.md" --results "$T/res" --check
 check "results readme" bash -c "'$W' results readme --readme '$T/README.md' --results '$T/res' > /dev/null && '$W' results readme --readme '$T/README.md' --results '$T/res' --check > /dev/null"
 check "results curves" bash -c "'$W' results curves --run '$T/agent' --out '$T/curves.png' > /dev/null && test -s '$T/curves.png'"
+check "results collect --run-val-seen and --run-last" bash -c "'$W' results collect --out '$T/res/sel.json' --run-val-seen 'seen=$T/agent' --run-last 'last=$T/agent' > /dev/null && grep -q 'log.jsonl@2 (best val_seen SPL)' '$T/res/sel.json' && grep -q 'log.jsonl@2 (last validation)' '$T/res/sel.json'"
+check "results collect mixing choices in one label" one_error_line "scored at different validations" "$W" results collect --out "$T/x.json" --run "L=$T/agent" --run-last "L=$T/agent"
+check "train --select val_seen" bash -c "'$W' train --data '$T/world' --features sem --agent tdstp --iterations 1 --validate-every 1 --max-eval 6 --vocab '$T/agentvocab.txt' --select val_seen --out '$T/agentsel' > /dev/null 2>&1 && grep -q 'best val_seen SPL' '$T/agentsel/config.json'"
+check "train --select of another split" one_error_line "--select" "$W" train --data "$T/world" --features sem --select test --out "$T/x"
 check "results collect bad --run" one_error_line "LABEL=RUN_DIR" "$W" results collect --out "$T/x.json" --run "$T/agent"
 check "results collect --rescored of two parts" one_error_line "is not LABEL=RUN_DIR:VAL_SEEN_EVAL:VAL_UNSEEN_EVAL" "$W" results collect --out "$T/x.json" --rescored "L=$T/agent:$T/x.json"
 check "results collect --rescored of five parts" one_error_line "is not LABEL=RUN_DIR:VAL_SEEN_EVAL:VAL_UNSEEN_EVAL" "$W" results collect --out "$T/x.json" --rescored "L=$T/agent:a:b:gt:more"

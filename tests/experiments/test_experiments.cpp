@@ -187,6 +187,61 @@ TEST(ResultsFile, SeedsShareARowAndTheReadmeBlockIsGeneratedFromTheFile) {
             std::string::npos);
 }
 
+// --run-val-seen and --run-last: a run scored at the validation of its best val_seen SPL, or at
+// its last, instead of at best.pt (chosen by val_unseen SPL); the seeds of a row share one choice.
+TEST(ResultsFile, ARunCanBeScoredAtItsBestValSeenOrItsLastValidation) {
+  test::TempDir dir;
+  const fs::path run = dir.path() / "b";
+  writeRun(run, dir.path() / "mp3d", 0, 30.0, true);  // report.json: val_unseen SR 30
+  {
+    // Validations at 1000..3000: val_unseen SPL peaks at 2000, val_seen SPL at 3000; 4000 is last.
+    std::ofstream log(run / "log.jsonl");
+    auto line = [&](int iteration, double seenSpl, double unseenSpl) {
+      auto scores = [](const std::string& split, double spl) {
+        train::AgentScores s;
+        s.split = split;
+        s.episodes = 10;
+        s.summary = {{"tl", 9.0}, {"ne", 6.0}, {"sr", spl + 2}, {"osr", spl}, {"spl", spl},
+                     {"ndtw", 50.0}, {"sdtw", 20.0}, {"cls", 40.0}};
+        return s.toJson();
+      };
+      log << io::Json{{"iteration", iteration}, {"loss", 1.0}, {"val_seen", scores("val_seen", seenSpl)},
+                      {"val_unseen", scores("val_unseen", unseenSpl)}, {"seconds", 60.0}}
+                 .dump()
+          << "\n";
+    };
+    line(1000, 20, 20);
+    line(2000, 22, 28);
+    line(3000, 26, 24);
+    line(4000, 26, 22);  // a tie on val_seen keeps the earlier validation
+  }
+  const RunRecord best = readRunRecord(run, "best");
+  const RunRecord seen = readRunRecord(run, "seen", RunScores::kBestValSeen);
+  const RunRecord last = readRunRecord(run, "last", RunScores::kLast);
+  EXPECT_EQ(best.scoresFrom, "report.json");
+  EXPECT_DOUBLE_EQ(best.valUnseen.get("sr"), 30.0);
+  EXPECT_EQ(seen.scoresFrom, "log.jsonl@3000 (best val_seen SPL)");
+  EXPECT_DOUBLE_EQ(seen.valUnseen.get("spl"), 24.0);
+  EXPECT_DOUBLE_EQ(seen.valSeen.get("spl"), 26.0);
+  EXPECT_EQ(last.scoresFrom, "log.jsonl@4000 (last validation)");
+  EXPECT_DOUBLE_EQ(last.valUnseen.get("spl"), 22.0);
+  // A run that has not finished follows its own rule, config.json's "select".
+  fs::remove(run / "report.json");
+  EXPECT_EQ(readRunRecord(run, "x").scoresFrom, "log.jsonl@2000");
+  io::Json config = io::readJsonFile(run / "config.json");
+  config["train"]["select"] = "val_seen";
+  std::ofstream(run / "config.json") << config.dump();
+  EXPECT_EQ(readRunRecord(run, "x").scoresFrom, "log.jsonl@3000");
+  // Seeds of one label must share one choice.
+  RunRecord mixed = seen;
+  mixed.label = "best";
+  EXPECT_THAT(test::errorMessage([&] { resultsJson("sel", "c", {best, mixed}); }),
+              test::HasSubstr("the seeds of 'best' are scored at different validations"));
+  const io::Json j = resultsJson("sel", "c", {best, seen, last});
+  EXPECT_EQ(j.at("rows").size(), 6u);
+  EXPECT_EQ(j.at("rows")[3].at("scores_from"), io::Json::array({"log.jsonl@3000 (best val_seen SPL)"}));
+}
+
 // --rescored: a finished run's best.pt scored again under overrides (`agent run`, then `eval
 // --json` per split) keeps the run's recipe, minutes and seed and takes the files' scores.
 TEST(ResultsFile, RescoredRunsTakeTheirScoresFromEvalFiles) {

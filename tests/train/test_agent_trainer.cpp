@@ -166,6 +166,34 @@ TEST_F(AgentTrainerFiles, TinyImitationRunBeatsTheRandomAgent) {
   EXPECT_GE(trained.get("sr"), randomSr + 20.0);
 }
 
+// --select val_seen: best.pt follows val_seen's SPL, so val_unseen's scores play no part in
+// the choice (the default follows val_unseen's, as above).
+TEST_F(AgentTrainerFiles, SelectValSeenChoosesBestByValSeenSpl) {
+  AgentTrainConfig c = tiny("tdstp");
+  c.iterations = 8;
+  c.validateEvery = 1;
+  c.select = SelectSplit::kValSeen;
+  const fs::path run = dir_->path() / "select-val-seen";
+  const AgentTrainReport r = trainAgent(root(), run, c, false);
+  double best = -1;
+  int32_t bestIteration = 0, unseenBestIteration = 0;
+  double unseenBest = -1;
+  for (const io::Json& line : logLines(run)) {
+    const double seen = line.at("val_seen").at("spl").get<double>();
+    const double unseen = line.at("val_unseen").at("spl").get<double>();
+    const auto it = line.at("iteration").get<int32_t>();
+    EXPECT_EQ(line.at("best").get<bool>(), seen > best) << "iteration " << it;
+    if (seen > best) best = seen, bestIteration = it;
+    if (unseen > unseenBest) unseenBest = unseen, unseenBestIteration = it;
+  }
+  std::printf("best val_seen SPL at %d, best val_unseen SPL at %d\n", bestIteration, unseenBestIteration);
+  EXPECT_EQ(r.bestIteration, bestIteration);
+  // best.pt is that validation's model: scored again, it gives that line's val_seen SPL.
+  EXPECT_DOUBLE_EQ(r.valSeen.get("spl"), best);
+  EXPECT_NE(io::readJsonFile(run / "config.json").at("selection").get<std::string>().find("val_seen SPL"),
+            std::string::npos);
+}
+
 TEST_F(AgentTrainerFiles, ResumedRunRepeatsAnUninterruptedOne) {
   AgentTrainConfig c = tiny("tdstp");
   c.rlWeight = 1.0;  // the sampled A2C pass draws from the RNG too

@@ -31,6 +31,17 @@
 
 namespace winnav::experiments {
 
+/// Which validation of an agent run a results row scores.
+enum class RunScores {
+  /// best.pt as the run chose it (report.json; a run that has not finished: its best
+  /// validation so far by the same rule, config.json's "select").
+  kBest,
+  /// The validation of the best val_seen SPL (log.jsonl; ties: the earlier): what best.pt
+  /// would have been had val_unseen played no part in the choice.
+  kBestValSeen,
+  kLast,  ///< the last validation (log.jsonl): no choice at all
+};
+
 /// One trained agent run as a results row sees it.
 struct RunRecord {
   std::filesystem::path dir;
@@ -45,8 +56,10 @@ struct RunRecord {
                             ///< no session line covers; else report.json's seconds)
   int32_t cores = 0;        ///< processes × threads, the most of any session
   train::AgentScores valSeen, valUnseen;
+  RunScores scores = RunScores::kBest;
   /// "report.json" (best.pt of a finished run) or "log.jsonl@<iteration>" (the best
-  /// validation of a run that has not finished).
+  /// validation of a run that has not finished), "log.jsonl@<iteration> (best val_seen SPL)"
+  /// or "log.jsonl@<iteration> (last validation)".
   std::string scoresFrom;
   io::Json recipe;          ///< the training recipe: weights, augmentation, schedule, init
 };
@@ -80,9 +93,11 @@ io::Json localityResultsJson(const std::string& experiment, const std::string& c
 /// a value that is not JSON.
 std::vector<io::Json> jsonLines(const std::filesystem::path& file);
 
-/// Reads config.json, last.json, sessions.jsonl and report.json (or log.jsonl) of `run`.
-/// Throws Error naming the file and field when one is missing or malformed.
-RunRecord readRunRecord(const std::filesystem::path& run, const std::string& label);
+/// Reads config.json, last.json, sessions.jsonl and report.json (or log.jsonl) of `run`, its
+/// scores from the validation `scores` names. Throws Error naming the file and field when one
+/// is missing or malformed, or log.jsonl when it has no validation.
+RunRecord readRunRecord(const std::filesystem::path& run, const std::string& label,
+                        RunScores scores = RunScores::kBest);
 
 /// `record` with its scores taken from one `winnav eval --json` file per split instead: the
 /// run's best.pt navigated again under overrides (another map, predictor or fusion ε, with
@@ -94,6 +109,8 @@ RunRecord rescoredRunRecord(RunRecord record, const std::filesystem::path& valSe
                             const std::filesystem::path& valUnseenEval, const std::string& map = "");
 
 /// The results file of `runs` (rows in first-appearance order, val_seen before val_unseen).
+/// Throws Error naming the label of a row whose seeds were scored at different validations
+/// (RunScores).
 io::Json resultsJson(const std::string& experiment, const std::string& caption, const std::vector<RunRecord>& runs);
 
 /// `fresh` with the rows of `previous` (an earlier version of the same results file) whose label

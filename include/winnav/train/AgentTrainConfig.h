@@ -69,6 +69,15 @@ inline const NameTable<LrSchedule, 3>& names(LrSchedule) {
   return kNames;
 }
 
+/// The validation split whose SPL chooses best.pt. val_unseen is what the results were chosen
+/// by so far (the R2R codebases' habit); val_seen leaves val_unseen to be reported untouched.
+enum class SelectSplit { kValUnseen, kValSeen };
+inline const NameTable<SelectSplit, 2>& names(SelectSplit) {
+  static constexpr NameTable<SelectSplit, 2> kNames{
+      {{SelectSplit::kValUnseen, "val_unseen"}, {SelectSplit::kValSeen, "val_seen"}}};
+  return kNames;
+}
+
 struct AgentTrainConfig {
   /// r2r, or reverie: REVERIE's instructions and splits, object tokens and the grounding head.
   io::Task task = io::Task::kR2R;
@@ -120,6 +129,8 @@ struct AgentTrainConfig {
   std::filesystem::path aug;
   double augRatio = 0.5;
   int32_t maxEvalEpisodes = 0;   ///< 0: all instructions of a validation split
+  /// best.pt is the model of the best SPL on this split over the validations (ties: the earlier).
+  SelectSplit select = SelectSplit::kValUnseen;
   uint64_t seed = 0;
   int32_t threads = 1;
 
@@ -205,6 +216,10 @@ struct AgentTrainConfig {
               .flag("--max-eval")
               .atLeast(0),
           c.maxEvalEpisodes);
+    visit(Field("select", "the validation split whose SPL chooses best.pt (ties: the earlier validation)")
+              .flag("--select")
+              .addedLater(),
+          c.select);
     visit(Field("seed", "random seed").flag("--seed"), c.seed);
     visit(Field("threads", "LibTorch threads").flag("--threads").atLeast(1), c.threads);
   }

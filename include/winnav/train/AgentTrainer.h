@@ -18,7 +18,8 @@
 /// model. With config.aug, round(augRatio·batch) instructions of every iteration come from an
 /// augmented file of train scans (`winnav augment`), the rest from the train split. Every `validateEvery`
 /// iterations the model runs greedily on val_seen and val_unseen; best.pt is the model of
-/// the best val_unseen SPL (ties: the earlier), the selection rule recorded in config.json.
+/// the best SPL on config.select's split (val_unseen by default; ties: the earlier), the
+/// selection rule recorded in config.json.
 ///
 /// A run folder holds config.json, log.jsonl (a line per iteration with its scalars under
 /// "train": the loss terms, the sampled pass's train SR, episodes/s, the learning rate; and a
