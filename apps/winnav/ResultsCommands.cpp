@@ -39,7 +39,8 @@ std::pair<std::string, std::string> labelled(const std::string& spec, const std:
 void collect(const CollectOptions& o) {
   const bool agents = !o.runs.empty() || !o.runsValSeen.empty() || !o.runsLast.empty() || !o.rescored.empty();
   WINNAV_CHECK(agents != !o.locality.empty(),
-               "results collect: give --run or --rescored (agent runs) or --locality (scored predictors), not both");
+               "results collect: give --run, --run-val-seen, --run-last or --rescored (agent runs) or --locality "
+               "(scored predictors), not both");
   const std::string experiment = o.experiment.empty() ? o.out.stem().string() : o.experiment;
   io::Json results;
   if (agents) {

@@ -102,10 +102,10 @@ RunRecord readRunRecord(const fs::path& run, const std::string& label, RunScores
     r.minutes = seconds / 60;
   }
   const fs::path reportFile = run / "report.json";
+  const io::JsonWhere at(reportFile.string());
+  const Json report = fs::exists(reportFile) ? io::readJsonFile(reportFile) : Json();
   r.scores = scores;
-  if (scores == RunScores::kBest && fs::exists(reportFile)) {
-    const Json report = io::readJsonFile(reportFile);
-    const io::JsonWhere at(reportFile.string());
+  if (scores == RunScores::kBest && !report.is_null()) {
     r.valSeen = scoresFromJson(io::requireField(report, "val_seen", at), reportFile.string());
     r.valUnseen = scoresFromJson(io::requireField(report, "val_unseen", at), reportFile.string());
     r.scoresFrom = "report.json";
@@ -114,14 +114,13 @@ RunRecord readRunRecord(const fs::path& run, const std::string& label, RunScores
     // finished), the best by val_seen SPL, or the last.
     const fs::path log = run / "log.jsonl";
     const std::string rule = scores == RunScores::kBestValSeen ? "val_seen" : enumName(c.select);
+    const io::JsonWhere where(log.string());
+    auto spl = [&](const Json& line) { return io::requireField(line, rule, where).value("spl", -1.0); };
     const Json* chosen = nullptr;
     std::vector<Json> lines = jsonLines(log);
     for (const Json& line : lines) {
       if (!line.contains("val_unseen")) continue;
-      if (chosen == nullptr || scores == RunScores::kLast ||
-          line[rule].value("spl", -1.0) > (*chosen)[rule].value("spl", -1.0)) {
-        chosen = &line;
-      }
+      if (chosen == nullptr || scores == RunScores::kLast || spl(line) > spl(*chosen)) chosen = &line;
     }
     WINNAV_CHECK(chosen != nullptr, log.string(), ": no validation yet (nothing to report)");
     r.valSeen = scoresFromJson((*chosen)["val_seen"], log.string());
@@ -130,9 +129,7 @@ RunRecord readRunRecord(const fs::path& run, const std::string& label, RunScores
     if (scores == RunScores::kBestValSeen) r.scoresFrom += " (best val_seen SPL)";
     if (scores == RunScores::kLast) r.scoresFrom += " (last validation)";
   }
-  if (!fs::exists(sessions) && fs::exists(reportFile)) {
-    const Json report = io::readJsonFile(reportFile);
-    const io::JsonWhere at(reportFile.string());
+  if (!fs::exists(sessions) && !report.is_null()) {
     r.minutes = io::asFiniteNumber(io::requireField(report, "seconds", at), at.field("seconds")) / 60;
     r.cores = c.threads;
   }
