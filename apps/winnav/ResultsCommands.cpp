@@ -87,6 +87,27 @@ void collect(const CollectOptions& o) {
   std::cout << "written to " << o.out.string() << " (" << results["rows"].size() << " rows)\n";
 }
 
+struct PickOptions {
+  std::filesystem::path out, results = "docs/results";
+  std::string experiment, caption, split;
+  std::vector<std::string> rows;  ///< FROM=LABEL
+};
+
+void pick(const PickOptions& o) {
+  std::vector<experiments::RowPick> picks;
+  for (const std::string& spec : o.rows) {
+    const size_t eq = spec.find('=');
+    WINNAV_CHECK(eq != std::string::npos && eq > 0 && eq + 1 < spec.size(), "results pick: --row '", spec,
+                 "' is not FROM=LABEL (FROM: a results file's name under ", o.results.string(), ")");
+    picks.push_back({spec.substr(0, eq), spec.substr(eq + 1), o.split});
+  }
+  const std::string experiment = o.experiment.empty() ? o.out.stem().string() : o.experiment;
+  const io::Json results = experiments::pickedResultsJson(experiment, o.caption, o.results, picks);
+  writeFileAtomically(o.out, results.dump(1) + "\n");
+  std::cout << experiments::resultsMarkdown(results, o.out.string());
+  std::cout << "written to " << o.out.string() << " (" << results["rows"].size() << " rows)\n";
+}
+
 struct ReadmeOptions {
   std::filesystem::path readme = "README.md", results = "docs/results";
   bool check = false;
@@ -130,6 +151,19 @@ void registerResultsCommands(CLI::App& app) {
   collectCmd->add_flag("--keep", c->keep,
                        "keep the rows of the existing --out whose label no --run has (runs whose folders are gone)");
   collectCmd->callback([c] { collect(*c); });
+
+  auto p = std::make_shared<PickOptions>();
+  auto* pickCmd = group->add_subcommand(
+      "pick", "Write a results file of rows copied from other results files (a table that gathers several)");
+  pickCmd->add_option("--out", p->out, "results JSON to write (e.g. docs/results/r2r_mp3d_standing.json)")->required();
+  pickCmd->add_option("--row", p->rows,
+                      "FROM=LABEL, once per row: the rows labelled LABEL in RESULTS/FROM.json, in this order")
+      ->required();
+  pickCmd->add_option("--split", p->split, "only the rows of this split (val_seen or val_unseen; default both)");
+  pickCmd->add_option("--results", p->results, "folder of the results files")->capture_default_str();
+  pickCmd->add_option("--experiment", p->experiment, "experiment name (default: the file's stem)");
+  pickCmd->add_option("--caption", p->caption, "one line above the table");
+  pickCmd->callback([p] { pick(*p); });
 
   auto table = std::make_shared<std::filesystem::path>();
   auto* tableCmd = group->add_subcommand("table", "Print a results file as a Markdown table");

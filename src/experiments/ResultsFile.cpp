@@ -114,8 +114,8 @@ RunRecord readRunRecord(const fs::path& run, const std::string& label, RunScores
     // finished), the best by val_seen SPL, or the last.
     const fs::path log = run / "log.jsonl";
     const std::string rule = scores == RunScores::kBestValSeen ? "val_seen" : enumName(c.select);
-    const io::JsonWhere where(log.string());
-    auto spl = [&](const Json& line) { return io::requireField(line, rule, where).value("spl", -1.0); };
+    const io::JsonWhere logAt(log.string());
+    auto spl = [&](const Json& line) { return io::requireField(line, rule, logAt).value("spl", -1.0); };
     const Json* chosen = nullptr;
     std::vector<Json> lines = jsonLines(log);
     for (const Json& line : lines) {
@@ -281,6 +281,91 @@ Json keepPreviousRows(const Json& previous, const std::string& previousFile, Jso
   for (const Json& row : fresh.at("rows")) kept.push_back(row);
   fresh["rows"] = kept;
   return fresh;
+}
+
+namespace {
+
+// The rows of a results file, checked to be an array of objects with a string label.
+const Json& labelledRows(const Json& results, const std::string& file) {
+  const io::JsonWhere where(file);
+  const Json& rows = io::asArray(io::requireField(results, "rows", where), where.field("rows"));
+  for (size_t i = 0; i < rows.size(); ++i) {
+    const io::JsonWhere at = where.field("rows").element(i);
+    WINNAV_CHECK(rows[i].is_object(), at.str(), ": not an object");
+    io::asString(io::requireField(rows[i], "label", at), at.field("label"));
+    io::asString(io::requireField(rows[i], "split", at), at.field("split"));
+  }
+  return rows;
+}
+
+}  // namespace
+
+Json pickedResultsJson(const std::string& experiment, const std::string& caption, const fs::path& resultsDir,
+                       const std::vector<RowPick>& picks) {
+  WINNAV_CHECK(!picks.empty(), "results pick: no rows picked");
+  Json rows = Json::array();
+  std::set<std::tuple<std::string, std::string, std::string>> taken;  // from, label, split
+  for (const RowPick& pick : picks) {
+    WINNAV_CHECK(pick.split.empty() || std::count(kSplits.begin(), kSplits.end(), pick.split), "results pick: split '",
+                 pick.split, "' is not val_seen or val_unseen");
+    const fs::path file = resultsDir / (pick.from + ".json");
+    WINNAV_CHECK(fs::exists(file), "results pick: ", file.string(), " does not exist");
+    const Json source = io::readJsonFile(file);
+    std::vector<std::string> labels;
+    size_t matched = 0;
+    for (const Json& row : labelledRows(source, file.string())) {
+      const std::string label = row.at("label").get<std::string>(), split = row.at("split").get<std::string>();
+      if (std::find(labels.begin(), labels.end(), label) == labels.end()) labels.push_back(label);
+      if (label != pick.label || (!pick.split.empty() && split != pick.split)) continue;
+      WINNAV_CHECK(taken.insert({pick.from, label, split}).second, "results pick: ", file.string(), " row '", label,
+                   "' (", split, ") is picked twice");
+      Json copy = row;
+      copy["from"] = pick.from;
+      rows.push_back(std::move(copy));
+      ++matched;
+    }
+    if (matched == 0) {
+      std::string known;
+      for (const std::string& l : labels) known += (known.empty() ? "'" : ", '") + l + "'";
+      fail("results pick: ", file.string(), " has no row labelled '", pick.label, "'",
+                   pick.split.empty() ? "" : " on " + pick.split, " (its labels: ", known.empty() ? "none" : known, ")");
+    }
+  }
+  const std::string task = rows[0].value("task", std::string("r2r"));
+  for (const Json& row : rows) {
+    WINNAV_CHECK(row.value("task", std::string("r2r")) == task, "results pick: row '", row.at("label").get<std::string>(),
+                 "' of ", row.at("from").get<std::string>(), ".json is task '", row.value("task", std::string("r2r")),
+                 "' and row '", rows[0].at("label").get<std::string>(), "' is task '", task,
+                 "' (one task per results file)");
+  }
+  return Json{{"experiment", experiment}, {"caption", caption}, {"rows", rows}};
+}
+
+void checkPickedRows(const Json& results, const std::string& file, const fs::path& resultsDir) {
+  const Json& rows = labelledRows(results, file);
+  std::map<std::string, Json> sources;
+  for (size_t i = 0; i < rows.size(); ++i) {
+    const Json& row = rows[i];
+    if (!row.contains("from")) continue;
+    const io::JsonWhere at = io::JsonWhere(file).field("rows").element(i);
+    const std::string from = io::asString(row.at("from"), at.field("from"));
+    const fs::path sourceFile = resultsDir / (from + ".json");
+    if (!sources.count(from)) {
+      WINNAV_CHECK(fs::exists(sourceFile), at.field("from").str(), ": ", sourceFile.string(), " does not exist");
+      sources[from] = io::readJsonFile(sourceFile);
+    }
+    Json mine = row;
+    mine.erase("from");
+    const std::string label = row.at("label").get<std::string>(), split = row.at("split").get<std::string>();
+    const Json* theirs = nullptr;
+    for (const Json& r : labelledRows(sources[from], sourceFile.string())) {
+      if (r.at("label") == label && r.at("split") == split) theirs = &r;
+    }
+    WINNAV_CHECK(theirs, at.str(), " ('", label, "', ", split, ") was picked from ", sourceFile.string(),
+                 ", which no longer has that row; run winnav results pick again");
+    WINNAV_CHECK(*theirs == mine, at.str(), " ('", label, "', ", split, ") differs from its source ",
+                 sourceFile.string(), " (collected again since it was picked); run winnav results pick again");
+  }
 }
 
 Json resultsJson(const std::string& experiment, const std::string& caption, const std::vector<RunRecord>& runs) {
@@ -451,7 +536,9 @@ ReadmeUpdate updateReadmeTables(const fs::path& readme, const fs::path& resultsD
     WINNAV_CHECK(end != std::string::npos, readme.string(), ": results block '", name, "' has no ", closing);
     const fs::path file = resultsDir / (name + ".json");
     WINNAV_CHECK(fs::exists(file), readme.string(), ": results block '", name, "': ", file.string(), " is missing");
-    const std::string body = "\n" + resultsMarkdown(io::readJsonFile(file), file.string());
+    const Json results = io::readJsonFile(file);
+    checkPickedRows(results, file.string(), resultsDir);
+    const std::string body = "\n" + resultsMarkdown(results, file.string());
     const size_t bodyStart = nameEnd + 4;
     if (text.compare(bodyStart, end - bodyStart, body) != 0) update.stale.push_back(name);
     out += text.substr(pos, bodyStart - pos) + body + closing;

@@ -42,7 +42,7 @@ for cmd in "" "sim" "sim inspect" "agent" "agent run" "eval" "baselines" "bench"
            "knowledge" "knowledge build" "knowledge adjacency" "knowledge map" "knowledge score" \
            "locality" "locality train" "locality eval" "locality show" "bench locality" "tokenize" \
            "train" "demo" "bench agent" "bench train" "augment" "results" "results collect" "results table" \
-           "results readme" "results curves" "report" "export" "import" "average"; do
+           "results pick" "results readme" "results curves" "report" "export" "import" "average"; do
   # shellcheck disable=SC2086
   check "--help for '$cmd'" "$W" $cmd --help >/dev/null
 done
@@ -279,6 +279,9 @@ check "results table" bash -c "'$W' results table '$T/res/main.json' | grep -q '
 printf '# r\n<!-- results:main -->\nstale\n<!-- /results:main -->\n' > "$T/README.md"
 check "results readme --check on a stale table" one_error_line "differ" "$W" results readme --readme "$T/README.md" --results "$T/res" --check
 check "results readme" bash -c "'$W' results readme --readme '$T/README.md' --results '$T/res' > /dev/null && '$W' results readme --readme '$T/README.md' --results '$T/res' --check > /dev/null"
+check "results pick" bash -c "'$W' results pick --results '$T/res' --out '$T/res/picked.json' --split val_unseen --row 'main=TD-STP + aug' > /dev/null && grep -q '\"from\": \"main\"' '$T/res/picked.json'"
+check "results pick of an unknown label" one_error_line "has no row labelled 'nope'" "$W" results pick --results "$T/res" --out "$T/x.json" --row "main=nope"
+check "results pick bad --row" one_error_line "is not FROM=LABEL" "$W" results pick --results "$T/res" --out "$T/x.json" --row "main"
 check "results curves" bash -c "'$W' results curves --run '$T/agent' --out '$T/curves.png' > /dev/null && test -s '$T/curves.png'"
 check "results collect --run-val-seen and --run-last" bash -c "'$W' results collect --out '$T/res/sel.json' --run-val-seen 'seen=$T/agent' --run-last 'last=$T/agent' > /dev/null && grep -q 'log.jsonl@2 (best val_seen SPL)' '$T/res/sel.json' && grep -q 'log.jsonl@2 (last validation)' '$T/res/sel.json'"
 check "results collect mixing choices in one label" one_error_line "scored at different validations" "$W" results collect --out "$T/x.json" --run "L=$T/agent" --run-last "L=$T/agent"

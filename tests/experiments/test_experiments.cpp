@@ -187,6 +187,71 @@ TEST(ResultsFile, SeedsShareARowAndTheReadmeBlockIsGeneratedFromTheFile) {
             std::string::npos);
 }
 
+// results pick: a table of rows gathered from several results files stays generated: each row
+// is its source's row, and once a source is collected again the README check names the row.
+TEST(ResultsFile, PickedRowsAreCopiesOfTheirSourcesAndGoStaleWithThem) {
+  test::TempDir dir;
+  fs::create_directories(dir.path() / "world");
+  std::ofstream(dir.path() / "world" / "world.json") << "{}";
+  writeRun(dir.path() / "a", dir.path() / "world", 0, 40.0, true);
+  writeRun(dir.path() / "b", dir.path() / "world", 1, 44.0, true);
+  const fs::path results = dir.path() / "results";
+  fs::create_directories(results);
+  const io::Json seeds = resultsJson("seeds", "", {readRunRecord(dir.path() / "a", "TD-STP")});
+  const io::Json stp = resultsJson("stp", "", {readRunRecord(dir.path() / "b", "WIN + STP")});
+  std::ofstream(results / "seeds.json") << seeds.dump();
+  std::ofstream(results / "stp.json") << stp.dump();
+
+  // In the picks' order, one split, each row with its source's name.
+  const io::Json picked = pickedResultsJson("standing", "headline", results,
+                                            {{"stp", "WIN + STP", "val_unseen"}, {"seeds", "TD-STP", "val_unseen"}});
+  ASSERT_EQ(picked.at("rows").size(), 2u);
+  EXPECT_EQ(picked.at("experiment"), "standing");
+  EXPECT_EQ(picked.at("rows")[0].at("label"), "WIN + STP");
+  EXPECT_EQ(picked.at("rows")[0].at("from"), "stp");
+  EXPECT_DOUBLE_EQ(picked.at("rows")[1].at("sr").at("mean").get<double>(), 40.0);
+  io::Json row = picked.at("rows")[1];
+  row.erase("from");
+  EXPECT_EQ(row, seeds.at("rows")[1]);
+  // Without a split, both of the label's rows.
+  EXPECT_EQ(pickedResultsJson("standing", "", results, {{"seeds", "TD-STP", ""}}).at("rows").size(), 2u);
+
+  // Picks that match nothing, repeat a row, or name a missing file or split are refused by name.
+  EXPECT_THAT(test::errorMessage([&] { pickedResultsJson("s", "", results, {{"seeds", "VLN-BERT", ""}}); }),
+              test::HasSubstr("seeds.json has no row labelled 'VLN-BERT' (its labels: 'TD-STP')"));
+  EXPECT_THAT(test::errorMessage([&] {
+                pickedResultsJson("s", "", results, {{"seeds", "TD-STP", ""}, {"seeds", "TD-STP", "val_seen"}});
+              }),
+              test::HasSubstr("row 'TD-STP' (val_seen) is picked twice"));
+  EXPECT_THAT(test::errorMessage([&] { pickedResultsJson("s", "", results, {{"gone", "TD-STP", ""}}); }),
+              test::HasSubstr("gone.json does not exist"));
+  EXPECT_THAT(test::errorMessage([&] { pickedResultsJson("s", "", results, {{"seeds", "TD-STP", "test"}}); }),
+              test::HasSubstr("split 'test' is not val_seen or val_unseen"));
+  io::Json reverie = stp;
+  for (io::Json& r : reverie["rows"]) r["task"] = "reverie";
+  std::ofstream(results / "reverie.json") << reverie.dump();
+  EXPECT_THAT(test::errorMessage([&] {
+                pickedResultsJson("s", "", results, {{"seeds", "TD-STP", ""}, {"reverie", "WIN + STP", ""}});
+              }),
+              test::HasSubstr("of reverie.json is task 'reverie' and row 'TD-STP' is task 'r2r'"));
+
+  // The README block of the gathered file renders, until a source changes under it.
+  std::ofstream(results / "standing.json") << picked.dump();
+  const fs::path readme = dir.path() / "README.md";
+  std::ofstream(readme) << "<!-- results:standing -->\n<!-- /results:standing -->\n";
+  EXPECT_EQ(updateReadmeTables(readme, results, true).blocks, 1);
+  EXPECT_TRUE(updateReadmeTables(readme, results, false).stale.empty());
+  io::Json recollected = seeds;
+  recollected["rows"][1]["sr"]["mean"] = 41.0;
+  std::ofstream(results / "seeds.json") << recollected.dump();
+  EXPECT_THAT(test::errorMessage([&] { updateReadmeTables(readme, results, false); }),
+              test::HasSubstr("standing.json: field 'rows'[1] ('TD-STP', val_unseen) differs from its source"));
+  recollected["rows"].erase(1);
+  std::ofstream(results / "seeds.json") << recollected.dump();
+  EXPECT_THAT(test::errorMessage([&] { checkPickedRows(picked, "standing.json", results); }),
+              test::HasSubstr("which no longer has that row"));
+}
+
 // --run-val-seen and --run-last: a run scored at the validation of its best val_seen SPL, or at
 // its last, instead of at best.pt (chosen by val_unseen SPL); the seeds of a row share one choice.
 TEST(ResultsFile, ARunCanBeScoredAtItsBestValSeenOrItsLastValidation) {

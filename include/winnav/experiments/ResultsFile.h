@@ -120,6 +120,26 @@ io::Json resultsJson(const std::string& experiment, const std::string& caption, 
 /// belongs to another experiment or task.
 io::Json keepPreviousRows(const io::Json& previous, const std::string& previousFile, io::Json fresh);
 
+/// One row (or, without a split, the rows of every split) of another results file, for a table
+/// that gathers rows of several files (the README's headline table).
+struct RowPick {
+  std::string from;   ///< the results file's name: `resultsDir`/FROM.json
+  std::string label;  ///< the rows' label there
+  std::string split;  ///< "val_seen", "val_unseen", or empty for both
+};
+
+/// A results file whose rows are copies of the picked rows, in the picks' order, each with "from":
+/// FROM added; checkPickedRows keeps it in step with its sources. Throws Error naming the file
+/// and label of a pick that matches no row (with the labels the file has), a pick that repeats
+/// a row, or rows of different tasks.
+io::Json pickedResultsJson(const std::string& experiment, const std::string& caption,
+                           const std::filesystem::path& resultsDir, const std::vector<RowPick>& picks);
+
+/// Throws Error naming `file`, the row and its source when a row with "from" is no longer the
+/// same as its source's row of that label and split (the source was collected again): a gathered
+/// table never shows numbers its files have since replaced.
+void checkPickedRows(const io::Json& results, const std::string& file, const std::filesystem::path& resultsDir);
+
 /// The Markdown table of a results file: label, split, iterations, seeds, SR, SPL, NE, nDTW
 /// (REVERIE files: SR, OSR, SPL, RGS, RGSPL and the biggest box's RGS; Locality Predictor
 /// files: grid, epochs, accuracy, hidden accuracy, mIoU and the references' mIoU), minutes and
@@ -135,7 +155,8 @@ struct ReadmeUpdate {
 
 /// Regenerates every results block of `readme` from `resultsDir`/NAME.json; writes the file
 /// only when `write` and something changed. Throws Error naming the README and the block for
-/// an unclosed block or a missing results file.
+/// an unclosed block or a missing results file, and checkPickedRows's error for a block of
+/// gathered rows whose sources have changed.
 ReadmeUpdate updateReadmeTables(const std::filesystem::path& readme, const std::filesystem::path& resultsDir,
                                 bool write);
 
