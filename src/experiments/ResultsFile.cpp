@@ -328,14 +328,15 @@ Json pickedResultsJson(const std::string& experiment, const std::string& caption
       std::string known;
       for (const std::string& l : labels) known += (known.empty() ? "'" : ", '") + l + "'";
       fail("results pick: ", file.string(), " has no row labelled '", pick.label, "'",
-                   pick.split.empty() ? "" : " on " + pick.split, " (its labels: ", known.empty() ? "none" : known, ")");
+           pick.split.empty() ? "" : " on " + pick.split, " (its labels: ", known.empty() ? "none" : known, ")");
     }
   }
-  const std::string task = rows[0].value("task", std::string("r2r"));
+  auto taskOf = [](const Json& row) { return row.value("task", std::string("r2r")); };
+  const std::string task = taskOf(rows[0]);
   for (const Json& row : rows) {
-    WINNAV_CHECK(row.value("task", std::string("r2r")) == task, "results pick: row '", row.at("label").get<std::string>(),
-                 "' of ", row.at("from").get<std::string>(), ".json is task '", row.value("task", std::string("r2r")),
-                 "' and row '", rows[0].at("label").get<std::string>(), "' is task '", task,
+    WINNAV_CHECK(taskOf(row) == task, "results pick: row '", row.at("label").get<std::string>(), "' of ",
+                 row.at("from").get<std::string>(), ".json is task '", taskOf(row), "' and row '",
+                 rows[0].at("label").get<std::string>(), "' is task '", task,
                  "' (one task per results file)");
   }
   return Json{{"experiment", experiment}, {"caption", caption}, {"rows", rows}};
@@ -343,7 +344,7 @@ Json pickedResultsJson(const std::string& experiment, const std::string& caption
 
 void checkPickedRows(const Json& results, const std::string& file, const fs::path& resultsDir) {
   const Json& rows = labelledRows(results, file);
-  std::map<std::string, Json> sources;
+  std::map<std::string, Json> sources;  // FROM -> its results file, rows checked once
   for (size_t i = 0; i < rows.size(); ++i) {
     const Json& row = rows[i];
     if (!row.contains("from")) continue;
@@ -353,12 +354,13 @@ void checkPickedRows(const Json& results, const std::string& file, const fs::pat
     if (!sources.count(from)) {
       WINNAV_CHECK(fs::exists(sourceFile), at.field("from").str(), ": ", sourceFile.string(), " does not exist");
       sources[from] = io::readJsonFile(sourceFile);
+      labelledRows(sources[from], sourceFile.string());
     }
     Json mine = row;
     mine.erase("from");
     const std::string label = row.at("label").get<std::string>(), split = row.at("split").get<std::string>();
     const Json* theirs = nullptr;
-    for (const Json& r : labelledRows(sources[from], sourceFile.string())) {
+    for (const Json& r : sources[from].at("rows")) {
       if (r.at("label") == label && r.at("split") == split) theirs = &r;
     }
     WINNAV_CHECK(theirs, at.str(), " ('", label, "', ", split, ") was picked from ", sourceFile.string(),
